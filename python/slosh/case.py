@@ -1,0 +1,462 @@
+"""The case file: a YAML scene parsed into strict pydantic models.
+
+Every length is in metres, time in seconds, angle in the unit its key names. Positions
+are in the tank-fixed frame: origin at the bottom-left inner corner of the tank, x along
+the bottom, y up the tank's vertical. Unknown keys are rejected; every error names the
+file, the field path and the reason (see `slosh.errors.CaseError`).
+
+Fields marked "not supported yet" parse and validate here; `slosh.scene` refuses to run
+them until the solver has the matching model.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+import yaml
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Discriminator,
+    Field,
+    PrivateAttr,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
+
+from .errors import CaseError
+from .fluids import BUILTIN_FLUIDS, FluidProperties
+from .motion_table import read_motion_table
+from .overrides import apply_overrides
+
+MIN_PARTICLES_ACROSS = 4
+"""Fewest particles allowed across the smallest fluid dimension (a layer's depth, a block's side)."""
+
+
+def _reject_bool(value: Any) -> Any:
+    # YAML 1.1 reads bare yes/no/on/off as booleans; a number field must not take them as 1/0.
+    if isinstance(value, bool):
+        raise PydanticCustomError("not_a_number", "expected a number, got a yes/no (boolean) value")
+    return value
+
+
+def _switch(value: Any) -> Any:
+    # YAML 1.1 turns bare on/off/yes/no/true/false into booleans; map them back to words.
+    if isinstance(value, bool):
+        return "on" if value else "off"
+    if isinstance(value, str) and value.lower() in {"yes", "true"}:
+        return "on"
+    if isinstance(value, str) and value.lower() in {"no", "false"}:
+        return "off"
+    return value
+
+
+Real = Annotated[float, BeforeValidator(_reject_bool), Field(allow_inf_nan=False)]
+Positive = Annotated[Real, Field(gt=0)]
+NonNegative = Annotated[Real, Field(ge=0)]
+Fraction = Annotated[Real, Field(gt=0, le=1)]
+Count = Annotated[int, BeforeValidator(_reject_bool), Field(gt=0)]
+Point = tuple[Real, Real]
+Switch = Annotated[Literal["auto", "on", "off"], BeforeValidator(_switch)]
+"""A model switch: `auto` lets the front-end decide from the scene (recorded in run.json)."""
+
+
+class StrictModel(BaseModel):
+    """Base of every case model: unknown keys are errors, with a suggestion."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _known_keys(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            allowed = list(cls.model_fields)
+            unknown = [k for k in data if k not in allowed]
+            if unknown:
+                key = str(unknown[0])
+                close = difflib.get_close_matches(key, allowed, n=2, cutoff=0.6)
+                hint = f"did you mean {' or '.join(close)}?" if close else f"allowed: {', '.join(allowed)}"
+                raise PydanticCustomError("unknown_key", "unknown key; {hint}", {"key": key, "hint": hint})
+        return data
+
+
+class Baffle(StrictModel):
+    """A vertical plate standing on the tank bottom."""
+
+    x_m: Real  # centre line
+    height_m: Positive
+    thickness_m: Positive
+
+
+class Tank(StrictModel):
+    """A closed rectangular tank [0, length_m] x [0, height_m] (inner dimensions)."""
+
+    length_m: Positive
+    height_m: Positive
+    baffles: list[Baffle] = []
+
+
+class Layer(StrictModel):
+    """A fluid layer spanning the tank's length; layers stack from the bottom up."""
+
+    fluid: str
+    depth_m: Positive
+
+
+class Block(StrictModel):
+    """A fluid rectangle, e.g. a dam-break column; drawn after the layers, so it replaces them."""
+
+    fluid: str
+    x_m: Point
+    y_m: Point
+
+    @field_validator("x_m", "y_m")
+    @classmethod
+    def _ordered(cls, value: Point) -> Point:
+        if not value[0] < value[1]:
+            raise ValueError(f"range {list(value)} must be [low, high] with low < high")
+        return value
+
+
+class Fluid(StrictModel):
+    """A user fluid (added to, or replacing one of, the built-in library)."""
+
+    density_kg_m3: Positive
+    viscosity_pa_s: NonNegative  # dynamic viscosity
+    surface_tension_n_m: NonNegative  # against air
+
+    def properties(self) -> FluidProperties:
+        return FluidProperties(self.density_kg_m3, self.viscosity_pa_s, self.surface_tension_n_m)
+
+
+class _Periodic(StrictModel):
+    """A harmonic component A sin(omega t + phase); give omega_rad_s or frequency_hz."""
+
+    omega_rad_s: Positive | None = None
+    frequency_hz: Positive | None = None
+    phase_rad: Real = 0.0
+
+    @model_validator(mode="after")
+    def _one_frequency(self) -> _Periodic:
+        if (self.omega_rad_s is None) == (self.frequency_hz is None):
+            raise ValueError("give exactly one of omega_rad_s and frequency_hz")
+        return self
+
+    @property
+    def omega(self) -> float:
+        """Angular frequency, rad/s."""
+        return self.omega_rad_s if self.omega_rad_s is not None else 2 * math.pi * self.frequency_hz
+
+
+class Sway(_Periodic):
+    """Horizontal displacement x(t) = amplitude_m sin(omega t + phase_rad)."""
+
+    dof: Literal["sway"]
+    amplitude_m: Positive
+
+
+class Heave(_Periodic):
+    """Vertical displacement y(t) = amplitude_m sin(omega t + phase_rad)."""
+
+    dof: Literal["heave"]
+    amplitude_m: Positive
+
+
+class Roll(_Periodic):
+    """Rotation theta(t) = amplitude sin(omega t + phase_rad) about `center_m`, counter-clockwise positive."""
+
+    dof: Literal["roll"]
+    amplitude_deg: Positive | None = None
+    amplitude_rad: Positive | None = None
+    center_m: Point  # the roll axis, in the tank frame at rest
+
+    @model_validator(mode="after")
+    def _one_amplitude(self) -> Roll:
+        if (self.amplitude_deg is None) == (self.amplitude_rad is None):
+            raise ValueError("give exactly one of amplitude_deg and amplitude_rad")
+        return self
+
+
+class Table(StrictModel):
+    """Tabulated motion from a CSV file (see `slosh.motion_table`), path relative to the case file."""
+
+    dof: Literal["table"]
+    file: str
+    center_m: Point | None = None  # roll axis; required when the table has theta_rad
+
+    @model_validator(mode="after")
+    def _readable(self, info: ValidationInfo) -> Table:
+        base = (info.context or {}).get("base_dir", Path.cwd())
+        columns = read_motion_table(Path(base) / self.file)
+        if "theta_rad" in columns and self.center_m is None:
+            raise ValueError("center_m (the roll axis) is required with a theta_rad column")
+        return self
+
+
+Motion = Annotated[Union[Sway, Heave, Roll, Table], Discriminator("dof")]
+
+
+class Ramp(StrictModel):
+    """Smooth start of the excitation over `periods` of the slowest component or `duration_s`."""
+
+    periods: Positive | None = None
+    duration_s: Positive | None = None
+
+    @model_validator(mode="after")
+    def _one_length(self) -> Ramp:
+        if (self.periods is None) == (self.duration_s is None):
+            raise ValueError("give exactly one of periods and duration_s")
+        return self
+
+
+class Resolution(StrictModel):
+    spacing_m: Positive  # initial particle spacing l0
+
+
+class Time(StrictModel):
+    end_s: Positive
+    probe_interval_s: Positive = 0.01
+    snapshot_interval_s: Positive = 0.1
+
+
+class Physics(StrictModel):
+    """Model switches and parameters; a value left out takes the solver's default.
+
+    Radii and the collision distance are ratios of the particle spacing.
+    """
+
+    viscosity: Switch = "auto"
+    collision: Switch = "auto"
+    collision_distance: Positive | None = None
+    collision_epsilon: Fraction | None = None  # restitution-like coefficient
+    gamma: Annotated[Real, Field(ge=0, le=1)] | None = None  # mixed-source blend, eq. (9)
+    radius_number_density: Positive | None = None
+    radius_gradient: Positive | None = None
+    radius_laplacian: Positive | None = None
+    surface_alpha: Fraction | None = None  # free surface if n < alpha n0
+    surface_beta1: Fraction | None = None  # neighbour-count thresholds of eqs. (11)-(12)
+    surface_beta2: Fraction | None = None
+    gravity_m_s2: Positive | None = None  # magnitude, along -y
+    # Multiphase models (not supported yet unless left at auto / unset).
+    surface_tension: Switch = "auto"
+    density_smoothing: Switch = "auto"
+    viscosity_mean: Literal["harmonic", "arithmetic"] | None = None
+
+
+class TimeStep(StrictModel):
+    """`adaptive`: dt from the Courant and viscous limits, capped at dt_max_s; `fixed`: dt_s."""
+
+    rule: Literal["adaptive", "fixed"] = "adaptive"
+    dt_s: Positive | None = None
+    courant: Positive | None = None
+    viscous_number: Positive | None = None
+    dt_max_s: Positive | None = None
+
+    @model_validator(mode="after")
+    def _dt_with_fixed(self) -> TimeStep:
+        if self.rule == "fixed" and self.dt_s is None:
+            raise ValueError("rule fixed needs dt_s")
+        if self.rule == "adaptive" and self.dt_s is not None:
+            raise ValueError("dt_s is for rule fixed; adaptive uses courant and dt_max_s")
+        return self
+
+
+class Solver(StrictModel):
+    ppe_tolerance: Positive | None = None  # relative residual of the pressure solve
+    ppe_max_iterations: Count | None = None
+    neighbour_skin: NonNegative | None = None  # neighbour-list margin, ratio of spacing
+    time_step: TimeStep = TimeStep()
+    threads: Annotated[int, BeforeValidator(_reject_bool), Field(ge=0)] | None = None  # 0: all cores
+
+
+class ElevationProbe(StrictModel):
+    """Height of an interface on the vertical line x = x_m, minus its rest height, m."""
+
+    name: str
+    kind: Literal["elevation"]
+    x_m: Real
+    interface: str = "free_surface"  # or "fluid_a/fluid_b" (not supported yet)
+
+
+class PressureProbe(StrictModel):
+    """Gauge pressure averaged over a disc of `radius_m` (default 2 spacings) at (x_m, y_m), Pa."""
+
+    name: str
+    kind: Literal["pressure"]
+    x_m: Real
+    y_m: Real
+    radius_m: Positive | None = None
+
+
+class FrontProbe(StrictModel):
+    """Leading edge of the fluid on the floor (within 2 spacings of it), m."""
+
+    name: str
+    kind: Literal["front"]
+
+
+Probe = Annotated[Union[ElevationProbe, PressureProbe, FrontProbe], Discriminator("kind")]
+
+
+class Case(StrictModel):
+    """A complete scene: tank, fluids, motion, resolution, time, models, solver and probes."""
+
+    name: str
+    tank: Tank
+    layers: list[Layer] = []
+    blocks: list[Block] = []
+    fluids: dict[str, Fluid] = {}
+    interfacial_tension_n_m: dict[str, Positive] = {}  # per pair "a/b" (not supported yet)
+    motion: list[Motion] = []  # components applied together (not supported yet)
+    ramp: Ramp | None = None  # (not supported yet)
+    resolution: Resolution
+    time: Time
+    physics: Physics = Physics()
+    solver: Solver = Solver()
+    probes: list[Probe] = []
+
+    _source: str = PrivateAttr(default="<case>")
+
+    @property
+    def source(self) -> str:
+        """The file the case came from, as given (for messages)."""
+        return self._source
+
+    def fluid_table(self) -> dict[str, FluidProperties]:
+        """The built-in fluids with the case's own added or replacing them."""
+        return BUILTIN_FLUIDS | {name: f.properties() for name, f in self.fluids.items()}
+
+    def resolved(self) -> dict[str, Any]:
+        """The case with every default filled in, as plain JSON-able data."""
+        return self.model_dump(mode="json")
+
+
+def load_case(path: str | Path, overrides: list[str] = ()) -> Case:
+    """Read, override (`dotted.key=value` strings) and validate a case file; raises CaseError."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise CaseError(str(path), [("file", e.strerror or str(e))]) from None
+    return parse_case(text, str(path), path.parent, overrides)
+
+
+def parse_case(text: str, source: str, base_dir: Path, overrides: list[str] = ()) -> Case:
+    """Validate YAML `text`; `source` names it in messages, `base_dir` anchors relative paths."""
+    data = _load_yaml(text, source)
+    data = apply_overrides(data, overrides, source)
+    try:
+        case = Case.model_validate(data, context={"base_dir": base_dir})
+    except ValidationError as e:
+        raise CaseError(source, [_issue(err, data) for err in e.errors()]) from None
+    issues = _scene_issues(case)
+    if issues:
+        raise CaseError(source, issues)
+    case._source = source
+    return case
+
+
+def _load_yaml(text: str, source: str) -> dict[str, Any]:
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "yaml"
+        reason = getattr(e, "problem", None) or str(e)
+        raise CaseError(source, [(where, f"malformed YAML: {reason}")]) from None
+    if not isinstance(data, dict):
+        raise CaseError(source, [("(top level)", "a case file must be a mapping of keys to values")])
+    return data
+
+
+def _issue(err: dict[str, Any], data: Any) -> tuple[str, str]:
+    """(dotted path, reason) of one pydantic error, with union tags dropped from the path."""
+    path: list[str] = []
+    node = data
+    loc = (*err["loc"], err["ctx"]["key"]) if err["type"] == "unknown_key" else err["loc"]
+    for i, part in enumerate(loc):
+        if isinstance(node, list) and isinstance(part, int) and part < len(node):
+            node = node[part]
+        elif isinstance(node, dict) and part in node:
+            node = node[part]
+        elif i < len(loc) - 1:
+            continue  # a union member's tag, not a key of the input
+        path.append(str(part))
+    reason = "required field is missing" if err["type"] == "missing" else err["msg"]
+    reason = reason.removeprefix("Value error, ")
+    return ".".join(path) or "(top level)", reason
+
+
+def _scene_issues(case: Case) -> list[tuple[str, str]]:
+    """Checks across fields: everything inside the tank, fluids known, names unique, resolution fine enough."""
+    length, height, spacing = case.tank.length_m, case.tank.height_m, case.resolution.spacing_m
+    fluids = case.fluid_table()
+    issues: list[tuple[str, str]] = []
+
+    def known_fluid(path: str, name: str) -> None:
+        if name not in fluids:
+            issues.append((path, f"unknown fluid {name!r}; known: {', '.join(sorted(fluids))}"))
+
+    def inside(path: str, value: float, low: float, high: float, what: str) -> None:
+        if not low <= value <= high:
+            issues.append((path, f"{value} m is outside the tank ({what} spans [{low}, {high}] m)"))
+
+    for i, b in enumerate(case.tank.baffles):
+        if not 0 < b.x_m - b.thickness_m / 2 < b.x_m + b.thickness_m / 2 < length:
+            issues.append((f"tank.baffles.{i}.x_m", f"baffle must stand inside the tank's length {length} m"))
+        if b.height_m >= height:
+            issues.append((f"tank.baffles.{i}.height_m", f"baffle must be lower than the tank ({height} m)"))
+
+    if not case.layers and not case.blocks:
+        issues.append(("layers", "the tank holds no fluid: give layers or blocks"))
+    total_depth = sum(layer.depth_m for layer in case.layers)
+    if total_depth > height:
+        issues.append(("layers", f"layers fill {total_depth:g} m of a {height:g} m tall tank"))
+    dimensions: list[tuple[str, float]] = [("tank.length_m", length)] if case.layers else []
+    for i, layer in enumerate(case.layers):
+        known_fluid(f"layers.{i}.fluid", layer.fluid)
+        dimensions.append((f"layers.{i}.depth_m", layer.depth_m))
+    for i, block in enumerate(case.blocks):
+        known_fluid(f"blocks.{i}.fluid", block.fluid)
+        for axis, (low, high), extent in (("x_m", block.x_m, length), ("y_m", block.y_m, height)):
+            if low < 0 or high > extent:
+                issues.append((f"blocks.{i}.{axis}", f"range [{low}, {high}] m is outside the tank [0, {extent}] m"))
+            dimensions.append((f"blocks.{i}.{axis}", high - low))
+    for path, size in dimensions:
+        if size / spacing < MIN_PARTICLES_ACROSS:
+            issues.append((
+                "resolution.spacing_m",
+                f"{spacing:g} m leaves {size / spacing:.1f} particles across {path} ({size:g} m); "
+                f"at least {MIN_PARTICLES_ACROSS} are needed: use spacing_m <= {size / MIN_PARTICLES_ACROSS:g}",
+            ))
+            break
+
+    for pair in case.interfacial_tension_n_m:
+        issues.extend(_pair_issues(f"interfacial_tension_n_m.{pair}", pair, fluids))
+
+    seen: set[str] = set()
+    for i, probe in enumerate(case.probes):
+        if not probe.name or probe.name == "t_s" or probe.name in seen:
+            issues.append((f"probes.{i}.name", f"probe name {probe.name!r} is empty, reserved (t_s) or used twice"))
+        seen.add(probe.name)
+        if isinstance(probe, (ElevationProbe, PressureProbe)):
+            inside(f"probes.{i}.x_m", probe.x_m, 0.0, length, "the length")
+        if isinstance(probe, PressureProbe):
+            inside(f"probes.{i}.y_m", probe.y_m, 0.0, height, "the height")
+        if isinstance(probe, ElevationProbe) and probe.interface != "free_surface":
+            issues.extend(_pair_issues(f"probes.{i}.interface", probe.interface, fluids))
+    return issues
+
+
+def _pair_issues(path: str, pair: str, fluids: dict[str, FluidProperties]) -> list[tuple[str, str]]:
+    names = pair.split("/")
+    if len(names) != 2 or names[0] == names[1]:
+        return [(path, f"{pair!r} must name two different fluids as 'fluid_a/fluid_b'")]
+    return [(path, f"unknown fluid {n!r}; known: {', '.join(sorted(fluids))}") for n in names if n not in fluids]
