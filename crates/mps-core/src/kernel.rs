@@ -1,0 +1,38 @@
+//! The improved kernel of Zhang & Wan (2012), eq. (3) of Wen, Zhao & Wan (2021).
+
+/// Kernel weight W(r, r_e), eq. (3):
+/// `r_e / (0.85 r + 0.15 r_e) - 1` for `0 <= r < r_e`, zero beyond.
+///
+/// Unlike the original `r_e / r - 1` it is finite at r = 0 (W(0) = 1/0.15 - 1),
+/// which keeps close pairs from producing unbounded forces.
+#[inline]
+pub fn weight(r: f64, re: f64) -> f64 {
+    if r < re {
+        re / (0.85 * r + 0.15 * re) - 1.0
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn vanishes_at_and_beyond_the_radius() {
+        assert_eq!(weight(2.1, 2.1), 0.0);
+        assert_eq!(weight(3.0, 2.1), 0.0);
+        assert!((weight(0.0, 2.1) - (1.0 / 0.15 - 1.0)).abs() < 1e-12);
+    }
+
+    proptest! {
+        #[test]
+        fn positive_and_decreasing_inside(re in 0.5f64..5.0, a in 0.0f64..1.0, b in 0.0f64..1.0) {
+            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+            let (r1, r2) = (lo * re * 0.999, hi * re * 0.999);
+            prop_assert!(weight(r1, re) > 0.0);
+            prop_assert!(weight(r1, re) >= weight(r2, re));
+        }
+    }
+}

@@ -1,0 +1,205 @@
+//! Neighbour search on a uniform cell grid filled by counting sort.
+//!
+//! The list is built once per step for the largest interaction radius plus a
+//! skin, and every phase of the step reuses it, filtering by its own radius.
+
+use rayon::prelude::*;
+
+/// Neighbours of every particle within `radius`, in a fixed stride per
+/// particle (grown on demand). Each particle's neighbours are sorted by
+/// index: the list is the same whatever the thread count, gathers walk memory
+/// forwards, and PPE rows come out in the column order faer requires.
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourList {
+    radius: f64,
+    stride: usize,
+    count: Vec<u32>,
+    index: Vec<u32>,
+    cell_of: Vec<u32>,
+    cell_start: Vec<u32>,
+    sorted: Vec<u32>,
+}
+
+/// The cell grid covering a particle set.
+#[derive(Clone, Copy, Debug)]
+struct Grid {
+    origin: [f64; 2],
+    cell: f64,
+    nx: usize,
+    ny: usize,
+}
+
+impl Grid {
+    fn covering(position: &[[f64; 2]], cell: f64) -> Self {
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for p in position {
+            for d in 0..2 {
+                lo[d] = lo[d].min(p[d]);
+                hi[d] = hi[d].max(p[d]);
+            }
+        }
+        if position.is_empty() {
+            lo = [0.0; 2];
+            hi = [0.0; 2];
+        }
+        let nx = (((hi[0] - lo[0]) / cell).floor() as usize) + 1;
+        let ny = (((hi[1] - lo[1]) / cell).floor() as usize) + 1;
+        Self { origin: lo, cell, nx, ny }
+    }
+
+    #[inline]
+    fn coords(&self, p: &[f64; 2]) -> (usize, usize) {
+        let cx = ((p[0] - self.origin[0]) / self.cell) as usize;
+        let cy = ((p[1] - self.origin[1]) / self.cell) as usize;
+        (cx.min(self.nx - 1), cy.min(self.ny - 1))
+    }
+}
+
+impl NeighbourList {
+    /// Radius the list was built for.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Neighbours of particle `i` (never `i` itself).
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u32] {
+        let start = i * self.stride;
+        &self.index[start..start + self.count[i] as usize]
+    }
+
+    /// Total number of stored pairs (each pair counted from both sides).
+    pub fn pair_count(&self) -> usize {
+        self.count.iter().map(|&c| c as usize).sum()
+    }
+
+    /// Rebuilds the list for `position` and `radius`. Positions must be finite.
+    pub fn build(&mut self, position: &[[f64; 2]], radius: f64) {
+        let n = position.len();
+        self.radius = radius;
+        let grid = Grid::covering(position, radius);
+        self.sort_into_cells(position, &grid);
+        if self.stride == 0 {
+            self.stride = 16;
+        }
+        loop {
+            self.count.resize(n, 0);
+            self.index.resize(n * self.stride, 0);
+            let max_count = self.gather(position, &grid);
+            if max_count <= self.stride {
+                break;
+            }
+            self.stride = max_count.next_power_of_two();
+        }
+    }
+
+    /// Counting sort of particle indices by cell (stable in index order).
+    fn sort_into_cells(&mut self, position: &[[f64; 2]], grid: &Grid) {
+        let ncells = grid.nx * grid.ny;
+        self.cell_of.resize(position.len(), 0);
+        self.cell_of.par_iter_mut().zip(position.par_iter()).for_each(|(c, p)| {
+            let (cx, cy) = grid.coords(p);
+            *c = (cy * grid.nx + cx) as u32;
+        });
+        self.cell_start.clear();
+        self.cell_start.resize(ncells + 1, 0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncells {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.sorted.resize(position.len(), 0);
+        let mut fill = self.cell_start[..ncells].to_vec();
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            self.sorted[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
+        }
+    }
+
+    /// Fills the fixed-stride lists; returns the largest neighbour count
+    /// found, which exceeds the stride when the lists must be rebuilt wider.
+    fn gather(&mut self, position: &[[f64; 2]], grid: &Grid) -> usize {
+        let r2 = self.radius * self.radius;
+        let stride = self.stride;
+        let cell_start = &self.cell_start;
+        let sorted = &self.sorted;
+        self.index
+            .par_chunks_mut(stride)
+            .zip(self.count.par_iter_mut())
+            .enumerate()
+            .map(|(i, (slots, count))| {
+                let p = position[i];
+                let (cx, cy) = grid.coords(&p);
+                let mut found = 0usize;
+                for ny in cy.saturating_sub(1)..=(cy + 1).min(grid.ny - 1) {
+                    for nx in cx.saturating_sub(1)..=(cx + 1).min(grid.nx - 1) {
+                        let c = ny * grid.nx + nx;
+                        for &j in &sorted[cell_start[c] as usize..cell_start[c + 1] as usize] {
+                            if j as usize == i {
+                                continue;
+                            }
+                            let q = position[j as usize];
+                            let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                            if dx * dx + dy * dy < r2 {
+                                if found < stride {
+                                    slots[found] = j;
+                                }
+                                found += 1;
+                            }
+                        }
+                    }
+                }
+                let kept = found.min(stride);
+                slots[..kept].sort_unstable();
+                *count = kept as u32;
+                found
+            })
+            .max()
+            .unwrap_or(0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn brute_force(position: &[[f64; 2]], radius: f64, i: usize) -> Vec<u32> {
+        let p = position[i];
+        (0..position.len())
+            .filter(|&j| {
+                let q = position[j];
+                j != i && (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < radius * radius
+            })
+            .map(|j| j as u32)
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn equals_brute_force(
+            points in prop::collection::vec((-1.0f64..1.0, -0.5f64..2.0), 1..300),
+            radius in 0.01f64..0.6,
+        ) {
+            let position: Vec<[f64; 2]> = points.iter().map(|&(x, y)| [x, y]).collect();
+            let mut list = NeighbourList::default();
+            list.build(&position, radius);
+            for i in 0..position.len() {
+                let mut got = list.of(i).to_vec();
+                got.sort_unstable();
+                prop_assert_eq!(got, brute_force(&position, radius, i));
+            }
+        }
+    }
+
+    #[test]
+    fn grows_stride_for_dense_clusters() {
+        let position: Vec<[f64; 2]> = (0..200).map(|k| [k as f64 * 1e-4, 0.0]).collect();
+        let mut list = NeighbourList::default();
+        list.build(&position, 1.0);
+        assert!((0..200).all(|i| list.of(i).len() == 199));
+    }
+}

@@ -1,0 +1,267 @@
+//! Particle interaction models, eqs. (4)-(8) of Wen, Zhao & Wan (2021), and
+//! the reference values n0 and lambda taken from the initial square lattice.
+//!
+//! All radii here are in metres; the caller converts ratios of the spacing.
+
+use crate::kernel::weight;
+
+/// Number of space dimensions, D in eqs. (4)-(6).
+pub const DIM: f64 = 2.0;
+
+/// Interaction radii of the models, as ratios of the particle spacing l0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Radii {
+    /// Radius of the number density, eq. (7), and of free-surface detection,
+    /// eqs. (10)-(12). 2.1 l0 is the usual MPS choice (Koshizuka & Oka 1996):
+    /// it spans the first two lattice shells, enough to sense a missing side.
+    pub number_density: f64,
+    /// Radius of the gradient and divergence models, eqs. (4), (5) and (13).
+    /// 2.1 l0 keeps the pressure gradient local (Koshizuka & Oka 1996).
+    pub gradient: f64,
+    /// Radius of the Laplacian model, eq. (6), used by the PPE and viscosity.
+    /// 3.1 l0 smooths the pressure field better than 2.1 l0 at about twice the
+    /// matrix fill, the compromise used by Lee et al. (2011).
+    pub laplacian: f64,
+}
+
+impl Default for Radii {
+    fn default() -> Self {
+        Self { number_density: 2.1, gradient: 2.1, laplacian: 3.1 }
+    }
+}
+
+impl Radii {
+    /// The largest radius, which the neighbour list must cover.
+    pub fn max(&self) -> f64 {
+        self.number_density.max(self.gradient).max(self.laplacian)
+    }
+}
+
+/// Constants of the discrete operators, computed on the initial lattice.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReferenceValues {
+    /// Particle spacing l0, m.
+    pub spacing: f64,
+    /// Radii in metres.
+    pub re_number_density: f64,
+    pub re_gradient: f64,
+    pub re_laplacian: f64,
+    /// n0 of eq. (7) for each radius.
+    pub n0_number_density: f64,
+    pub n0_gradient: f64,
+    pub n0_laplacian: f64,
+    /// lambda of eq. (8), m^2, with the Laplacian radius.
+    pub lambda: f64,
+    /// |F^0|: length of the asymmetry vector eq. (10) of a particle on a flat
+    /// free surface of the lattice (all its neighbours on one side);
+    /// dimensionless, since eq. (10) sums unit vectors.
+    pub asymmetry_flat_surface: f64,
+}
+
+/// Offsets (in units of l0) of the lattice points around a point, within `re`.
+fn lattice_offsets(re: f64) -> impl Iterator<Item = (f64, f64)> {
+    let m = re.ceil() as i64;
+    (-m..=m)
+        .flat_map(move |i| (-m..=m).map(move |j| (i as f64, j as f64)))
+        .filter(move |&(x, y)| (x != 0.0 || y != 0.0) && (x * x + y * y).sqrt() < re)
+}
+
+impl ReferenceValues {
+    /// Reference values for a square lattice of spacing `spacing` (m) and radii
+    /// given as ratios of the spacing.
+    pub fn from_lattice(spacing: f64, radii: &Radii) -> Self {
+        let n0 = |re: f64| lattice_offsets(re).map(|(x, y)| weight((x * x + y * y).sqrt(), re)).sum::<f64>();
+        let re_lap = radii.laplacian;
+        let lambda_l0 = lattice_offsets(re_lap)
+            .map(|(x, y)| {
+                let r2 = x * x + y * y;
+                weight(r2.sqrt(), re_lap) * r2
+            })
+            .sum::<f64>()
+            / n0(re_lap);
+        let re_nd = radii.number_density;
+        let n0_nd = n0(re_nd);
+        // Flat free surface: the particle sits on the top row, neighbours at y <= 0.
+        let f_y: f64 = lattice_offsets(re_nd)
+            .filter(|&(_, y)| y <= 0.0)
+            .map(|(x, y)| {
+                let r = (x * x + y * y).sqrt();
+                -y / r * weight(r, re_nd)
+            })
+            .sum();
+        Self {
+            spacing,
+            re_number_density: re_nd * spacing,
+            re_gradient: radii.gradient * spacing,
+            re_laplacian: re_lap * spacing,
+            n0_number_density: n0_nd,
+            n0_gradient: n0(radii.gradient),
+            n0_laplacian: n0(re_lap),
+            lambda: lambda_l0 * spacing * spacing,
+            asymmetry_flat_surface: DIM / n0_nd * f_y,
+        }
+    }
+
+    /// Coefficient 2D / (n0 lambda) of the Laplacian model, eq. (6), 1/m^2.
+    pub fn laplacian_coefficient(&self) -> f64 {
+        2.0 * DIM / (self.n0_laplacian * self.lambda)
+    }
+}
+
+/// Gradient model eq. (4) of a scalar field `phi` at particle `i`, over the
+/// neighbours `nbr` within the gradient radius, with `phi_ref` in place of
+/// phi_i (eq. (13) passes the neighbourhood minimum here).
+#[inline]
+pub fn gradient(
+    i: usize,
+    nbr: &[u32],
+    position: &[[f64; 2]],
+    phi: &[f64],
+    phi_ref: f64,
+    refv: &ReferenceValues,
+) -> [f64; 2] {
+    let re = refv.re_gradient;
+    let p = position[i];
+    let mut g = [0.0; 2];
+    for &j in nbr {
+        let j = j as usize;
+        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let r2 = dx * dx + dy * dy;
+        let w = weight(r2.sqrt(), re);
+        if w > 0.0 {
+            let c = (phi[j] - phi_ref) / r2 * w;
+            g[0] += c * dx;
+            g[1] += c * dy;
+        }
+    }
+    let s = DIM / refv.n0_gradient;
+    [g[0] * s, g[1] * s]
+}
+
+/// Divergence model eq. (5) of a vector field `u` at particle `i`.
+#[inline]
+pub fn divergence(i: usize, nbr: &[u32], position: &[[f64; 2]], u: &[[f64; 2]], refv: &ReferenceValues) -> f64 {
+    let re = refv.re_gradient;
+    let (p, ui) = (position[i], u[i]);
+    let mut div = 0.0;
+    for &j in nbr {
+        let j = j as usize;
+        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let r2 = dx * dx + dy * dy;
+        let w = weight(r2.sqrt(), re);
+        if w > 0.0 {
+            div += ((u[j][0] - ui[0]) * dx + (u[j][1] - ui[1]) * dy) / r2 * w;
+        }
+    }
+    div * DIM / refv.n0_gradient
+}
+
+/// Laplacian model eq. (6) of a scalar field `phi` at particle `i`.
+#[inline]
+pub fn laplacian(i: usize, nbr: &[u32], position: &[[f64; 2]], phi: &[f64], refv: &ReferenceValues) -> f64 {
+    let re = refv.re_laplacian;
+    let p = position[i];
+    let mut sum = 0.0;
+    for &j in nbr {
+        let j = j as usize;
+        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        sum += (phi[j] - phi[i]) * weight((dx * dx + dy * dy).sqrt(), re);
+    }
+    sum * refv.laplacian_coefficient()
+}
+
+/// Number density eq. (7) at particle `i` with radius `re` (m).
+#[inline]
+pub fn number_density(i: usize, nbr: &[u32], position: &[[f64; 2]], re: f64) -> f64 {
+    let p = position[i];
+    nbr.iter()
+        .map(|&j| {
+            let q = position[j as usize];
+            weight(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(), re)
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::NeighbourList;
+
+    /// A square lattice of `n x n` points with spacing `l0`.
+    fn lattice(n: usize, l0: f64) -> Vec<[f64; 2]> {
+        (0..n * n).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect()
+    }
+
+    #[test]
+    fn n0_and_lambda_equal_hand_sums() {
+        // Radius 2.1: shells at 1 (4 points), sqrt2 (4), 2 (4); W = re/(0.85 r + 0.15 re) - 1.
+        let w = |r: f64| 2.1 / (0.85 * r + 0.15 * 2.1) - 1.0;
+        let hand_n0 = 4.0 * (w(1.0) + w(2f64.sqrt()) + w(2.0));
+        let hand_lambda = 4.0 * (w(1.0) * 1.0 + w(2f64.sqrt()) * 2.0 + w(2.0) * 4.0) / hand_n0;
+        let radii = Radii { number_density: 2.1, gradient: 2.1, laplacian: 2.1 };
+        let r = ReferenceValues::from_lattice(0.01, &radii);
+        assert!((r.n0_number_density - hand_n0).abs() < 1e-12);
+        assert!((r.lambda - hand_lambda * 1e-4).abs() < 1e-16);
+        // Radius 3.1 adds the shells at sqrt5 (8 points), sqrt8 (4) and 3 (4).
+        let w3 = |r: f64| 3.1 / (0.85 * r + 0.15 * 3.1) - 1.0;
+        let shells = [(1.0, 4.0), (2.0, 4.0), (4.0, 4.0), (5.0, 8.0), (8.0, 4.0), (9.0, 4.0)];
+        let n0_3: f64 = shells.iter().map(|&(r2, m)| m * w3(f64::sqrt(r2))).sum();
+        let r3 = ReferenceValues::from_lattice(1.0, &Radii::default());
+        assert!((r3.n0_laplacian - n0_3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn lattice_number_density_is_n0_inside() {
+        let l0 = 0.01;
+        let pos = lattice(15, l0);
+        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
+        let mut list = NeighbourList::default();
+        list.build(&pos, refv.re_laplacian);
+        let centre = 7 * 15 + 7;
+        let n = number_density(centre, list.of(centre), &pos, refv.re_number_density);
+        assert!((n - refv.n0_number_density).abs() < 1e-12);
+    }
+
+    #[test]
+    fn gradient_of_linear_field_is_exact_inside() {
+        let l0 = 0.01;
+        let pos = lattice(15, l0);
+        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
+        let mut list = NeighbourList::default();
+        list.build(&pos, refv.re_laplacian);
+        let phi: Vec<f64> = pos.iter().map(|p| 3.0 * p[0] - 2.0 * p[1] + 1.0).collect();
+        for i in 0..pos.len() {
+            let (cx, cy) = (i % 15, i / 15);
+            if (4..11).contains(&cx) && (4..11).contains(&cy) {
+                let g = gradient(i, list.of(i), &pos, &phi, phi[i], &refv);
+                assert!((g[0] - 3.0).abs() < 1e-9 && (g[1] + 2.0).abs() < 1e-9, "{g:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn laplacian_of_r_squared_is_four() {
+        let l0 = 0.01;
+        let pos = lattice(21, l0);
+        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
+        let mut list = NeighbourList::default();
+        list.build(&pos, refv.re_laplacian);
+        let phi: Vec<f64> = pos.iter().map(|p| p[0] * p[0] + p[1] * p[1]).collect();
+        let centre = 10 * 21 + 10;
+        let lap = laplacian(centre, list.of(centre), &pos, &phi, &refv);
+        assert!((lap - 4.0).abs() < 0.04, "Laplacian of r^2 = {lap}");
+    }
+
+    #[test]
+    fn divergence_of_linear_field_is_exact_inside() {
+        let l0 = 0.01;
+        let pos = lattice(15, l0);
+        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
+        let mut list = NeighbourList::default();
+        list.build(&pos, refv.re_laplacian);
+        let u: Vec<[f64; 2]> = pos.iter().map(|p| [2.0 * p[0], -0.5 * p[1] + p[0]]).collect();
+        let centre = 7 * 15 + 7;
+        let div = divergence(centre, list.of(centre), &pos, &u, &refv);
+        assert!((div - 1.5).abs() < 1e-9, "{div}");
+    }
+}

@@ -1,0 +1,90 @@
+//! Every model switch and parameter of a simulation, with defaults.
+
+use crate::collision::CollisionParams;
+use crate::error::MpsError;
+use crate::free_surface::FreeSurfaceParams;
+use crate::operators::Radii;
+use crate::ppe::PpeParams;
+use crate::timestep::TimeStepRule;
+use crate::viscosity::ViscosityMean;
+
+/// Parameters of a simulation. A model set to `None` is off and costs nothing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulationParams {
+    /// Gravity in the tank frame, m/s^2.
+    pub gravity: [f64; 2],
+    /// Interaction radii, ratios of the spacing.
+    pub radii: Radii,
+    /// Extra reach of the neighbour list beyond the largest radius, ratio of
+    /// the spacing. The list is built at the start of a step and reused after
+    /// the particles move; 0.2 l0 covers the displacement of a step at the
+    /// default Courant number.
+    pub neighbour_skin: f64,
+    /// Free-surface thresholds, eqs. (11)-(12).
+    pub free_surface: FreeSurfaceParams,
+    /// Pressure solve, eq. (9).
+    pub ppe: PpeParams,
+    /// Viscosity, eqs. (15)-(16); `None` for inviscid.
+    pub viscosity: Option<ViscosityMean>,
+    /// Collision model, eqs. (23)-(24); `None` for off.
+    pub collision: Option<CollisionParams>,
+    /// Time-step rule.
+    pub time_step: TimeStepRule,
+    /// Worker threads; 0 takes one per core.
+    pub threads: usize,
+}
+
+impl Default for SimulationParams {
+    fn default() -> Self {
+        Self {
+            gravity: [0.0, -9.81],
+            radii: Radii::default(),
+            neighbour_skin: 0.2,
+            free_surface: FreeSurfaceParams::default(),
+            ppe: PpeParams::default(),
+            viscosity: Some(ViscosityMean::Harmonic),
+            collision: Some(CollisionParams::default()),
+            time_step: TimeStepRule::default(),
+            threads: 0,
+        }
+    }
+}
+
+fn require(ok: bool, field: &str, reason: &str) -> Result<(), MpsError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(MpsError::InvalidInput(format!("{field}: {reason}")))
+    }
+}
+
+impl SimulationParams {
+    /// Checks every parameter; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), MpsError> {
+        require(self.gravity.iter().all(|g| g.is_finite()), "gravity_m_s2", "must be finite")?;
+        let r = &self.radii;
+        for (name, v) in [("radius_number_density", r.number_density), ("radius_gradient", r.gradient), ("radius_laplacian", r.laplacian)] {
+            require(v.is_finite() && v > 1.0, name, "must be a ratio of the spacing above 1")?;
+        }
+        require(self.neighbour_skin >= 0.0, "neighbour_skin", "must be >= 0")?;
+        let fs = &self.free_surface;
+        require(fs.beta1 > 0.0 && fs.beta1 <= fs.beta2 && fs.beta2 <= 1.0, "surface_beta1/surface_beta2", "need 0 < beta1 <= beta2 <= 1")?;
+        require(fs.alpha > 0.0, "surface_alpha", "must be > 0")?;
+        require((0.0..1.0).contains(&self.ppe.gamma), "gamma", "must be in [0, 1)")?;
+        require(self.ppe.rel_tolerance > 0.0 && self.ppe.rel_tolerance < 1.0, "ppe_rel_tolerance", "must be in (0, 1)")?;
+        require(self.ppe.max_iterations > 0, "ppe_max_iterations", "must be > 0")?;
+        if let Some(c) = &self.collision {
+            require(c.distance > 0.0 && c.distance < 1.0, "collision_distance", "must be a ratio of the spacing in (0, 1)")?;
+            require((0.0..=1.0).contains(&c.epsilon), "collision_epsilon", "must be in [0, 1]")?;
+        }
+        match self.time_step {
+            TimeStepRule::Fixed(dt) => require(dt > 0.0 && dt.is_finite(), "dt_s", "must be > 0")?,
+            TimeStepRule::Adaptive { courant, viscous_number, dt_max } => {
+                require(courant > 0.0 && courant <= 1.0, "courant", "must be in (0, 1]")?;
+                require(viscous_number > 0.0, "viscous_number", "must be > 0")?;
+                require(dt_max > 0.0 && dt_max.is_finite(), "dt_max_s", "must be > 0")?;
+            }
+        }
+        Ok(())
+    }
+}

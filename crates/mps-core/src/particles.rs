@@ -1,0 +1,108 @@
+//! The particle store: one structure of arrays holding every per-particle
+//! quantity, allocated once at construction and never reallocated, so that
+//! views handed to Python stay valid between steps.
+
+/// What a particle is, after section 1.5 of Wen, Zhao & Wan (2021).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum ParticleKind {
+    /// A liquid particle of any phase.
+    Fluid = 0,
+    /// A wall particle of the first type: the single layer touching the fluid,
+    /// whose pressure is solved in the PPE.
+    Wall = 1,
+    /// A wall particle of the second type: it fills the kernel support behind
+    /// the wall and its pressure is interpolated from its neighbours.
+    DummyWall = 2,
+}
+
+impl ParticleKind {
+    /// The kind with the given code (0, 1, 2), or `None`.
+    pub fn from_code(code: u8) -> Option<Self> {
+        match code {
+            0 => Some(Self::Fluid),
+            1 => Some(Self::Wall),
+            2 => Some(Self::DummyWall),
+            _ => None,
+        }
+    }
+}
+
+/// Per-phase material constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Phase {
+    /// Density, kg/m^3.
+    pub density: f64,
+    /// Dynamic viscosity, Pa s.
+    pub viscosity: f64,
+}
+
+/// Structure-of-arrays particle storage. Every column has one entry per
+/// particle; any reordering must permute all columns together.
+#[derive(Clone, Debug)]
+pub struct Particles {
+    /// Position in the tank frame, m.
+    pub position: Vec<[f64; 2]>,
+    /// Velocity in the tank frame, m/s.
+    pub velocity: Vec<[f64; 2]>,
+    /// Gauge pressure, Pa.
+    pub pressure: Vec<f64>,
+    /// Particle number density, eq. (7), at the end of the last step.
+    pub number_density: Vec<f64>,
+    /// Kind of particle.
+    pub kind: Vec<ParticleKind>,
+    /// Index into the phase table.
+    pub phase: Vec<u32>,
+    /// Density used by the PPE and the pressure gradient, kg/m^3. Equal to the
+    /// phase density unless density smoothing, eq. (14), changed it.
+    pub density: Vec<f64>,
+    /// Dynamic viscosity of the particle, Pa s.
+    pub viscosity: Vec<f64>,
+    /// 1 where the free-surface test, eqs. (11)-(12), holds.
+    pub free_surface: Vec<u8>,
+    /// Stable identifier, fixed at construction.
+    pub particle_id: Vec<u64>,
+}
+
+impl Particles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// True when the store holds no particle.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Builds a store from positions, velocities, kinds and phases; density and
+    /// viscosity come from the phase table, ids are the input order.
+    pub fn new(
+        position: Vec<[f64; 2]>,
+        velocity: Vec<[f64; 2]>,
+        kind: Vec<ParticleKind>,
+        phase: Vec<u32>,
+        phases: &[Phase],
+    ) -> Self {
+        let n = position.len();
+        let density = phase.iter().map(|&p| phases[p as usize].density).collect();
+        let viscosity = phase.iter().map(|&p| phases[p as usize].viscosity).collect();
+        Self {
+            position,
+            velocity,
+            pressure: vec![0.0; n],
+            number_density: vec![0.0; n],
+            kind,
+            phase,
+            density,
+            viscosity,
+            free_surface: vec![0; n],
+            particle_id: (0..n as u64).collect(),
+        }
+    }
+
+    /// Indices of the fluid particles.
+    pub fn fluid_count(&self) -> usize {
+        self.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count()
+    }
+}

@@ -1,0 +1,407 @@
+//! The pressure Poisson equation with the mixed source term, eq. (9) of Wen,
+//! Zhao & Wan (2021) after Tanaka & Masunaga (2010) and Lee et al. (2011):
+//! assembled from the Laplacian model eq. (6) as a faer sparse matrix and
+//! solved by Jacobi-preconditioned conjugate gradients, warm started from the
+//! previous pressure.
+//!
+//! Unknowns are the fluid particles and the wall particles of the first type
+//! that are not on the free surface; free-surface particles carry the
+//! Dirichlet condition p = 0 and wall particles of the second type do not
+//! take part (their pressure is interpolated afterwards).
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::matrix_free::conjugate_gradient::{conjugate_gradient, conjugate_gradient_scratch, CgError, CgParams};
+use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
+use faer::sparse::{SparseRowMatRef, SymbolicSparseRowMatRef};
+use faer::{ColMut, ColRef, MatMut, MatRef, Par};
+use rayon::prelude::*;
+
+use crate::kernel::weight;
+use crate::operators::ReferenceValues;
+use crate::particles::ParticleKind;
+
+/// Parameters of the pressure solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PpeParams {
+    /// gamma of eq. (9): weight of the number-density error against the
+    /// velocity divergence in the source term. 0.01 keeps the volume from
+    /// drifting while the divergence term keeps the pressure smooth; Lee et
+    /// al. (2011) found 0.01-0.05 stable.
+    pub gamma: f64,
+    /// Relative residual |b - A p| / |b| at which conjugate gradients stop.
+    /// 1e-7: the pressure is then accurate far below the particle noise.
+    pub rel_tolerance: f64,
+    /// Iteration cap; exceeding it fails the step rather than returning an
+    /// unconverged pressure.
+    pub max_iterations: usize,
+}
+
+impl Default for PpeParams {
+    fn default() -> Self {
+        Self { gamma: 0.01, rel_tolerance: 1e-7, max_iterations: 2000 }
+    }
+}
+
+/// Outcome of one pressure solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PpeInfo {
+    /// Number of unknowns.
+    pub unknowns: usize,
+    /// Conjugate-gradient iterations.
+    pub iterations: usize,
+    /// Final relative residual.
+    pub residual: f64,
+}
+
+/// Failure of the pressure solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PpeFailure {
+    /// Iterations taken.
+    pub iterations: usize,
+    /// Relative residual reached (infinite where the operator was not
+    /// positive definite).
+    pub residual: f64,
+}
+
+/// Right-hand side of eq. (9) at one particle, Pa/m^2:
+/// `(1 - gamma) rho / dt div(u*) - gamma rho / dt^2 (n* - n0) / n0`.
+#[inline]
+pub fn mixed_source(gamma: f64, density: f64, dt: f64, divergence: f64, number_density: f64, n0: f64) -> f64 {
+    (1.0 - gamma) * density / dt * divergence - gamma * density / (dt * dt) * (number_density - n0) / n0
+}
+
+/// Storage of the assembled system, kept between steps so that no buffer is
+/// reallocated once it has reached its working size.
+#[derive(Debug, Default)]
+pub struct PressureSystem {
+    row_of: Vec<u32>,
+    particle_of_row: Vec<u32>,
+    row_ptr: Vec<u32>,
+    col: Vec<u32>,
+    val: Vec<f64>,
+    inv_diag: Vec<f64>,
+    rhs: Vec<f64>,
+    solution: Vec<f64>,
+}
+
+const NOT_A_ROW: u32 = u32::MAX;
+
+/// Whether a particle takes part in the PPE sum of eq. (6).
+#[inline]
+fn in_laplacian(kind: ParticleKind) -> bool {
+    kind != ParticleKind::DummyWall
+}
+
+/// Splits `buf` into the consecutive row segments given by `row_ptr`.
+fn split_rows<'a, T>(mut buf: &'a mut [T], row_ptr: &[u32]) -> Vec<&'a mut [T]> {
+    let mut rows = Vec::with_capacity(row_ptr.len().saturating_sub(1));
+    for w in row_ptr.windows(2) {
+        let (head, tail) = std::mem::take(&mut buf).split_at_mut((w[1] - w[0]) as usize);
+        rows.push(head);
+        buf = tail;
+    }
+    rows
+}
+
+impl PressureSystem {
+    /// Number of unknowns of the last assembly.
+    pub fn unknowns(&self) -> usize {
+        self.particle_of_row.len()
+    }
+
+    /// The assembled matrix: A_ii = sum_j W_ij over PPE particles within the
+    /// Laplacian radius, A_ij = -W_ij for unknown j. It is -(n0 lambda / 2D)
+    /// times the Laplacian of eq. (6) restricted to the unknowns, so it is
+    /// symmetric with a positive diagonal.
+    pub fn matrix(&self) -> SparseRowMatRef<'_, u32, f64> {
+        matrix_view(&self.row_ptr, &self.col, &self.val)
+    }
+
+    /// Right-hand side of the last assembly.
+    pub fn rhs(&self) -> &[f64] {
+        &self.rhs
+    }
+
+    /// Assembles the system for the particle state. `source` is eq. (9)'s
+    /// right-hand side per particle (only read for unknowns).
+    pub fn assemble(
+        &mut self,
+        position: &[[f64; 2]],
+        neighbours: &crate::neighbours::NeighbourList,
+        kind: &[ParticleKind],
+        free_surface: &[u8],
+        source: &[f64],
+        refv: &ReferenceValues,
+    ) {
+        let n = position.len();
+        self.row_of.clear();
+        self.row_of.resize(n, NOT_A_ROW);
+        self.particle_of_row.clear();
+        for i in 0..n {
+            if in_laplacian(kind[i]) && free_surface[i] == 0 {
+                self.row_of[i] = self.particle_of_row.len() as u32;
+                self.particle_of_row.push(i as u32);
+            }
+        }
+        let rows = self.particle_of_row.len();
+        let re = refv.re_laplacian;
+        let row_of = &self.row_of;
+        let in_row = |i: usize, j: usize| {
+            let (p, q) = (position[i], position[j]);
+            let r = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt();
+            (r < re).then_some(r)
+        };
+        let mut counts = vec![0u32; rows];
+        counts.par_iter_mut().zip(self.particle_of_row.par_iter()).for_each(|(c, &i)| {
+            let i = i as usize;
+            *c = 1 + neighbours
+                .of(i)
+                .iter()
+                .filter(|&&j| row_of[j as usize] != NOT_A_ROW && in_row(i, j as usize).is_some())
+                .count() as u32;
+        });
+        self.row_ptr.clear();
+        self.row_ptr.push(0);
+        let mut total = 0u32;
+        for c in &counts {
+            total += c;
+            self.row_ptr.push(total);
+        }
+        self.col.resize(total as usize, 0);
+        self.val.resize(total as usize, 0.0);
+        self.inv_diag.resize(rows, 0.0);
+        self.rhs.resize(rows, 0.0);
+        let scale = -1.0 / refv.laplacian_coefficient();
+        let col_rows = split_rows(&mut self.col, &self.row_ptr);
+        let val_rows = split_rows(&mut self.val, &self.row_ptr);
+        col_rows
+            .into_par_iter()
+            .zip(val_rows)
+            .zip(self.inv_diag.par_iter_mut().zip(self.rhs.par_iter_mut()))
+            .enumerate()
+            .for_each(|(row, ((cols, vals), (inv_diag, rhs)))| {
+                let i = self.particle_of_row[row] as usize;
+                // Neighbours are sorted by index and rows follow particle
+                // order, so the diagonal goes before the first j > i.
+                let mut diag_slot = None;
+                let mut diag = 0.0;
+                let mut k = 0;
+                for &j in neighbours.of(i) {
+                    let j = j as usize;
+                    if !in_laplacian(kind[j]) {
+                        continue;
+                    }
+                    if let Some(r) = in_row(i, j) {
+                        let w = weight(r, re);
+                        diag += w;
+                        if row_of[j] != NOT_A_ROW {
+                            if diag_slot.is_none() && j > i {
+                                diag_slot = Some(k);
+                                k += 1;
+                            }
+                            cols[k] = row_of[j];
+                            vals[k] = -w;
+                            k += 1;
+                        }
+                    }
+                }
+                let slot = diag_slot.unwrap_or(k);
+                cols[slot] = row as u32;
+                vals[slot] = diag;
+                *inv_diag = if diag > 0.0 { 1.0 / diag } else { 0.0 };
+                *rhs = scale * source[i];
+            });
+    }
+
+    /// Solves the assembled system, warm started from `pressure` (per
+    /// particle), and writes the result back into `pressure` for every
+    /// unknown and zero for free-surface particles. Dummy-wall entries are
+    /// left untouched.
+    pub fn solve(&mut self, pressure: &mut [f64], kind: &[ParticleKind], params: &PpeParams) -> Result<PpeInfo, PpeFailure> {
+        let rows = self.unknowns();
+        self.solution.resize(rows, 0.0);
+        for (x, &i) in self.solution.iter_mut().zip(&self.particle_of_row) {
+            *x = pressure[i as usize];
+        }
+        let mut info = PpeInfo { unknowns: rows, ..Default::default() };
+        if rows > 0 {
+            let op = SpMV { mat: matrix_view(&self.row_ptr, &self.col, &self.val) };
+            let precond = Jacobi { inv_diag: &self.inv_diag };
+            let cg_params = CgParams {
+                initial_guess: InitialGuessStatus::MaybeNonZero,
+                abs_tolerance: 0.0,
+                rel_tolerance: params.rel_tolerance,
+                max_iters: params.max_iterations,
+                ..Default::default()
+            };
+            let mut buf = MemBuffer::new(conjugate_gradient_scratch(&precond, &op, 1, Par::Seq));
+            let rhs = ColRef::from_slice(&self.rhs);
+            let out = ColMut::from_slice_mut(&mut self.solution);
+            let result = conjugate_gradient(
+                out.as_mat_mut(),
+                &precond,
+                &op,
+                rhs.as_mat(),
+                cg_params,
+                |_| {},
+                Par::Seq,
+                MemStack::new(&mut buf),
+            );
+            match result {
+                Ok(cg) => {
+                    info.iterations = cg.iter_count;
+                    info.residual = cg.rel_residual;
+                }
+                Err(CgError::NoConvergence { rel_residual, .. }) => {
+                    return Err(PpeFailure { iterations: params.max_iterations, residual: rel_residual })
+                }
+                Err(_) => return Err(PpeFailure { iterations: 0, residual: f64::INFINITY }),
+            }
+        }
+        for i in 0..pressure.len() {
+            if kind[i] != ParticleKind::DummyWall {
+                let row = self.row_of[i];
+                pressure[i] = if row == NOT_A_ROW { 0.0 } else { self.solution[row as usize] };
+            }
+        }
+        Ok(info)
+    }
+}
+
+/// A faer view of CSR arrays (square; column indices need not be sorted).
+fn matrix_view<'a>(row_ptr: &'a [u32], col: &'a [u32], val: &'a [f64]) -> SparseRowMatRef<'a, u32, f64> {
+    let n = row_ptr.len().saturating_sub(1);
+    SparseRowMatRef::new(SymbolicSparseRowMatRef::new_checked(n, n, row_ptr, None, col), val)
+}
+
+/// Row-parallel sparse matrix-vector product over the assembled matrix; each
+/// row is summed in a fixed order, so the result does not depend on threads.
+#[derive(Debug)]
+struct SpMV<'a> {
+    mat: SparseRowMatRef<'a, u32, f64>,
+}
+
+/// The contiguous slice of a single-column matrix (faer's CG allocates its
+/// vectors contiguously, so this always holds).
+fn column(m: MatRef<'_, f64>) -> &[f64] {
+    m.col(0).try_as_col_major().expect("CG vectors are contiguous").as_slice()
+}
+
+fn column_mut(m: MatMut<'_, f64>) -> &mut [f64] {
+    m.col_mut(0).try_as_col_major_mut().expect("CG vectors are contiguous").as_slice_mut()
+}
+
+impl LinOp<f64> for SpMV<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> faer::dyn_stack::StackReq {
+        faer::dyn_stack::StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.mat.nrows()
+    }
+    fn ncols(&self) -> usize {
+        self.mat.ncols()
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
+        let x = column(rhs);
+        let (row_ptr, col, val) = (self.mat.symbolic().row_ptr(), self.mat.symbolic().col_idx(), self.mat.val());
+        column_mut(out).par_iter_mut().with_min_len(512).enumerate().for_each(|(i, y)| {
+            let (a, b) = (row_ptr[i] as usize, row_ptr[i + 1] as usize);
+            *y = col[a..b].iter().zip(&val[a..b]).map(|(&j, &v)| v * x[j as usize]).sum();
+        });
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        self.apply(out, rhs, par, stack)
+    }
+}
+
+/// Jacobi preconditioner: multiplication by the inverse diagonal.
+#[derive(Debug)]
+struct Jacobi<'a> {
+    inv_diag: &'a [f64],
+}
+
+impl LinOp<f64> for Jacobi<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> faer::dyn_stack::StackReq {
+        faer::dyn_stack::StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.inv_diag.len()
+    }
+    fn ncols(&self) -> usize {
+        self.inv_diag.len()
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
+        let x = column(rhs);
+        column_mut(out).par_iter_mut().with_min_len(2048).enumerate().for_each(|(i, y)| *y = self.inv_diag[i] * x[i]);
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        self.apply(out, rhs, par, stack)
+    }
+}
+
+impl Precond<f64> for Jacobi<'_> {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::NeighbourList;
+    use crate::operators::Radii;
+
+    /// An n x n lattice of fluid whose top row is free surface.
+    fn lattice_system(n: usize, source: f64) -> (PressureSystem, Vec<[f64; 2]>, Vec<ParticleKind>) {
+        let l0 = 0.01;
+        let pos: Vec<[f64; 2]> = (0..n * n).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect();
+        let kind = vec![ParticleKind::Fluid; n * n];
+        let fs: Vec<u8> = (0..n * n).map(|k| u8::from(k / n == n - 1 || k % n == 0 || k % n == n - 1 || k / n == 0)).collect();
+        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
+        let mut list = NeighbourList::default();
+        list.build(&pos, refv.re_laplacian);
+        let mut sys = PressureSystem::default();
+        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &refv);
+        (sys, pos, kind)
+    }
+
+    #[test]
+    fn matrix_is_symmetric_with_positive_diagonal() {
+        let (sys, _, _) = lattice_system(16, -1.0e4);
+        let a = sys.matrix();
+        let dense = a.to_dense();
+        for i in 0..dense.nrows() {
+            assert!(dense[(i, i)] > 0.0);
+            for j in 0..dense.ncols() {
+                assert_eq!(dense[(i, j)], dense[(j, i)]);
+            }
+        }
+    }
+
+    #[test]
+    fn conjugate_gradients_reach_the_requested_tolerance() {
+        let (mut sys, _, kind) = lattice_system(24, -1.0e4);
+        let params = PpeParams { rel_tolerance: 1e-10, ..Default::default() };
+        let mut p = vec![0.0; kind.len()];
+        let info = sys.solve(&mut p, &kind, &params).expect("converges");
+        assert!(info.residual <= 1e-10 && info.iterations > 0);
+        // Check the true residual |b - A x| / |b| independently.
+        let a = sys.matrix();
+        let x: Vec<f64> = sys.particle_of_row.iter().map(|&i| p[i as usize]).collect();
+        let (rp, ci, v) = (a.symbolic().row_ptr(), a.symbolic().col_idx(), a.val());
+        let mut r2 = 0.0;
+        let mut b2 = 0.0;
+        for i in 0..x.len() {
+            let ax: f64 = (rp[i] as usize..rp[i + 1] as usize).map(|k| v[k] * x[ci[k] as usize]).sum();
+            r2 += (sys.rhs[i] - ax).powi(2);
+            b2 += sys.rhs[i].powi(2);
+        }
+        assert!((r2 / b2).sqrt() < 1e-9, "true residual {}", (r2 / b2).sqrt());
+        // The Poisson solution with a negative source is a positive bump.
+        assert!(p.iter().all(|&v| v >= 0.0));
+    }
+
+    #[test]
+    fn iteration_cap_fails_instead_of_returning_garbage() {
+        let (mut sys, _, kind) = lattice_system(24, -1.0e4);
+        let params = PpeParams { rel_tolerance: 1e-14, max_iterations: 3, ..Default::default() };
+        let mut p = vec![0.0; kind.len()];
+        assert!(sys.solve(&mut p, &kind, &params).is_err());
+    }
+}

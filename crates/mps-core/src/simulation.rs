@@ -1,0 +1,312 @@
+//! A simulation: the particle store, its reference values and solver state,
+//! and the loop that advances it in time.
+
+use std::sync::Arc;
+
+use rayon::{ThreadPool, ThreadPoolBuilder};
+
+use crate::error::MpsError;
+use crate::neighbours::NeighbourList;
+use crate::operators::ReferenceValues;
+use crate::params::SimulationParams;
+use crate::particles::{ParticleKind, Particles, Phase};
+use crate::ppe::PressureSystem;
+use crate::step::{PhaseTimes, StepInfo};
+
+/// Per-step work buffers, sized once.
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    /// A per-particle vector: acceleration or velocity change.
+    pub delta: Vec<[f64; 2]>,
+    /// A per-particle scalar: PPE source, then interpolated pressures.
+    pub source: Vec<f64>,
+    saved_position: Vec<[f64; 2]>,
+    saved_velocity: Vec<[f64; 2]>,
+    saved_pressure: Vec<f64>,
+    /// Index of the particle that failed the last state check.
+    pub offender: Option<usize>,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Self {
+        Self {
+            delta: vec![[0.0; 2]; n],
+            source: vec![0.0; n],
+            saved_position: vec![[0.0; 2]; n],
+            saved_velocity: vec![[0.0; 2]; n],
+            saved_pressure: vec![0.0; n],
+            offender: None,
+        }
+    }
+
+    pub fn save(&mut self, p: &Particles) {
+        self.saved_position.copy_from_slice(&p.position);
+        self.saved_velocity.copy_from_slice(&p.velocity);
+        self.saved_pressure.copy_from_slice(&p.pressure);
+        self.offender = None;
+    }
+
+    pub fn restore(&self, p: &mut Particles) {
+        p.position.copy_from_slice(&self.saved_position);
+        p.velocity.copy_from_slice(&self.saved_velocity);
+        p.pressure.copy_from_slice(&self.saved_pressure);
+    }
+}
+
+/// Totals of the pressure solves.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveStats {
+    /// Number of solves.
+    pub solves: u64,
+    /// Sum of iterations.
+    pub iterations: u64,
+    /// Largest iteration count of one solve.
+    pub max_iterations: usize,
+    /// Largest final relative residual.
+    pub max_residual: f64,
+}
+
+/// What [`Simulation::advance`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AdvanceInfo {
+    /// Steps taken.
+    pub steps: u64,
+    /// Last step length, s.
+    pub dt: f64,
+    /// Pressure-solve totals over these steps.
+    pub solves: SolveStats,
+}
+
+/// How far to advance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Advance {
+    /// A number of steps.
+    Steps(u64),
+    /// Until the given simulated time, s; the steps are evened out to land on it.
+    Until(f64),
+}
+
+/// A 2-D multiphase MPS simulation.
+#[derive(Debug)]
+pub struct Simulation {
+    pub(crate) particles: Particles,
+    pub(crate) phases: Vec<Phase>,
+    pub(crate) params: SimulationParams,
+    pub(crate) refv: ReferenceValues,
+    /// Fluid must stay inside [x0, x1] x [y0, y1], m.
+    pub(crate) domain: [f64; 4],
+    pub(crate) neighbours: NeighbourList,
+    pub(crate) ppe: PressureSystem,
+    pub(crate) scratch: Scratch,
+    pub(crate) timers: PhaseTimes,
+    pub(crate) body_acceleration: [f64; 2],
+    pub(crate) time: f64,
+    pub(crate) steps: u64,
+    solve_stats: SolveStats,
+    /// Velocity scale below which the adaptive step does not grow: the
+    /// free-fall speed sqrt(2 |g| h) over the initial fluid height h, m/s.
+    velocity_floor: f64,
+    /// Largest kinematic viscosity of the phases, m^2/s.
+    kinematic_viscosity_max: f64,
+    /// The caller-owned pool every parallel loop of this simulation runs in.
+    pool: Arc<ThreadPool>,
+}
+
+impl Simulation {
+    /// A simulation of `particles` with initial spacing `spacing` (m). The
+    /// fluid must stay in `domain` = [x0, x1, y0, y1] (m), widened here by
+    /// half a spacing so that a particle is out only once it has passed the
+    /// centre line of the first wall layer.
+    pub fn new(
+        particles: Particles,
+        phases: Vec<Phase>,
+        spacing: f64,
+        params: SimulationParams,
+        domain: [f64; 4],
+    ) -> Result<Self, MpsError> {
+        params.validate()?;
+        let invalid = |m: String| Err(MpsError::InvalidInput(m));
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return invalid(format!("spacing_m: must be > 0, got {spacing}"));
+        }
+        if !(domain[0] < domain[1] && domain[2] < domain[3]) {
+            return invalid("domain_m: needs x0 < x1 and y0 < y1".into());
+        }
+        if phases.is_empty() {
+            return invalid("phases: at least one phase is needed".into());
+        }
+        for (k, ph) in phases.iter().enumerate() {
+            if !(ph.density > 0.0 && ph.density.is_finite() && ph.viscosity >= 0.0 && ph.viscosity.is_finite()) {
+                return invalid(format!("phases[{k}]: density must be > 0 and viscosity >= 0"));
+            }
+        }
+        let n = particles.len();
+        if let Some(i) = particles.phase.iter().position(|&ph| ph as usize >= phases.len()) {
+            return invalid(format!("phase[{i}]: {} is not an index into phases", particles.phase[i]));
+        }
+        if let Some(i) = (0..n).find(|&i| !particles.position[i].iter().chain(&particles.velocity[i]).all(|v| v.is_finite())) {
+            return invalid(format!("position/velocity[{i}]: not finite"));
+        }
+        let half = 0.5 * spacing;
+        let domain = [domain[0] - half, domain[1] + half, domain[2] - half, domain[3] + half];
+        let fluid_y = particles.position.iter().zip(&particles.kind).filter(|(_, &k)| k == ParticleKind::Fluid).map(|(x, _)| x[1]);
+        let (lo, hi) = fluid_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| (lo.min(y), hi.max(y)));
+        let g = (params.gravity[0].powi(2) + params.gravity[1].powi(2)).sqrt();
+        let velocity_floor = if hi > lo { (2.0 * g * (hi - lo + spacing)).sqrt() } else { 0.0 };
+        let kinematic_viscosity_max = phases.iter().map(|p| p.viscosity / p.density).fold(0.0, f64::max);
+        let pool = Arc::new(
+            ThreadPoolBuilder::new()
+                .num_threads(params.threads)
+                .build()
+                .map_err(|e| MpsError::InvalidInput(format!("threads: {e}")))?,
+        );
+        let refv = ReferenceValues::from_lattice(spacing, &params.radii);
+        let mut sim = Self {
+            particles,
+            phases,
+            refv,
+            domain,
+            neighbours: NeighbourList::default(),
+            ppe: PressureSystem::default(),
+            scratch: Scratch::new(n),
+            timers: PhaseTimes::default(),
+            body_acceleration: [0.0; 2],
+            time: 0.0,
+            steps: 0,
+            solve_stats: SolveStats::default(),
+            velocity_floor,
+            kinematic_viscosity_max,
+            params,
+            pool,
+        };
+        sim.initialise_number_density();
+        Ok(sim)
+    }
+
+    /// Number density and free-surface flags of the initial state, so that
+    /// they are meaningful before the first step.
+    fn initialise_number_density(&mut self) {
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| {
+            let radius = (self.params.radii.max() + self.params.neighbour_skin) * self.refv.spacing;
+            self.neighbours.build(&self.particles.position, radius);
+            let re = self.refv.re_number_density;
+            for i in 0..self.particles.len() {
+                self.particles.number_density[i] =
+                    crate::operators::number_density(i, self.neighbours.of(i), &self.particles.position, re);
+            }
+        });
+    }
+
+    /// The time step the rule gives for the current state.
+    pub fn next_time_step(&self) -> f64 {
+        let p = &self.particles;
+        let speed = (0..p.len())
+            .filter(|&i| p.kind[i] == ParticleKind::Fluid)
+            .map(|i| p.velocity[i][0].hypot(p.velocity[i][1]))
+            .fold(self.velocity_floor, f64::max);
+        self.params.time_step.step(self.refv.spacing, speed, self.kinematic_viscosity_max)
+    }
+
+    /// Advances the simulation. On a divergence the store holds the last good
+    /// state and the error says where and why.
+    pub fn advance(&mut self, how: Advance) -> Result<AdvanceInfo, MpsError> {
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| self.advance_in_pool(how))
+    }
+
+    fn advance_in_pool(&mut self, how: Advance) -> Result<AdvanceInfo, MpsError> {
+        let before = self.solve_stats;
+        let mut info = AdvanceInfo::default();
+        let mut take = |sim: &mut Self, dt: f64| -> Result<StepInfo, MpsError> {
+            let s = sim.step(dt)?;
+            info.steps += 1;
+            info.dt = s.dt;
+            Ok(s)
+        };
+        match how {
+            Advance::Steps(n) => {
+                for _ in 0..n {
+                    let dt = self.next_time_step();
+                    take(self, dt)?;
+                }
+            }
+            Advance::Until(t_end) => {
+                // Even out the steps to the target: a sliver of a last step
+                // would inflate the number-density source term, ~ 1/dt^2.
+                while t_end - self.time > 1e-12 * t_end.abs().max(1.0) {
+                    let remaining = t_end - self.time;
+                    let dt = self.next_time_step();
+                    let count = (remaining / dt).ceil().max(1.0);
+                    take(self, remaining / count)?;
+                }
+            }
+        }
+        let after = self.solve_stats;
+        info.solves = SolveStats {
+            solves: after.solves - before.solves,
+            iterations: after.iterations - before.iterations,
+            max_iterations: after.max_iterations,
+            max_residual: after.max_residual,
+        };
+        Ok(info)
+    }
+
+    pub(crate) fn record_solve(&mut self, iterations: usize, residual: f64) {
+        let s = &mut self.solve_stats;
+        s.solves += 1;
+        s.iterations += iterations as u64;
+        s.max_iterations = s.max_iterations.max(iterations);
+        s.max_residual = s.max_residual.max(residual);
+    }
+
+    /// The particle store.
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// The phase table.
+    pub fn phases(&self) -> &[Phase] {
+        &self.phases
+    }
+
+    /// The parameters in force.
+    pub fn params(&self) -> &SimulationParams {
+        &self.params
+    }
+
+    /// Reference values of the initial lattice.
+    pub fn reference_values(&self) -> &ReferenceValues {
+        &self.refv
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Completed steps.
+    pub fn step_count(&self) -> u64 {
+        self.steps
+    }
+
+    /// Wall seconds per step phase since construction.
+    pub fn phase_times(&self) -> &PhaseTimes {
+        &self.timers
+    }
+
+    /// Pressure-solve totals since construction.
+    pub fn solve_stats(&self) -> SolveStats {
+        self.solve_stats
+    }
+
+    /// Sets a uniform body acceleration added to gravity, m/s^2.
+    pub fn set_body_acceleration(&mut self, a: [f64; 2]) {
+        self.body_acceleration = a;
+    }
+
+    /// Pairs in the neighbour list of the last step.
+    pub fn neighbour_pairs(&self) -> usize {
+        self.neighbours.pair_count()
+    }
+}

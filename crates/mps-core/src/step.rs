@@ -1,0 +1,287 @@
+//! One semi-implicit MPS step (section 1.4 of Wen, Zhao & Wan 2021), as a
+//! fixed sequence of phases, each a function with one job and a timer:
+//!
+//! 1. neighbours: rebuild the cell-grid neighbour list, reused by every phase;
+//! 2. explicit forces: viscosity (16), gravity and body forces give u*;
+//!    prediction moves particles to x* = x + dt u*;
+//! 3. collision (23)-(24) corrects close approaching pairs;
+//! 4. number density (7) at x* and free-surface detection (10)-(12);
+//! 5. PPE assembly with the mixed source (9), and its solve; wall particles
+//!    of the second type get interpolated pressures;
+//! 6. correction by the modified pressure gradient (13).
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::collision;
+use crate::error::{Divergence, MpsError};
+use crate::free_surface::{asymmetry, is_free_surface};
+use crate::operators::{divergence, number_density};
+use crate::particles::ParticleKind;
+use crate::ppe::mixed_source;
+use crate::pressure_gradient::{interpolated_wall_pressure, modified_gradient};
+use crate::simulation::Simulation;
+use crate::viscosity;
+
+/// The timed phases of a step, in order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepPhase {
+    Neighbours,
+    ExplicitForces,
+    Collision,
+    NumberDensity,
+    PpeAssembly,
+    PpeSolve,
+    Correction,
+}
+
+impl StepPhase {
+    /// All phases in step order.
+    pub const ALL: [StepPhase; 7] = [
+        StepPhase::Neighbours,
+        StepPhase::ExplicitForces,
+        StepPhase::Collision,
+        StepPhase::NumberDensity,
+        StepPhase::PpeAssembly,
+        StepPhase::PpeSolve,
+        StepPhase::Correction,
+    ];
+
+    /// Name used in run summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            StepPhase::Neighbours => "neighbours",
+            StepPhase::ExplicitForces => "explicit_forces",
+            StepPhase::Collision => "collision",
+            StepPhase::NumberDensity => "number_density",
+            StepPhase::PpeAssembly => "ppe_assembly",
+            StepPhase::PpeSolve => "ppe_solve",
+            StepPhase::Correction => "correction",
+        }
+    }
+}
+
+/// Accumulated wall seconds per phase.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PhaseTimes {
+    seconds: [f64; StepPhase::ALL.len()],
+}
+
+impl PhaseTimes {
+    /// Seconds spent in `phase` so far.
+    pub fn get(&self, phase: StepPhase) -> f64 {
+        self.seconds[phase as usize]
+    }
+
+    fn time<T>(&mut self, phase: StepPhase, f: impl FnOnce() -> T) -> T {
+        let start = Instant::now();
+        let out = f();
+        self.seconds[phase as usize] += start.elapsed().as_secs_f64();
+        out
+    }
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepInfo {
+    /// Time step taken, s.
+    pub dt: f64,
+    /// Pressure-solve iterations.
+    pub cg_iterations: usize,
+    /// Final relative residual of the pressure solve.
+    pub cg_residual: f64,
+}
+
+impl Simulation {
+    /// Takes one step of length `dt`. On failure the particle store is put back
+    /// to its state before the step.
+    pub(crate) fn step(&mut self, dt: f64) -> Result<StepInfo, MpsError> {
+        self.scratch.save(&self.particles);
+        match self.try_step(dt) {
+            Ok(info) => {
+                self.time += dt;
+                self.steps += 1;
+                Ok(info)
+            }
+            Err(reason) => {
+                self.scratch.restore(&mut self.particles);
+                let particle_id = self.scratch.offender.map(|i| self.particles.particle_id[i]);
+                Err(MpsError::Diverged { reason, step: self.steps, time: self.time, particle_id })
+            }
+        }
+    }
+
+    fn try_step(&mut self, dt: f64) -> Result<StepInfo, Divergence> {
+        let mut timers = std::mem::take(&mut self.timers);
+        timers.time(StepPhase::Neighbours, || self.rebuild_neighbours());
+        timers.time(StepPhase::ExplicitForces, || self.predict(dt));
+        if self.params.collision.is_some() {
+            timers.time(StepPhase::Collision, || self.collide(dt));
+        }
+        timers.time(StepPhase::NumberDensity, || self.detect_free_surface());
+        timers.time(StepPhase::PpeAssembly, || self.assemble_pressure(dt));
+        let solved = timers.time(StepPhase::PpeSolve, || self.solve_pressure());
+        let result = solved.and_then(|info| {
+            timers.time(StepPhase::Correction, || self.correct(dt));
+            self.check_state().map(|()| StepInfo { dt, cg_iterations: info.iterations, cg_residual: info.residual })
+        });
+        self.timers = timers;
+        result
+    }
+
+    fn rebuild_neighbours(&mut self) {
+        let radius = (self.params.radii.max() + self.params.neighbour_skin) * self.refv.spacing;
+        self.neighbours.build(&self.particles.position, radius);
+    }
+
+    /// Phase 2: u* = u + dt (F^V / rho + g + a_body) and x* = x + dt u* for fluid.
+    fn predict(&mut self, dt: f64) {
+        let Simulation { particles: p, neighbours, refv, params, scratch, body_acceleration, .. } = self;
+        let g = [params.gravity[0] + body_acceleration[0], params.gravity[1] + body_acceleration[1]];
+        let viscosity_mean = params.viscosity;
+        scratch.delta.par_iter_mut().enumerate().for_each(|(i, a)| {
+            *a = if p.kind[i] != ParticleKind::Fluid {
+                [0.0; 2]
+            } else {
+                let v = match viscosity_mean {
+                    Some(mean) => viscosity::acceleration(
+                        i,
+                        neighbours.of(i),
+                        &p.position,
+                        &p.velocity,
+                        &p.viscosity,
+                        &p.density,
+                        &p.kind,
+                        mean,
+                        refv,
+                    ),
+                    None => [0.0; 2],
+                };
+                [v[0] + g[0], v[1] + g[1]]
+            };
+        });
+        let delta = &scratch.delta;
+        p.velocity.par_iter_mut().zip(p.position.par_iter_mut()).zip(delta.par_iter()).for_each(|((u, x), a)| {
+            u[0] += dt * a[0];
+            u[1] += dt * a[1];
+            x[0] += dt * u[0];
+            x[1] += dt * u[1];
+        });
+    }
+
+    /// Phase 3: velocity and position corrections of colliding fluid pairs.
+    fn collide(&mut self, dt: f64) {
+        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
+        let Some(c) = params.collision else { return };
+        let distance = c.distance * refv.spacing;
+        scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
+            *du = if p.kind[i] == ParticleKind::Fluid {
+                collision::velocity_change(i, neighbours.of(i), &p.position, &p.velocity, &p.density, &p.kind, distance, c.epsilon)
+            } else {
+                [0.0; 2]
+            };
+        });
+        apply_velocity_change(&mut p.velocity, &mut p.position, &scratch.delta, dt);
+    }
+
+    /// Phase 4: number density at x* for every particle, and the free-surface
+    /// flag for the particles that take part in the PPE.
+    fn detect_free_surface(&mut self) {
+        let Simulation { particles: p, neighbours, refv, params, .. } = self;
+        let re = refv.re_number_density;
+        let fs_params = params.free_surface;
+        p.number_density.par_iter_mut().zip(p.free_surface.par_iter_mut()).enumerate().for_each(|(i, (n, fs))| {
+            let nbr = neighbours.of(i);
+            *n = number_density(i, nbr, &p.position, re);
+            *fs = u8::from(
+                p.kind[i] != ParticleKind::DummyWall
+                    && is_free_surface(*n, || asymmetry(i, nbr, &p.position, refv), refv, &fs_params),
+            );
+        });
+    }
+
+    /// Phase 5a: the source term (9) and the PPE matrix.
+    fn assemble_pressure(&mut self, dt: f64) {
+        let Simulation { particles: p, neighbours, refv, params, scratch, ppe, .. } = self;
+        let gamma = params.ppe.gamma;
+        let n0 = refv.n0_number_density;
+        scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
+            *s = if p.kind[i] == ParticleKind::DummyWall || p.free_surface[i] != 0 {
+                0.0
+            } else {
+                let div = divergence(i, neighbours.of(i), &p.position, &p.velocity, refv);
+                mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0)
+            };
+        });
+        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, refv);
+    }
+
+    /// Phase 5b: the pressure solve, then the interpolated pressure of wall
+    /// particles of the second type.
+    fn solve_pressure(&mut self) -> Result<crate::ppe::PpeInfo, Divergence> {
+        let info = self
+            .ppe
+            .solve(&mut self.particles.pressure, &self.particles.kind, &self.params.ppe)
+            .map_err(|f| Divergence::PressureSolve { iterations: f.iterations, residual: f.residual })?;
+        let Simulation { particles: p, neighbours, refv, params, scratch, body_acceleration, .. } = self;
+        let g = [params.gravity[0] + body_acceleration[0], params.gravity[1] + body_acceleration[1]];
+        scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
+            *s = if p.kind[i] == ParticleKind::DummyWall {
+                interpolated_wall_pressure(i, neighbours.of(i), &p.position, &p.pressure, &p.density, &p.kind, g, refv)
+            } else {
+                p.pressure[i]
+            };
+        });
+        p.pressure.copy_from_slice(&scratch.source);
+        self.record_solve(info.iterations, info.residual);
+        Ok(info)
+    }
+
+    /// Phase 6: u = u* - dt grad(p) / rho by eq. (13), and the matching
+    /// position correction.
+    fn correct(&mut self, dt: f64) {
+        let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
+        scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
+            *du = if p.kind[i] == ParticleKind::Fluid {
+                let g = modified_gradient(i, neighbours.of(i), &p.position, &p.pressure, refv);
+                [-dt * g[0] / p.density[i], -dt * g[1] / p.density[i]]
+            } else {
+                [0.0; 2]
+            };
+        });
+        apply_velocity_change(&mut p.velocity, &mut p.position, &scratch.delta, dt);
+    }
+
+    /// Fails on a non-finite state or a fluid particle outside the domain.
+    fn check_state(&mut self) -> Result<(), Divergence> {
+        let p = &self.particles;
+        let d = self.domain;
+        let bad_value = (0..p.len()).find(|&i| {
+            !(p.position[i].iter().chain(&p.velocity[i]).all(|v| v.is_finite()) && p.pressure[i].is_finite())
+        });
+        if let Some(i) = bad_value {
+            self.scratch.offender = Some(i);
+            return Err(Divergence::NonFinite);
+        }
+        let outside = (0..p.len()).find(|&i| {
+            let x = p.position[i];
+            p.kind[i] == ParticleKind::Fluid && !(x[0] >= d[0] && x[0] <= d[1] && x[1] >= d[2] && x[1] <= d[3])
+        });
+        if let Some(i) = outside {
+            self.scratch.offender = Some(i);
+            return Err(Divergence::LeftDomain);
+        }
+        Ok(())
+    }
+}
+
+/// u += du and x += dt du for every particle.
+fn apply_velocity_change(velocity: &mut [[f64; 2]], position: &mut [[f64; 2]], delta: &[[f64; 2]], dt: f64) {
+    velocity.par_iter_mut().zip(position.par_iter_mut()).zip(delta.par_iter()).for_each(|((u, x), du)| {
+        u[0] += du[0];
+        u[1] += du[1];
+        x[0] += dt * du[0];
+        x[1] += dt * du[1];
+    });
+}

@@ -1,0 +1,140 @@
+"""Typed surface of the compiled core, `slosh._core` (Rust, crate `mps-py`).
+
+All quantities are SI: metres, seconds, kilograms, pascals. Positions are in the
+tank-fixed frame, x along the tank, y up along the tank's vertical.
+"""
+
+from typing import Any, TypedDict
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+FLUID: int
+"""`kind` code of a fluid particle (0)."""
+WALL: int
+"""`kind` code of a wall particle of the first type, which joins the PPE (1)."""
+DUMMY_WALL: int
+"""`kind` code of a wall particle of the second type, pressure interpolated (2)."""
+
+class SloshError(Exception):
+    """Base class of every error raised by the core."""
+
+class InputError(SloshError, ValueError):
+    """A parameter or an array handed to the core is invalid; the message names it."""
+
+class DivergedError(SloshError):
+    """The simulation stopped on a physical failure.
+
+    `reason` is one of "non_finite", "left_domain", "pressure_solve"; `step` is
+    the step that failed, `time_s` the simulated time reached before it, and
+    `particle_id` the first offending particle (or -1 where none applies).
+    The particle arrays still hold the last good state.
+    """
+
+    reason: str
+    step: int
+    time_s: float
+    particle_id: int
+
+class TankParticles(TypedDict):
+    position: npt.NDArray[np.float64]  # (N, 2), m
+    kind: npt.NDArray[np.uint8]  # (N,), FLUID / WALL / DUMMY_WALL
+    phase: npt.NDArray[np.uint32]  # (N,), index into the phase table; walls take 0
+
+def build_tank(
+    length_m: float,
+    height_m: float,
+    spacing_m: float,
+    wall_layers: int,
+    regions: list[tuple[float, float, float, float, int]],
+    baffles: list[tuple[float, float, float]],
+) -> TankParticles:
+    """Particles of a closed rectangular tank [0, L] x [0, H] on a square lattice.
+
+    Lattice points sit at ((i + 1/2) s, (j + 1/2) s). `regions` are fluid
+    rectangles (x0, x1, y0, y1, phase) in metres; a lattice point takes the
+    phase of the last region that contains it. `baffles` are vertical plates
+    (x_centre, height, thickness) standing on the bottom. Walls are
+    `wall_layers` particles thick; the layer touching the interior is WALL,
+    the rest DUMMY_WALL.
+    """
+
+class AdvanceInfo(TypedDict):
+    steps: int  # steps taken in this call
+    time_s: float  # simulated time after the call
+    dt_s: float  # last time step
+    cg_iterations_mean: float
+    cg_iterations_max: int
+    cg_residual_max: float  # largest final relative residual of the calls' solves
+
+class Simulation:
+    """A 2-D semi-implicit MPS simulation (Wen, Zhao & Wan 2021, section 1).
+
+    Parameters
+    ----------
+    position, velocity : (N, 2) float64, m and m/s
+    kind : (N,) uint8, FLUID / WALL / DUMMY_WALL
+    phase : (N,) uint32, index into `phases`
+    phases : list of dicts `{"density_kg_m3": float, "viscosity_pa_s": float}`
+    spacing_m : initial particle spacing l0
+    params : dict of model parameters; every key optional (see `default_params()`)
+    domain_m : (x_min, x_max, y_min, y_max); a fluid particle outside it stops the run
+    """
+
+    def __init__(
+        self,
+        position: npt.NDArray[np.float64],
+        velocity: npt.NDArray[np.float64],
+        kind: npt.NDArray[np.uint8],
+        phase: npt.NDArray[np.uint32],
+        phases: list[dict[str, float]],
+        spacing_m: float,
+        params: dict[str, Any],
+        domain_m: tuple[float, float, float, float],
+    ) -> None: ...
+    def advance(self, steps: int | None = None, until_s: float | None = None) -> AdvanceInfo:
+        """Advance by `steps` steps, or until simulated time `until_s` (the last
+        step is shortened to land on it). Releases the GIL. Raises DivergedError."""
+    def set_body_acceleration(self, ax_m_s2: float, ay_m_s2: float) -> None:
+        """Uniform extra body acceleration added to gravity from the next step on."""
+    @property
+    def time_s(self) -> float: ...
+    @property
+    def step_count(self) -> int: ...
+    @property
+    def n_particles(self) -> int: ...
+    # Live read-only views of the particle store (no copy). Valid until the
+    # next call of `advance`; copy them to keep values.
+    @property
+    def position(self) -> npt.NDArray[np.float64]:
+        """(N, 2) m."""
+    @property
+    def velocity(self) -> npt.NDArray[np.float64]:
+        """(N, 2) m/s."""
+    @property
+    def pressure(self) -> npt.NDArray[np.float64]:
+        """(N,) gauge pressure, Pa."""
+    @property
+    def number_density(self) -> npt.NDArray[np.float64]:
+        """(N,) particle number density eq. (7), dimensionless."""
+    @property
+    def kind(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def phase(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def particle_id(self) -> npt.NDArray[np.uint64]:
+        """(N,) stable particle id, fixed at construction."""
+    @property
+    def free_surface(self) -> npt.NDArray[np.uint8]:
+        """(N,) 1 where eqs. (11)-(12) flag the particle as free surface."""
+    @property
+    def density(self) -> npt.NDArray[np.float64]:
+        """(N,) density used in the PPE and the pressure gradient, kg/m^3."""
+    def stats(self) -> dict[str, Any]:
+        """Totals since construction: steps, cg_iterations_mean, cg_iterations_max,
+        phase_seconds (dict of wall seconds per step phase), n0, lambda."""
+
+def default_params() -> dict[str, Any]:
+    """Every model parameter with its default value (keys and units in their names)."""
