@@ -62,6 +62,7 @@ Real = Annotated[float, BeforeValidator(_reject_bool), Field(allow_inf_nan=False
 Positive = Annotated[Real, Field(gt=0)]
 NonNegative = Annotated[Real, Field(ge=0)]
 Fraction = Annotated[Real, Field(gt=0, le=1)]
+Radius = Annotated[Real, Field(gt=1)]  # an interaction radius, ratio of the spacing
 Count = Annotated[int, BeforeValidator(_reject_bool), Field(gt=0)]
 Point = tuple[Real, Real]
 Switch = Annotated[Literal["auto", "on", "off"], BeforeValidator(_switch)]
@@ -234,13 +235,13 @@ class Physics(StrictModel):
 
     viscosity: Switch = "auto"
     collision: Switch = "auto"
-    collision_distance: Positive | None = None
-    collision_epsilon: Fraction | None = None  # restitution-like coefficient
-    gamma: Annotated[Real, Field(ge=0, le=1)] | None = None  # mixed-source blend, eq. (9)
-    radius_number_density: Positive | None = None
-    radius_gradient: Positive | None = None
-    radius_laplacian: Positive | None = None
-    surface_alpha: Fraction | None = None  # free surface if n < alpha n0
+    collision_distance: Annotated[Real, Field(gt=0, lt=1)] | None = None  # closest approach before collision
+    collision_epsilon: Annotated[Real, Field(ge=0, le=1)] | None = None  # restitution-like coefficient
+    gamma: Annotated[Real, Field(ge=0, lt=1)] | None = None  # mixed-source blend, eq. (9)
+    radius_number_density: Radius | None = None
+    radius_gradient: Radius | None = None
+    radius_laplacian: Radius | None = None
+    surface_alpha: Positive | None = None  # free surface if n < alpha n0
     surface_beta1: Fraction | None = None  # neighbour-count thresholds of eqs. (11)-(12)
     surface_beta2: Fraction | None = None
     gravity_m_s2: Positive | None = None  # magnitude, along -y
@@ -249,13 +250,19 @@ class Physics(StrictModel):
     density_smoothing: Switch = "auto"
     viscosity_mean: Literal["harmonic", "arithmetic"] | None = None
 
+    @model_validator(mode="after")
+    def _betas_ordered(self) -> Physics:
+        if self.surface_beta1 is not None and self.surface_beta2 is not None and self.surface_beta1 > self.surface_beta2:
+            raise ValueError("surface_beta1 must not exceed surface_beta2")
+        return self
+
 
 class TimeStep(StrictModel):
     """`adaptive`: dt from the Courant and viscous limits, capped at dt_max_s; `fixed`: dt_s."""
 
     rule: Literal["adaptive", "fixed"] = "adaptive"
     dt_s: Positive | None = None
-    courant: Positive | None = None
+    courant: Fraction | None = None
     viscous_number: Positive | None = None
     dt_max_s: Positive | None = None
 
@@ -269,7 +276,7 @@ class TimeStep(StrictModel):
 
 
 class Solver(StrictModel):
-    ppe_tolerance: Positive | None = None  # relative residual of the pressure solve
+    ppe_tolerance: Annotated[Real, Field(gt=0, lt=1)] | None = None  # relative residual of the pressure solve
     ppe_max_iterations: Count | None = None
     neighbour_skin: NonNegative | None = None  # neighbour-list margin, ratio of spacing
     time_step: TimeStep = TimeStep()

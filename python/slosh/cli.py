@@ -1,0 +1,108 @@
+"""The `slosh` command.
+
+Exit codes: 0 done; 1 the installation is broken; 2 bad input (a one-paragraph message, no traceback); 3 the run
+diverged (outputs kept); 130 interrupted with Ctrl-C (outputs kept).
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from importlib import resources
+from pathlib import Path
+
+import yaml
+
+from ._version import __version__
+from .case import Case, load_case
+from .errors import CaseError
+from .scene import check_supported
+
+EXIT_OK, EXIT_BROKEN, EXIT_INPUT, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="slosh", description="2-D MPS solver for layered-liquid sloshing.")
+    parser.add_argument("--version", action="version", version=f"slosh {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    def case_command(name: str, help: str) -> argparse.ArgumentParser:
+        sub = commands.add_parser(name, help=help, description=help)
+        sub.add_argument("case", nargs="?", type=Path, help="case file (YAML); default: the built-in example")
+        sub.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                         help="override a case field, e.g. solver.ppe_tolerance=1.0e-6 or layers.0.depth_m=0.3")  # fmt: skip
+        sub.add_argument("--end-time", type=float, metavar="S", help="shortcut for --set time.end_s=S")
+        sub.add_argument("--spacing", type=float, metavar="M", help="shortcut for --set resolution.spacing_m=M")
+        sub.add_argument("--threads", type=int, metavar="N", help="shortcut for --set solver.threads=N (0: all cores)")
+        return sub
+
+    run = case_command("run", "run a case")
+    run.add_argument("--out", type=Path, metavar="DIR",
+                     help="output directory (default runs/<case name>); an earlier run's outputs there are replaced")  # fmt: skip
+    case_command("check", "validate a case and print it with every default filled in")
+    return parser
+
+
+def _load(args: argparse.Namespace) -> Case:
+    overrides = list(args.overrides)
+    for value, key in ((args.end_time, "time.end_s"), (args.spacing, "resolution.spacing_m"), (args.threads, "solver.threads")):
+        if value is not None:
+            overrides.append(f"{key}={value}")
+    if args.case is not None:
+        return load_case(args.case, overrides)
+    with resources.as_file(resources.files("slosh") / "cases" / "default.yaml") as default:
+        return load_case(default, overrides)
+
+
+def _slug(name: str) -> str:
+    return re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-") or "case"
+
+
+def _run(args: argparse.Namespace, case: Case) -> int:
+    check_supported(case)  # before needing the compiled core
+    try:
+        from . import _core
+    except ImportError as e:
+        print(f"error: the compiled solver slosh._core cannot be loaded ({e}); reinstall slosh", file=sys.stderr)
+        return EXIT_BROKEN
+    from .runner import run
+
+    out_dir = args.out if args.out is not None else Path("runs") / _slug(case.name)
+    try:
+        result = run(case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr))
+    except _core.InputError as e:
+        print(f"error: {case.source}: {e}", file=sys.stderr)
+        return EXIT_INPUT
+    record = result.record
+    summary = f"{record['steps']} steps to t = {record['simulated_s']:.4g} s in {record['wall_s']:.1f} s wall"
+    if result.status == "diverged":
+        d = record["diagnostic"]
+        print(
+            f"diverged: {d['reason']} at step {d['step']} (t = {d['time_s']:.6g} s), particle {d['particle_id']}: "
+            f"{d['message']}; outputs kept in {out_dir}",
+            file=sys.stderr,
+        )
+        return EXIT_DIVERGED
+    if result.status == "interrupted":
+        print(f"interrupted after {summary}; outputs kept in {out_dir}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    print(f"completed: {summary}; outputs in {out_dir}", file=sys.stderr)
+    return EXIT_OK
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the `slosh` console script; returns the exit code."""
+    args = _parser().parse_args(argv)
+    try:
+        case = _load(args)
+        if args.command == "check":
+            print(yaml.safe_dump(case.resolved(), sort_keys=False), end="")
+            return EXIT_OK
+        return _run(args, case)
+    except CaseError as e:
+        print(e, file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED

@@ -1,0 +1,134 @@
+"""Writers of a run's output directory: probes.parquet, snapshots/NNNNNN.parquet and run.json.
+
+Probe samples are buffered and written as closed Parquet parts (each a complete file, so a
+crash loses at most the last few seconds), then merged into one probes.parquet.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from .probes import ProbeColumn
+
+PROBES_FILE = "probes.parquet"
+PARTS_DIR = "probes.parts"
+SNAPSHOTS_DIR = "snapshots"
+RUN_FILE = "run.json"
+FRAME = "tank-fixed: origin at the bottom-left inner corner, x along the bottom, y up the tank's vertical"
+
+
+def prepare_output(out_dir: Path) -> None:
+    """Create `out_dir`, removing only the outputs of an earlier run there."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for name in (PARTS_DIR, SNAPSHOTS_DIR):
+        shutil.rmtree(out_dir / name, ignore_errors=True)
+    for name in (PROBES_FILE, RUN_FILE):
+        (out_dir / name).unlink(missing_ok=True)
+    (out_dir / SNAPSHOTS_DIR).mkdir()
+
+
+class ProbeLog:
+    """Probe samples of a run: `t_s` then one float64 column per probe, SI units.
+
+    `add` buffers a sample and writes a closed part when `flush_every_s` of wall time
+    have passed; `merge` joins the parts into probes.parquet and removes them.
+    """
+
+    def __init__(self, out_dir: Path, columns: list[ProbeColumn], case_text: str, flush_every_s: float = 2.0):
+        self._out_dir = out_dir
+        self._parts_dir = out_dir / PARTS_DIR
+        self._parts_dir.mkdir(exist_ok=True)
+        units = {"t_s": "s"} | {c.name: c.unit for c in columns}
+        self._schema = pa.schema(
+            [pa.field(name, pa.float64(), metadata={"unit": unit}) for name, unit in units.items()],
+            metadata={
+                "units": json.dumps(units),
+                "probes": json.dumps({c.name: c.description for c in columns}),
+                "frame": FRAME,
+                "pressure": "gauge, Pa, over fluid and wall particles",
+                "case": case_text,
+            },
+        )
+        self._rows: list[list[float]] = []
+        self._parts = 0
+        self._flush_every_s = flush_every_s
+        self._last_flush = time.monotonic()
+
+    def add(self, t_s: float, values: list[float]) -> None:
+        """Buffer one sample at simulated time `t_s`; write a part if one is due."""
+        self._rows.append([t_s, *values])
+        if time.monotonic() - self._last_flush >= self._flush_every_s:
+            self.flush()
+
+    def flush(self) -> None:
+        """Write the buffered samples as one closed part file."""
+        self._last_flush = time.monotonic()
+        if not self._rows:
+            return
+        columns = np.array(self._rows, dtype=np.float64).T
+        table = pa.Table.from_arrays([pa.array(c) for c in columns], schema=self._schema)
+        part = self._parts_dir / f"part-{self._parts:04d}.parquet"
+        pq.write_table(table, part.with_suffix(".partial"))
+        os.replace(part.with_suffix(".partial"), part)
+        self._parts += 1
+        self._rows.clear()
+
+    def merge(self) -> Path:
+        """Flush, join every part into probes.parquet (schema metadata kept), remove the parts."""
+        self.flush()
+        parts = sorted(self._parts_dir.glob("part-*.parquet"))
+        table = pa.concat_tables([pq.read_table(p) for p in parts]) if parts else self._schema.empty_table()
+        path = self._out_dir / PROBES_FILE
+        pq.write_table(table.cast(self._schema), path)
+        shutil.rmtree(self._parts_dir)
+        return path
+
+
+def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.ndarray]) -> Path:
+    """Write frame `frame` at time `t_s`: columns t_s, particle_id, x_m, y_m, u_m_s, v_m_s, p_pa, phase, kind.
+
+    `fields` holds copies of the particle arrays under the names `particle_id`, `position`,
+    `velocity`, `pressure`, `phase`, `kind`.
+    """
+    n = fields["particle_id"].shape[0]
+    table = pa.table({
+        "t_s": pa.array(np.full(n, t_s)),
+        "particle_id": pa.array(fields["particle_id"].astype(np.uint64)),
+        "x_m": pa.array(np.ascontiguousarray(fields["position"][:, 0])),
+        "y_m": pa.array(np.ascontiguousarray(fields["position"][:, 1])),
+        "u_m_s": pa.array(np.ascontiguousarray(fields["velocity"][:, 0])),
+        "v_m_s": pa.array(np.ascontiguousarray(fields["velocity"][:, 1])),
+        "p_pa": pa.array(fields["pressure"]),
+        "phase": pa.array(fields["phase"].astype(np.uint32)),
+        "kind": pa.array(fields["kind"].astype(np.uint8)),
+    })
+    path = out_dir / SNAPSHOTS_DIR / f"{frame:06d}.parquet"
+    pq.write_table(table, path)
+    return path
+
+
+def write_run_json(out_dir: Path, record: dict[str, Any]) -> None:
+    """Write run.json atomically (a reader never sees half a file); non-finite numbers become null."""
+    path = out_dir / RUN_FILE
+    tmp = path.with_suffix(".json.partial")
+    tmp.write_text(json.dumps(_strict_json(record), indent=2, allow_nan=False) + "\n")
+    os.replace(tmp, path)
+
+
+def _strict_json(value: Any) -> Any:
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _strict_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_strict_json(v) for v in value]
+    return value

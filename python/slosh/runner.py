@@ -1,0 +1,160 @@
+"""Running a case: build the particles, advance the core, sample probes, write the outputs.
+
+The compiled core is imported here, on first use, so the rest of the package works without it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from ._version import __version__
+from .case import Case
+from .kinds import FLUID, KIND_NAMES
+from .output import FRAME, ProbeLog, prepare_output, write_run_json, write_snapshot
+from .probes import ProbeSet
+from .progress import Progress
+from .scene import Scene, build_scene
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """How a run ended: status is completed, diverged or interrupted; record is run.json's content."""
+
+    status: str
+    out_dir: Path
+    record: dict[str, Any]
+
+
+def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[str], None] | None = None) -> RunResult:
+    """Run `case` from rest to `case.time.end_s`, writing into `out_dir`.
+
+    Raises CaseError for a feature not supported yet and `slosh._core.InputError` for
+    input the core refuses; divergence and Ctrl-C end the run with everything written
+    so far kept, and are reported in the result's status.
+    """
+    from . import _core
+
+    out_dir = Path(out_dir)
+    scene = build_scene(case, _core.default_params())
+    spacing = case.resolution.spacing_m
+    tank = _core.build_tank(case.tank.length_m, case.tank.height_m, spacing, scene.wall_layers, scene.regions, scene.baffles)
+    n = tank["kind"].shape[0]
+    sim = _core.Simulation(
+        tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"],
+        scene.phase_table, spacing, scene.params, scene.domain_m,
+    )  # fmt: skip
+    prepare_output(out_dir)
+    record = _initial_record(case, scene, tank)
+    write_run_json(out_dir, record)
+    if echo:
+        echo(_header(case, record, out_dir))
+
+    case_text = yaml.safe_dump(case.resolved(), sort_keys=False)
+    probes = ProbeSet(case.probes, spacing, tank["position"], tank["kind"])
+    log = ProbeLog(out_dir, probes.columns, case_text)
+    started = time.monotonic()
+    frames = 0
+
+    def snapshot() -> None:
+        nonlocal frames
+        write_snapshot(out_dir, frames, sim.time_s, _copy_fields(sim))
+        frames += 1
+
+    def sample() -> None:
+        log.add(sim.time_s, probes.sample(sim.position, sim.kind, sim.pressure))
+
+    record["status"] = "failed"  # replaced below unless an unexpected error escapes
+    try:
+        snapshot()
+        sample()
+        _advance_all(case, sim, snapshot, sample, progress)
+        record["status"] = "completed"
+    except _core.DivergedError as e:
+        record["status"] = "diverged"
+        record["diagnostic"] = {
+            "reason": e.reason, "step": e.step, "time_s": e.time_s, "particle_id": e.particle_id,
+            "message": str(e), "last_good_frame": frames,
+        }  # fmt: skip
+        snapshot()  # the particle arrays hold the last good state
+    except KeyboardInterrupt:
+        record["status"] = "interrupted"
+    finally:
+        log.merge()
+        record.update(_totals(sim, time.monotonic() - started, frames))
+        write_run_json(out_dir, record)
+    return RunResult(record["status"], out_dir, record)
+
+
+def _advance_all(case: Case, sim: Any, snapshot: Callable[[], None], sample: Callable[[], None], progress: bool) -> None:
+    """Advance to the end time, stopping on every probe and snapshot time (counted from 0, not accumulated)."""
+    end = case.time.end_s
+    intervals = {sample: case.time.probe_interval_s, snapshot: case.time.snapshot_interval_s}
+    count = {action: 1 for action in intervals}
+    tolerance = 1e-9 * min(intervals.values())
+    with Progress(end, enabled=progress) as bar:
+        while sim.time_s < end - tolerance:
+            target = min(end, *(count[a] * dt for a, dt in intervals.items()))
+            sim.advance(until_s=target)
+            for action, dt in intervals.items():
+                if sim.time_s >= count[action] * dt - tolerance:
+                    action()
+                    count[action] = math.floor((sim.time_s + tolerance) / dt) + 1
+            bar.update(sim.time_s, sim.step_count)
+
+
+def _copy_fields(sim: Any) -> dict[str, np.ndarray]:
+    """Copies of the core's live views (they are only valid until the next advance)."""
+    names = ("particle_id", "position", "velocity", "pressure", "phase", "kind")
+    return {name: np.array(getattr(sim, name), copy=True) for name in names}
+
+
+def _initial_record(case: Case, scene: Scene, tank: dict[str, np.ndarray]) -> dict[str, Any]:
+    kind, phase = tank["kind"], tank["phase"]
+    return {
+        "status": "running",
+        "version": __version__,
+        "case_file": case.source,
+        "case": case.resolved(),
+        "phases": scene.phases,
+        "particles": {
+            "total": int(kind.size),
+            "by_kind": {name: int(np.sum(kind == code)) for code, name in enumerate(KIND_NAMES)},
+            "by_phase": {name: int(np.sum((kind == FLUID) & (phase == i))) for i, name in enumerate(scene.phases)},
+        },
+        "models": scene.models,
+        "params": scene.params,
+        "frame": FRAME,
+        "pressure": "gauge, Pa",
+        "diagnostic": None,
+    }
+
+
+def _totals(sim: Any, wall_s: float, frames: int) -> dict[str, Any]:
+    stats = sim.stats()
+    return {
+        "steps": int(stats["steps"]),
+        "simulated_s": float(sim.time_s),
+        "wall_s": wall_s,
+        "cg_iterations_mean": float(stats["cg_iterations_mean"]),
+        "cg_iterations_max": int(stats["cg_iterations_max"]),
+        "phase_seconds": dict(stats["phase_seconds"]),
+        "reference": {"n0": stats["n0"], "lambda": stats["lambda"]},
+        "snapshots": frames,
+    }
+
+
+def _header(case: Case, record: dict[str, Any], out_dir: Path) -> str:
+    counts = record["particles"]
+    kinds = ", ".join(f"{n} {k}" for k, n in counts["by_kind"].items())
+    return (
+        f"slosh {record['version']}: {case.name}: {counts['total']} particles ({kinds}), "
+        f"spacing {case.resolution.spacing_m:g} m, until t = {case.time.end_s:g} s -> {out_dir}"
+    )
