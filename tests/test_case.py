@@ -1,0 +1,163 @@
+"""Case files: the full schema parses; bad input gives exit code 2 and names the field."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from conftest import MINIMAL_CASE, run_slosh
+from slosh import CaseError, load_case
+from slosh.fluids import BUILTIN_FLUIDS
+
+FULL_CASE = """\
+name: three-layer roll
+tank: {length_m: 1.0, height_m: 1.0, baffles: [{x_m: 0.5, height_m: 0.075, thickness_m: 0.01}]}
+layers:
+  - {fluid: dichloromethane, depth_m: 0.2}
+  - {fluid: water, depth_m: 0.2}
+  - {fluid: cyclohexane, depth_m: 0.2}
+blocks:
+  - {fluid: light_oil, x_m: [0.0, 0.146], y_m: [0.6, 0.8]}
+fluids:
+  light_oil: {density_kg_m3: 700, viscosity_pa_s: 2.0e-3, surface_tension_n_m: 0.025}
+interfacial_tension_n_m: {cyclohexane/water: 0.05}
+motion:
+  - {dof: roll, amplitude_deg: 1.0, omega_rad_s: 1.83, phase_rad: 0.0, center_m: [0.5, 0.0]}
+  - {dof: sway, amplitude_m: 0.01, omega_rad_s: 3.62}
+  - {dof: heave, amplitude_m: 0.01, frequency_hz: 0.5}
+  - {dof: table, file: motion.csv, center_m: [0.5, 0.0]}
+ramp: {periods: 2}
+resolution: {spacing_m: 5e-3}
+time: {end_s: 90.0, probe_interval_s: 0.01, snapshot_interval_s: 0.5}
+physics: {viscosity: on, collision: off, surface_tension: auto, density_smoothing: no, viscosity_mean: harmonic}
+solver: {ppe_tolerance: 1e-7, ppe_max_iterations: 500, time_step: {rule: fixed, dt_s: 1e-4}, threads: 2}
+probes:
+  - {name: FS_left, kind: elevation, x_m: 0.01, interface: free_surface}
+  - {name: CW_left, kind: elevation, x_m: 0.01, interface: cyclohexane/water}
+  - {name: P1, kind: pressure, x_m: 0.995, y_m: 0.05, radius_m: 0.01}
+  - {name: front, kind: front}
+"""
+
+
+@pytest.fixture
+def full_case(write_case) -> Path:
+    path = write_case(FULL_CASE)
+    (path.parent / "motion.csv").write_text("t_s,x_m,theta_rad\n0,0,0\n1,0.01,0.02\n")
+    return path
+
+
+def test_full_case_parses_with_yaml_1_1_spellings(full_case: Path):
+    case = load_case(full_case)
+    assert case.resolution.spacing_m == 5e-3  # "5e-3" is a string in YAML 1.1
+    assert case.solver.ppe_tolerance == 1e-7
+    assert case.physics.viscosity == "on" and case.physics.collision == "off"  # bare on/off are booleans
+    assert case.physics.density_smoothing == "off"
+    assert case.motion[2].omega == pytest.approx(3.14159265, rel=1e-8)
+    assert case.fluid_table()["light_oil"].density_kg_m3 == 700
+    assert case.resolved()["probes"][2]["radius_m"] == 0.01
+
+
+def test_user_fluid_replaces_a_builtin(write_case):
+    text = MINIMAL_CASE + "fluids:\n  water: {density_kg_m3: 998.2, viscosity_pa_s: 1.0e-3, surface_tension_n_m: 0.07}\n"
+    assert load_case(write_case(text)).fluid_table()["water"].density_kg_m3 == 998.2
+    assert BUILTIN_FLUIDS["water"].density_kg_m3 == 1000.0
+
+
+def test_overrides_apply_before_validation(write_case):
+    case = load_case(write_case(MINIMAL_CASE), ["layers.0.depth_m=0.15", "solver.time_step.courant=0.1"])
+    assert case.layers[0].depth_m == 0.15 and case.solver.time_step.courant == 0.1
+    with pytest.raises(CaseError) as err:
+        load_case(write_case(MINIMAL_CASE), ["layers.0.depth_m=0.3"])
+    assert err.value.issues[0][0] == "layers"
+
+
+BAD_INPUTS = [
+    # (description, text edit, field path the message must name, words of the reason)
+    ("malformed yaml", lambda t: t.replace("{length_m: 0.2,", "{length_m: 0.2"), "line 2", "malformed YAML"),
+    ("unknown key", lambda t: t.replace("end_s:", "end_time:"), "time.end_time", "unknown key"),
+    ("negative spacing", lambda t: t.replace("spacing_m: 0.01", "spacing_m: -0.01"), "resolution.spacing_m", "greater than 0"),
+    ("zero spacing", lambda t: t.replace("spacing_m: 0.01", "spacing_m: 0"), "resolution.spacing_m", "greater than 0"),
+    ("too coarse", lambda t: t.replace("spacing_m: 0.01", "spacing_m: 0.05"), "resolution.spacing_m", "at least 4"),
+    ("layer above the lid", lambda t: t.replace("depth_m: 0.1", "depth_m: 0.25"), "layers", "tall tank"),
+    (
+        "block outside",
+        lambda t: t + "blocks:\n  - {fluid: water, x_m: [0.1, 0.3], y_m: [0.0, 0.1]}\n",
+        "blocks.0.x_m",
+        "outside the tank",
+    ),
+    ("probe outside", lambda t: t.replace("y_m: 0.02", "y_m: 0.5"), "probes.0.y_m", "outside the tank"),
+    ("unknown fluid", lambda t: t.replace("fluid: water", "fluid: mercury"), "layers.0.fluid", "unknown fluid"),
+    ("end time zero", lambda t: t.replace("end_s: 0.05", "end_s: 0"), "time.end_s", "greater than 0"),
+    ("duplicate probe", lambda t: t.replace("name: FS", "name: P"), "probes.1.name", "used twice"),
+    (
+        "roll without centre",
+        lambda t: t + "motion:\n  - {dof: roll, amplitude_deg: 1.0, omega_rad_s: 1.83}\n",
+        "motion.0.center_m",
+        "missing",
+    ),
+    (
+        "angle without unit",
+        lambda t: t + "motion:\n  - {dof: roll, amplitude: 1.0, omega_rad_s: 1.83, center_m: [0.1, 0]}\n",
+        "motion.0.amplitude",
+        "amplitude_deg",
+    ),
+    ("boolean as number", lambda t: t.replace("depth_m: 0.1", "depth_m: yes"), "layers.0.depth_m", "number"),
+    (
+        "fixed step without dt",
+        lambda t: t + "solver: {time_step: {rule: fixed}}\n",
+        "solver.time_step",
+        "needs dt_s",
+    ),
+    (
+        "missing table",
+        lambda t: t + "motion:\n  - {dof: table, file: nowhere.csv}\n",
+        "motion.0",
+        "cannot read motion table",
+    ),
+]
+
+
+@pytest.mark.parametrize(("what", "edit", "path", "reason"), BAD_INPUTS, ids=[b[0] for b in BAD_INPUTS])
+def test_bad_input_exits_2_naming_the_field(write_case, tmp_path, what, edit, path, reason):
+    case = write_case(edit(MINIMAL_CASE))
+    result = run_slosh("run", str(case), cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert "Traceback" not in result.stderr
+    assert result.stderr.startswith(f"error: {case}: {path}"), result.stderr
+    assert reason in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("override", "field"),
+    [
+        ("motion=[{dof: sway, amplitude_m: 0.01, omega_rad_s: 3.62}]", "motion"),
+        ("layers=[{fluid: water, depth_m: 0.05}, {fluid: diesel, depth_m: 0.05}]", "layers"),
+        ("blocks=[{fluid: diesel, x_m: [0.0, 0.05], y_m: [0.1, 0.15]}]", "layers"),
+        ("ramp={duration_s: 1.0}", "ramp"),
+        ("interfacial_tension_n_m={diesel/water: 0.03}", "interfacial_tension_n_m"),
+        ("physics.surface_tension=on", "physics.surface_tension"),
+        ("physics.density_smoothing=on", "physics.density_smoothing"),
+        ("physics.viscosity_mean=arithmetic", "physics.viscosity_mean"),
+        ("probes.1.interface=diesel/water", "probes.1.interface"),
+    ],
+)
+def test_later_features_validate_but_do_not_run(write_case, tmp_path, override, field):
+    case = write_case(MINIMAL_CASE)
+    assert run_slosh("check", str(case), "--set", override, cwd=tmp_path).returncode == 0
+    result = run_slosh("run", str(case), "--set", override, cwd=tmp_path)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert f"{field}: not supported yet: {field}" in result.stderr
+
+
+def test_bad_override_exits_2(write_case, tmp_path):
+    case = write_case(MINIMAL_CASE)
+    result = run_slosh("check", str(case), "--set", "layers.3.depth_m=0.1", cwd=tmp_path)
+    assert result.returncode == 2 and "--set layers.3.depth_m=0.1" in result.stderr
+    result = run_slosh("check", str(case), "--spacing", "-1", cwd=tmp_path)
+    assert result.returncode == 2 and "resolution.spacing_m" in result.stderr
+
+
+def test_missing_file_exits_2(tmp_path):
+    result = run_slosh("run", "no_such_case.yaml", cwd=tmp_path)
+    assert result.returncode == 2 and "no_such_case.yaml" in result.stderr and "Traceback" not in result.stderr

@@ -1,0 +1,70 @@
+"""Output writers: probe parts merged into probes.parquet with units and metadata, snapshots, run.json."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pyarrow.parquet as pq
+
+from slosh.output import ProbeLog, prepare_output, write_run_json, write_snapshot
+from slosh.probes import ProbeColumn
+
+COLUMNS = [ProbeColumn("FS", "m", {"kind": "elevation"}), ProbeColumn("P", "Pa", {"kind": "pressure"})]
+
+
+def test_parts_are_complete_files_and_merge_into_one(tmp_path):
+    prepare_output(tmp_path)
+    log = ProbeLog(tmp_path, COLUMNS, "name: x\n", flush_every_s=0.0)  # a part per sample
+    for k in range(3):
+        log.add(0.1 * k, [0.001 * k, 100.0 * k])
+    parts = sorted((tmp_path / "probes.parts").glob("*.parquet"))
+    assert [p.name for p in parts] == ["part-0000.parquet", "part-0001.parquet", "part-0002.parquet"]
+    assert pq.read_table(parts[1]).column("P").to_pylist() == [100.0]
+    log.add(0.3, [float("nan"), 300.0])
+    path = log.merge()
+    assert not (tmp_path / "probes.parts").exists()
+    table = pq.read_table(path)
+    assert table.column_names == ["t_s", "FS", "P"]
+    assert table.column("t_s").to_pylist() == [0.0, 0.1, 0.2, 0.3]
+    assert np.isnan(table.column("FS").to_pylist()[3])
+    meta = table.schema.metadata
+    assert json.loads(meta[b"units"]) == {"t_s": "s", "FS": "m", "P": "Pa"}
+    assert json.loads(meta[b"probes"])["P"] == {"kind": "pressure"}
+    assert meta[b"case"] == b"name: x\n" and b"tank-fixed" in meta[b"frame"]
+    assert table.schema.field("P").metadata == {b"unit": b"Pa"}
+
+
+def test_merge_without_samples_writes_an_empty_table(tmp_path):
+    prepare_output(tmp_path)
+    table = pq.read_table(ProbeLog(tmp_path, COLUMNS, "").merge())
+    assert table.num_rows == 0 and table.column_names == ["t_s", "FS", "P"]
+
+
+def test_snapshot_columns_and_types(tmp_path):
+    prepare_output(tmp_path)
+    n = 5
+    fields = {
+        "particle_id": np.arange(n, dtype=np.uint64), "position": np.random.rand(n, 2),
+        "velocity": np.random.rand(n, 2), "pressure": np.random.rand(n),
+        "phase": np.zeros(n, dtype=np.uint32), "kind": np.array([0, 0, 0, 1, 2], dtype=np.uint8),
+    }  # fmt: skip
+    path = write_snapshot(tmp_path, 12, 0.25, fields)
+    assert path == tmp_path / "snapshots" / "000012.parquet"
+    table = pq.read_table(path)
+    assert table.column_names == ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind"]
+    assert str(table.schema.field("kind").type) == "uint8"
+    assert table.column("y_m").to_pylist() == fields["position"][:, 1].tolist()
+
+
+def test_run_json_is_strict_json(tmp_path):
+    write_run_json(tmp_path, {"status": "running", "x": float("nan"), "nested": [float("inf"), 1.0]})
+    assert json.loads((tmp_path / "run.json").read_text()) == {"status": "running", "x": None, "nested": [None, 1.0]}
+
+
+def test_prepare_output_replaces_only_earlier_outputs(tmp_path):
+    (tmp_path / "snapshots").mkdir()
+    (tmp_path / "snapshots" / "000099.parquet").write_text("old")
+    (tmp_path / "notes.txt").write_text("mine")
+    prepare_output(tmp_path)
+    assert list((tmp_path / "snapshots").iterdir()) == [] and (tmp_path / "notes.txt").exists()

@@ -1,0 +1,101 @@
+"""Probes read exact heights, pressures and front positions on synthetic particle fields."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from slosh.case import ElevationProbe, FrontProbe, PressureProbe
+from slosh.kinds import DUMMY_WALL, FLUID, WALL
+from slosh.probes import ProbeSet, front_position, probe_pressure, surface_height
+
+RHO, G = 1000.0, 9.81
+
+
+def lattice(nx: int, ny: int, s: float, x0: float = 0.0, y0: float = 0.0) -> np.ndarray:
+    """Points ((i + 1/2) s + x0, (j + 1/2) s + y0) of an nx x ny block."""
+    i, j = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    return np.column_stack([(i.ravel() + 0.5) * s + x0, (j.ravel() + 0.5) * s + y0])
+
+
+def still_tank(nx: int, depth_cells: int, s: float, wall_layers: int = 3):
+    """A rectangle of fluid (hydrostatic pressure) on a floor of wall particles."""
+    fluid = lattice(nx, depth_cells, s)
+    floor = lattice(nx, wall_layers, s, y0=-wall_layers * s)
+    position = np.vstack([fluid, floor])
+    kind = np.concatenate([np.full(len(fluid), FLUID), np.where(floor[:, 1] > -s, WALL, DUMMY_WALL)]).astype(np.uint8)
+    pressure = RHO * G * (depth_cells * s - position[:, 1])
+    return position, kind, pressure
+
+
+@given(depth_cells=st.integers(1, 60), s=st.floats(1e-3, 0.05), x_cell=st.integers(0, 19))
+def test_surface_height_of_a_still_layer_is_exact(depth_cells, s, x_cell):
+    position, kind, _ = still_tank(20, depth_cells, s)
+    x = (x_cell + 0.5) * s
+    assert surface_height(position, kind, x, s, near_m=0.0) == pytest.approx(depth_cells * s, rel=1e-12)
+
+
+def test_surface_nearest_the_rest_level_ignores_splashes_and_holes():
+    s = 0.01
+    position, kind, _ = still_tank(10, 30, s)
+    keep = ~((np.abs(position[:, 1] - 0.155) < 1e-9) & (kind == FLUID))  # one missing row inside the fluid
+    drops = np.array([[0.05, 0.405], [0.055, 0.415], [0.05, 0.6]])  # a splash above the surface
+    position = np.vstack([position[keep], drops])
+    kind = np.concatenate([kind[keep], np.full(len(drops), FLUID)]).astype(np.uint8)
+    assert surface_height(position, kind, 0.05, s, near_m=0.3) == pytest.approx(0.3)
+    assert surface_height(position, kind, 0.05, s, near_m=0.38) == pytest.approx(0.42)
+
+
+def test_dry_strip_reads_the_floor():
+    s = 0.01
+    position, kind, _ = still_tank(10, 5, s)
+    assert surface_height(position, kind, 0.5, s, near_m=0.0) == 0.0
+
+
+@pytest.mark.parametrize("y", [0.02, 0.1, 0.15])
+def test_pressure_of_a_hydrostatic_field_is_exact(y):
+    s = 0.01
+    position, kind, pressure = still_tank(40, 30, s)
+    expected = RHO * G * (0.3 - y)
+    assert probe_pressure(position, kind, pressure, 0.2, y, 2 * s) == pytest.approx(expected, rel=1e-12)
+
+
+def test_pressure_uses_walls_but_not_dummy_walls_and_is_nan_far_away():
+    s = 0.01
+    position, kind, pressure = still_tank(40, 30, s)
+    pressure = np.where(kind == DUMMY_WALL, 1e9, pressure)
+    near_floor = probe_pressure(position, kind, pressure, 0.2, 0.0, 2 * s)
+    assert near_floor == pytest.approx(RHO * G * 0.3, rel=0.01)
+    assert math.isnan(probe_pressure(position, kind, pressure, 0.2, 0.9, 2 * s))
+
+
+def test_front_is_the_leading_edge_on_the_floor():
+    s = 0.0073
+    column = lattice(20, 40, s)
+    position = np.vstack([column, [[0.4, 0.2]]])  # a drop in the air is not the front
+    kind = np.full(len(position), FLUID, dtype=np.uint8)
+    assert front_position(position, kind, s) == pytest.approx(20 * s)
+    assert math.isnan(front_position(position[:0], kind[:0], s))
+
+
+def test_probe_set_reports_elevation_from_rest_and_describes_columns():
+    s = 0.01
+    position, kind, pressure = still_tank(40, 30, s)
+    probes = [
+        ElevationProbe(name="FS", kind="elevation", x_m=0.2),
+        PressureProbe(name="P", kind="pressure", x_m=0.2, y_m=0.02),
+        FrontProbe(name="front", kind="front"),
+    ]
+    probe_set = ProbeSet(probes, s, position, kind)
+    raised = position.copy()
+    raised[kind == FLUID, 1] += 0.004  # the whole layer lifted by 4 mm
+    assert probe_set.sample(position, kind, pressure) == pytest.approx([0.0, RHO * G * 0.28, 0.4])
+    assert probe_set.sample(raised, kind, pressure)[0] == pytest.approx(0.004)
+    columns = probe_set.columns
+    assert [(c.name, c.unit) for c in columns] == [("FS", "m"), ("P", "Pa"), ("front", "m")]
+    assert columns[0].description["rest_height_m"] == pytest.approx(0.3)
+    assert columns[1].description["radius_m"] == 2 * s

@@ -1,0 +1,61 @@
+"""From a case to the core's inputs: regions, phases, parameters and `auto` decisions."""
+
+from __future__ import annotations
+
+import pytest
+
+from conftest import MINIMAL_CASE
+from slosh import load_case
+from slosh.scene import build_scene, core_params
+
+# The core's parameter names and defaults, as documented for `slosh._core.default_params()`.
+CORE_DEFAULTS = {
+    "gravity_m_s2": [0.0, -9.81], "radius_number_density": 2.1, "radius_gradient": 2.1,
+    "radius_laplacian": 3.1, "neighbour_skin": 0.2, "gamma": 0.01, "surface_alpha": 0.9,
+    "surface_beta1": 0.8, "surface_beta2": 0.97, "viscosity": True, "collision": True,
+    "collision_distance": 0.5, "collision_epsilon": 0.5, "ppe_rel_tolerance": 1e-7,
+    "ppe_max_iterations": 2000, "dt_s": 0.0, "courant": 0.2, "viscous_number": 0.125,
+    "dt_max_s": 1e-3, "threads": 0,
+}  # fmt: skip
+
+
+def test_layers_and_blocks_become_regions(write_case):
+    text = MINIMAL_CASE.replace(
+        "  - {fluid: water, depth_m: 0.1}\n",
+        "  - {fluid: water, depth_m: 0.05}\n  - {fluid: water, depth_m: 0.05}\n"
+        "blocks:\n  - {fluid: water, x_m: [0.0, 0.05], y_m: [0.08, 0.15]}\n",
+    )
+    text = text.replace("tank: {length_m: 0.2, height_m: 0.2}", "tank: {length_m: 0.2, height_m: 0.2, baffles: [{x_m: 0.1, height_m: 0.04, thickness_m: 0.01}]}")
+    scene = build_scene(load_case(write_case(text)), CORE_DEFAULTS)
+    assert scene.phases == ["water"]
+    assert scene.phase_table == [{"density_kg_m3": 1000.0, "viscosity_pa_s": 1.0e-3}]
+    assert scene.regions == [(0.0, 0.2, 0.0, 0.05, 0), (0.0, 0.2, 0.05, 0.1, 0), (0.0, 0.05, 0.08, 0.15, 0)]
+    assert scene.baffles == [(0.1, 0.04, 0.01)]
+    assert scene.domain_m == (0.0, 0.2, 0.0, 0.2)
+    assert scene.wall_layers == 4  # ceil(3.1)
+
+
+def test_case_keys_map_onto_core_params(write_case):
+    overrides = [
+        "physics.gravity_m_s2=9.8", "physics.radius_laplacian=2.5", "physics.collision=off", "physics.gamma=0.05",
+        "solver.ppe_tolerance=1.0e-6", "solver.ppe_max_iterations=300", "solver.threads=2",
+        "solver.time_step.rule=fixed", "solver.time_step.dt_s=2.0e-4",
+    ]  # fmt: skip
+    params, models = core_params(load_case(write_case(MINIMAL_CASE), overrides), CORE_DEFAULTS)
+    assert params == CORE_DEFAULTS | {
+        "gravity_m_s2": [0.0, -9.8], "radius_laplacian": 2.5, "collision": False, "gamma": 0.05,
+        "ppe_rel_tolerance": 1e-6, "ppe_max_iterations": 300, "threads": 2, "dt_s": 2e-4,
+    }  # fmt: skip
+    assert models["collision"]["setting"] == "off" and not models["collision"]["enabled"]
+    assert models["viscosity"]["enabled"] and models["viscosity"]["why"].startswith("auto: on")
+
+
+def test_adaptive_step_and_defaults_pass_through(write_case):
+    params, _ = core_params(load_case(write_case(MINIMAL_CASE), ["solver.time_step.courant=0.1"]), CORE_DEFAULTS)
+    assert params == CORE_DEFAULTS | {"courant": 0.1, "dt_s": 0.0}
+
+
+def test_a_core_without_a_parameter_is_a_clear_bug(write_case):
+    defaults = {k: v for k, v in CORE_DEFAULTS.items() if k != "gamma"}
+    with pytest.raises(RuntimeError, match="gamma"):
+        core_params(load_case(write_case(MINIMAL_CASE)), defaults)
