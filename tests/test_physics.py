@@ -1,0 +1,73 @@
+"""Physics regressions on the compiled core, against theory and experiment (tolerances are physics, keep them)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from conftest import CASES, run_slosh
+
+RHO, G = 1000.0, 9.81
+
+
+def run_case(out: Path, case: Path, *args: str) -> tuple[dict, dict[str, np.ndarray]]:
+    result = run_slosh("run", str(case), "--out", str(out), *args, cwd=out.parent)
+    assert result.returncode == 0, result.stderr
+    probes = pq.read_table(out / "probes.parquet").to_pydict()
+    return json.loads((out / "run.json").read_text()), {k: np.array(v) for k, v in probes.items()}
+
+
+@pytest.fixture(scope="module")
+def hydrostatic(tmp_path_factory):
+    out = tmp_path_factory.mktemp("hydrostatic") / "out"
+    record, probes = run_case(out, CASES / "hydrostatic.yaml")
+    last = sorted((out / "snapshots").glob("*.parquet"))[-1]
+    return record, probes, pq.read_table(last).to_pydict()
+
+
+def test_hydrostatic_bottom_pressure(hydrostatic):
+    record, probes, _ = hydrostatic
+    depth = record["case"]["layers"][0]["depth_m"]
+    end = record["case"]["time"]["end_s"]
+    assert end >= 2.0
+    window = probes["t_s"] >= end - 1.0 - 1e-9
+    for name in ("P_bottom_mid", "P_bottom_left"):
+        y = next(p["y_m"] for p in record["case"]["probes"] if p["name"] == name)
+        theory = RHO * G * (depth - y)
+        p = probes[name][window]
+        assert abs(p.mean() - theory) < 0.02 * theory, f"{name}: mean {p.mean():.1f} Pa vs {theory:.1f} Pa"
+        rms = np.sqrt(np.mean((p - p.mean()) ** 2))
+        assert rms < 0.05 * theory, f"{name}: RMS fluctuation {rms:.1f} Pa ({rms / theory:.1%})"
+
+
+def test_hydrostatic_tank_stays_at_rest(hydrostatic):
+    record, _, last = hydrostatic
+    assert record["case"]["time"]["end_s"] - last["t_s"][0] < 1e-9
+    tank = record["case"]["tank"]
+    kind = np.array(last["kind"])
+    x, y = np.array(last["x_m"])[kind == 0], np.array(last["y_m"])[kind == 0]
+    assert np.all((x > 0) & (x < tank["length_m"]) & (y > 0) & (y < tank["height_m"]))
+    speed = np.hypot(np.array(last["u_m_s"]), np.array(last["v_m_s"]))[kind == 0]
+    assert speed.max() < 0.05, f"max fluid speed {speed.max():.3f} m/s"
+
+
+# Martin & Moyce (1952), 2-D column of aspect ratio 2: surge front Z = x / a against T = t sqrt(2 g / a).
+MARTIN_MOYCE_T = [0.41, 0.84, 1.19, 1.43, 1.63, 1.83, 1.98, 2.20, 2.32, 2.51, 2.65]
+MARTIN_MOYCE_Z = [1.11, 1.22, 1.44, 1.67, 1.89, 2.11, 2.33, 2.56, 2.78, 3.00, 3.22]
+
+
+def test_dam_break_front_follows_martin_and_moyce(tmp_path):
+    record, probes = run_case(tmp_path / "out", CASES / "dam_break.yaml", "--end-time", "0.25")
+    a = record["case"]["blocks"][0]["x_m"][1]
+    T = probes["t_s"] * math.sqrt(2 * G / a)
+    Z = probes["front"] / a
+    window = (T >= 1.0) & (T <= 2.5)
+    expected = np.interp(T[window], MARTIN_MOYCE_T, MARTIN_MOYCE_Z)
+    error = np.abs(Z[window] - expected) / expected
+    worst = int(np.argmax(error))
+    assert error.max() < 0.10, f"front off by {error.max():.1%} at T = {T[window][worst]:.2f} (Z = {Z[window][worst]:.3f}, M&M {expected[worst]:.3f})"

@@ -1,0 +1,94 @@
+"""End-to-end runs of the `slosh` command on the compiled core: output layout, divergence, Ctrl-C."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from conftest import CASES, MINIMAL_CASE, run_slosh
+
+RUN_KEYS = {
+    "status", "version", "case_file", "case", "phases", "particles", "models", "params", "frame", "pressure",
+    "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
+    "phase_seconds", "reference", "snapshots",
+}  # fmt: skip
+SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind"]
+
+
+def test_run_writes_the_output_layout(write_case, tmp_path):
+    case = write_case(MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 0.06, snapshot_interval_s: 0.02}"))
+    result = run_slosh("run", str(case), "--out", "out", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    out = tmp_path / "out"
+    assert sorted(p.name for p in out.iterdir()) == ["probes.parquet", "run.json", "snapshots"]
+    assert sorted(p.name for p in (out / "snapshots").iterdir()) == [f"{k:06d}.parquet" for k in range(4)]
+
+    probes = pq.read_table(out / "probes.parquet")
+    assert probes.column_names == ["t_s", "P", "FS"]
+    assert probes.column("t_s").to_pylist() == pytest.approx([0.01 * k for k in range(7)], abs=1e-12)
+    assert json.loads(probes.schema.metadata[b"units"]) == {"t_s": "s", "P": "Pa", "FS": "m"}
+    assert b"small tank" in probes.schema.metadata[b"case"]
+
+    record = json.loads((out / "run.json").read_text())
+    assert set(record) == RUN_KEYS
+    assert record["status"] == "completed" and record["diagnostic"] is None
+    assert record["phases"] == ["water"]
+    particles = record["particles"]
+    assert particles["by_phase"] == {"water": 200} and particles["by_kind"]["fluid"] == 200
+    assert sum(particles["by_kind"].values()) == particles["total"]
+    assert record["simulated_s"] == pytest.approx(0.06) and record["steps"] > 0
+    assert record["cg_iterations_max"] >= record["cg_iterations_mean"] > 0
+    assert record["phase_seconds"] and record["snapshots"] == 4
+    assert record["models"]["viscosity"]["enabled"] and "auto" in record["models"]["viscosity"]["why"]
+
+    frames = [pq.read_table(out / "snapshots" / f"{k:06d}.parquet") for k in range(4)]
+    assert all(f.column_names == SNAPSHOT_COLUMNS for f in frames)
+    assert [f.column("t_s")[0].as_py() for f in frames] == pytest.approx([0.0, 0.02, 0.04, 0.06], abs=1e-12)
+    assert frames[0].num_rows == particles["total"]
+
+
+def test_divergence_exits_3_and_keeps_the_outputs(write_case, tmp_path):
+    case = write_case(MINIMAL_CASE.replace("end_s: 0.05", "end_s: 1.0"))
+    result = run_slosh("run", str(case), "--out", "out", "--set", "solver.time_step.rule=fixed",
+                       "--set", "solver.time_step.dt_s=0.05", cwd=tmp_path)  # fmt: skip
+    assert result.returncode == 3, result.stderr
+    assert "diverged:" in result.stderr and "Traceback" not in result.stderr
+    out = tmp_path / "out"
+    record = json.loads((out / "run.json").read_text())
+    assert record["status"] == "diverged"
+    assert set(record["diagnostic"]) >= {"reason", "step", "time_s", "particle_id"}
+    assert record["diagnostic"]["reason"] in {"non_finite", "left_domain", "pressure_solve"}
+    assert (out / "probes.parquet").exists() and not (out / "probes.parts").exists()
+    assert (out / "snapshots" / "000000.parquet").exists()
+
+
+def test_ctrl_c_exits_130_and_keeps_the_outputs(write_case, tmp_path):
+    case = write_case(MINIMAL_CASE.replace("end_s: 0.05", "end_s: 100.0"))
+    proc = subprocess.Popen([sys.executable, "-m", "slosh", "run", str(case), "--out", "out"], cwd=tmp_path,
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+    parts = tmp_path / "out" / "probes.parts"
+    deadline = time.monotonic() + 60
+    while not any(parts.glob("part-*.parquet")) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    record = json.loads((tmp_path / "out" / "run.json").read_text())
+    assert record["status"] == "interrupted" and 0 < record["simulated_s"] < 100
+    assert pq.read_table(tmp_path / "out" / "probes.parquet").num_rows > 1
+    assert not parts.exists()
+
+
+@pytest.mark.parametrize("case", sorted(CASES.glob("*.yaml")) + [None], ids=lambda c: c.stem if c else "default")
+def test_every_case_runs(tmp_path, case: Path | None):
+    args = ["run", "--out", "out", "--end-time", "0.02"] + ([str(case)] if case else [])
+    result = run_slosh(*args, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert json.loads((tmp_path / "out" / "run.json").read_text())["status"] == "completed"
