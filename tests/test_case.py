@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from conftest import MINIMAL_CASE, run_slosh
 from slosh import CaseError, load_case
 from slosh.fluids import BUILTIN_FLUIDS
@@ -59,7 +58,9 @@ def test_full_case_parses_with_yaml_1_1_spellings(full_case: Path):
 
 
 def test_user_fluid_replaces_a_builtin(write_case):
-    text = MINIMAL_CASE + "fluids:\n  water: {density_kg_m3: 998.2, viscosity_pa_s: 1.0e-3, surface_tension_n_m: 0.07}\n"
+    text = (
+        MINIMAL_CASE + "fluids:\n  water: {density_kg_m3: 998.2, viscosity_pa_s: 1.0e-3, surface_tension_n_m: 0.07}\n"
+    )
     assert load_case(write_case(text)).fluid_table()["water"].density_kg_m3 == 998.2
     assert BUILTIN_FLUIDS["water"].density_kg_m3 == 1000.0
 
@@ -76,7 +77,12 @@ BAD_INPUTS = [
     # (description, text edit, field path the message must name, words of the reason)
     ("malformed yaml", lambda t: t.replace("{length_m: 0.2,", "{length_m: 0.2"), "line 2", "malformed YAML"),
     ("unknown key", lambda t: t.replace("end_s:", "end_time:"), "time.end_time", "unknown key"),
-    ("negative spacing", lambda t: t.replace("spacing_m: 0.01", "spacing_m: -0.01"), "resolution.spacing_m", "greater than 0"),
+    (
+        "negative spacing",
+        lambda t: t.replace("spacing_m: 0.01", "spacing_m: -0.01"),
+        "resolution.spacing_m",
+        "greater than 0",
+    ),
     ("zero spacing", lambda t: t.replace("spacing_m: 0.01", "spacing_m: 0"), "resolution.spacing_m", "greater than 0"),
     ("too coarse", lambda t: t.replace("spacing_m: 0.01", "spacing_m: 0.05"), "resolution.spacing_m", "at least 4"),
     ("layer above the lid", lambda t: t.replace("depth_m: 0.1", "depth_m: 0.25"), "layers", "tall tank"),

@@ -6,7 +6,6 @@ import json
 
 import numpy as np
 import pyarrow.parquet as pq
-
 from slosh.output import ProbeLog, prepare_output, write_run_json, write_snapshot
 from slosh.probes import ProbeColumn
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-
 from slosh.errors import CaseError
 from slosh.overrides import apply_overrides
 

@@ -9,7 +9,6 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-
 from conftest import CASES, run_slosh
 
 RHO, G = 1000.0, 9.81
@@ -70,4 +69,5 @@ def test_dam_break_front_follows_martin_and_moyce(tmp_path):
     expected = np.interp(T[window], MARTIN_MOYCE_T, MARTIN_MOYCE_Z)
     error = np.abs(Z[window] - expected) / expected
     worst = int(np.argmax(error))
-    assert error.max() < 0.10, f"front off by {error.max():.1%} at T = {T[window][worst]:.2f} (Z = {Z[window][worst]:.3f}, M&M {expected[worst]:.3f})"
+    at = f"T = {T[window][worst]:.2f}: Z = {Z[window][worst]:.3f} against {expected[worst]:.3f}"
+    assert error.max() < 0.10, f"front off by {error.max():.1%} at {at}"

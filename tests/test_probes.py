@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-
 from slosh.case import ElevationProbe, FrontProbe, PressureProbe
 from slosh.kinds import DUMMY_WALL, FLUID, WALL
 from slosh.probes import ProbeSet, front_position, probe_pressure, surface_height

@@ -11,7 +11,6 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
-
 from conftest import CASES, MINIMAL_CASE, run_slosh
 
 RUN_KEYS = {

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-
 from conftest import MINIMAL_CASE
 from slosh import load_case
 from slosh.scene import build_scene, core_params
@@ -25,7 +24,10 @@ def test_layers_and_blocks_become_regions(write_case):
         "  - {fluid: water, depth_m: 0.05}\n  - {fluid: water, depth_m: 0.05}\n"
         "blocks:\n  - {fluid: water, x_m: [0.0, 0.05], y_m: [0.08, 0.15]}\n",
     )
-    text = text.replace("tank: {length_m: 0.2, height_m: 0.2}", "tank: {length_m: 0.2, height_m: 0.2, baffles: [{x_m: 0.1, height_m: 0.04, thickness_m: 0.01}]}")
+    text = text.replace(
+        "tank: {length_m: 0.2, height_m: 0.2}",
+        "tank: {length_m: 0.2, height_m: 0.2, baffles: [{x_m: 0.1, height_m: 0.04, thickness_m: 0.01}]}",
+    )
     scene = build_scene(load_case(write_case(text)), CORE_DEFAULTS)
     assert scene.phases == ["water"]
     assert scene.phase_table == [{"density_kg_m3": 1000.0, "viscosity_pa_s": 1.0e-3}]

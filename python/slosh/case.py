@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import difflib
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import (
@@ -201,7 +202,7 @@ class Table(StrictModel):
         return self
 
 
-Motion = Annotated[Union[Sway, Heave, Roll, Table], Discriminator("dof")]
+Motion = Annotated[Sway | Heave | Roll | Table, Discriminator("dof")]
 
 
 class Ramp(StrictModel):
@@ -252,7 +253,11 @@ class Physics(StrictModel):
 
     @model_validator(mode="after")
     def _betas_ordered(self) -> Physics:
-        if self.surface_beta1 is not None and self.surface_beta2 is not None and self.surface_beta1 > self.surface_beta2:
+        if (
+            self.surface_beta1 is not None
+            and self.surface_beta2 is not None
+            and self.surface_beta1 > self.surface_beta2
+        ):
             raise ValueError("surface_beta1 must not exceed surface_beta2")
         return self
 
@@ -309,7 +314,7 @@ class FrontProbe(StrictModel):
     kind: Literal["front"]
 
 
-Probe = Annotated[Union[ElevationProbe, PressureProbe, FrontProbe], Discriminator("kind")]
+Probe = Annotated[ElevationProbe | PressureProbe | FrontProbe, Discriminator("kind")]
 
 
 class Case(StrictModel):
@@ -345,7 +350,7 @@ class Case(StrictModel):
         return self.model_dump(mode="json")
 
 
-def load_case(path: str | Path, overrides: list[str] = ()) -> Case:
+def load_case(path: str | Path, overrides: Sequence[str] = ()) -> Case:
     """Read, override (`dotted.key=value` strings) and validate a case file; raises CaseError."""
     path = Path(path)
     try:
@@ -355,7 +360,7 @@ def load_case(path: str | Path, overrides: list[str] = ()) -> Case:
     return parse_case(text, str(path), path.parent, overrides)
 
 
-def parse_case(text: str, source: str, base_dir: Path, overrides: list[str] = ()) -> Case:
+def parse_case(text: str, source: str, base_dir: Path, overrides: Sequence[str] = ()) -> Case:
     """Validate YAML `text`; `source` names it in messages, `base_dir` anchors relative paths."""
     data = _load_yaml(text, source)
     data = apply_overrides(data, overrides, source)
@@ -438,11 +443,13 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
             dimensions.append((f"blocks.{i}.{axis}", high - low))
     for path, size in dimensions:
         if size / spacing < MIN_PARTICLES_ACROSS:
-            issues.append((
-                "resolution.spacing_m",
-                f"{spacing:g} m leaves {size / spacing:.1f} particles across {path} ({size:g} m); "
-                f"at least {MIN_PARTICLES_ACROSS} are needed: use spacing_m <= {size / MIN_PARTICLES_ACROSS:g}",
-            ))
+            issues.append(
+                (
+                    "resolution.spacing_m",
+                    f"{spacing:g} m leaves {size / spacing:.1f} particles across {path} ({size:g} m); "
+                    f"at least {MIN_PARTICLES_ACROSS} are needed: use spacing_m <= {size / MIN_PARTICLES_ACROSS:g}",
+                )
+            )
             break
 
     for pair in case.interfacial_tension_n_m:

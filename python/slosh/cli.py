@@ -30,23 +30,37 @@ def _parser() -> argparse.ArgumentParser:
     def case_command(name: str, help: str) -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help, description=help)
         sub.add_argument("case", nargs="?", type=Path, help="case file (YAML); default: the built-in example")
-        sub.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                         help="override a case field, e.g. solver.ppe_tolerance=1.0e-6 or layers.0.depth_m=0.3")  # fmt: skip
+        sub.add_argument(
+            "--set",
+            dest="overrides",
+            action="append",
+            default=[],
+            metavar="KEY=VALUE",
+            help="override a case field, e.g. solver.ppe_tolerance=1.0e-6 or layers.0.depth_m=0.3",
+        )
         sub.add_argument("--end-time", type=float, metavar="S", help="shortcut for --set time.end_s=S")
         sub.add_argument("--spacing", type=float, metavar="M", help="shortcut for --set resolution.spacing_m=M")
         sub.add_argument("--threads", type=int, metavar="N", help="shortcut for --set solver.threads=N (0: all cores)")
         return sub
 
     run = case_command("run", "run a case")
-    run.add_argument("--out", type=Path, metavar="DIR",
-                     help="output directory (default runs/<case name>); an earlier run's outputs there are replaced")  # fmt: skip
+    run.add_argument(
+        "--out",
+        type=Path,
+        metavar="DIR",
+        help="output directory (default runs/<case name>); an earlier run's outputs there are replaced",
+    )
     case_command("check", "validate a case and print it with every default filled in")
     return parser
 
 
 def _load(args: argparse.Namespace) -> Case:
     overrides = list(args.overrides)
-    for value, key in ((args.end_time, "time.end_s"), (args.spacing, "resolution.spacing_m"), (args.threads, "solver.threads")):
+    for value, key in (
+        (args.end_time, "time.end_s"),
+        (args.spacing, "resolution.spacing_m"),
+        (args.threads, "solver.threads"),
+    ):
         if value is not None:
             overrides.append(f"{key}={value}")
     if args.case is not None:

@@ -100,17 +100,19 @@ def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.n
     `velocity`, `pressure`, `phase`, `kind`.
     """
     n = fields["particle_id"].shape[0]
-    table = pa.table({
-        "t_s": pa.array(np.full(n, t_s)),
-        "particle_id": pa.array(fields["particle_id"].astype(np.uint64)),
-        "x_m": pa.array(np.ascontiguousarray(fields["position"][:, 0])),
-        "y_m": pa.array(np.ascontiguousarray(fields["position"][:, 1])),
-        "u_m_s": pa.array(np.ascontiguousarray(fields["velocity"][:, 0])),
-        "v_m_s": pa.array(np.ascontiguousarray(fields["velocity"][:, 1])),
-        "p_pa": pa.array(fields["pressure"]),
-        "phase": pa.array(fields["phase"].astype(np.uint32)),
-        "kind": pa.array(fields["kind"].astype(np.uint8)),
-    })
+    table = pa.table(
+        {
+            "t_s": pa.array(np.full(n, t_s)),
+            "particle_id": pa.array(fields["particle_id"].astype(np.uint64)),
+            "x_m": pa.array(np.ascontiguousarray(fields["position"][:, 0])),
+            "y_m": pa.array(np.ascontiguousarray(fields["position"][:, 1])),
+            "u_m_s": pa.array(np.ascontiguousarray(fields["velocity"][:, 0])),
+            "v_m_s": pa.array(np.ascontiguousarray(fields["velocity"][:, 1])),
+            "p_pa": pa.array(fields["pressure"]),
+            "phase": pa.array(fields["phase"].astype(np.uint32)),
+            "kind": pa.array(fields["kind"].astype(np.uint8)),
+        }
+    )
     path = out_dir / SNAPSHOTS_DIR / f"{frame:06d}.parquet"
     pq.write_table(table, path)
     return path

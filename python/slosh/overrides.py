@@ -8,6 +8,7 @@ so `physics.gamma=0.02` works on a case without a `physics:` key.
 from __future__ import annotations
 
 import copy
+from collections.abc import Sequence
 from typing import Any
 
 import yaml
@@ -15,7 +16,7 @@ import yaml
 from .errors import CaseError
 
 
-def apply_overrides(data: dict[str, Any], overrides: list[str], source: str) -> dict[str, Any]:
+def apply_overrides(data: dict[str, Any], overrides: Sequence[str], source: str) -> dict[str, Any]:
     """A copy of `data` with each `dotted.key=value` override applied in order; raises CaseError."""
     data = copy.deepcopy(data)
     for text in overrides:
@@ -36,8 +37,10 @@ def _set(node: Any, parts: list[str], value: Any, source: str, where: str) -> No
         last = depth == len(parts) - 1
         if isinstance(node, list):
             if not part.isdigit() or int(part) >= len(node):
-                reason = f"{'.'.join(parts[:depth]) or 'the case'} has {len(node)} items; {part!r} is not one of their indices"
-                raise CaseError(source, [(where, reason)])
+                owner = ".".join(parts[:depth]) or "the case"
+                raise CaseError(
+                    source, [(where, f"{owner} has {len(node)} items; {part!r} is not one of their indices")]
+                )
             index: int | str = int(part)
         elif isinstance(node, dict):
             index = part

@@ -50,9 +50,7 @@ def surface_heights(y: np.ndarray, spacing_m: float) -> np.ndarray:
     return highest[tops] + spacing_m / 2
 
 
-def surface_height(
-    position: np.ndarray, kind: np.ndarray, x_m: float, spacing_m: float, near_m: float
-) -> float:
+def surface_height(position: np.ndarray, kind: np.ndarray, x_m: float, spacing_m: float, near_m: float) -> float:
     """Height (m) of the free surface on the vertical line x = x_m nearest the height `near_m`."""
     strip = (kind == FLUID) & (np.abs(position[:, 0] - x_m) < spacing_m)
     heights = surface_heights(position[strip, 1], spacing_m)
@@ -107,7 +105,7 @@ class ProbeSet:
     def columns(self) -> list[ProbeColumn]:
         """Name, unit and measurement description of each probe, in case order."""
         out = []
-        for probe, rest in zip(self._probes, self._rest):
+        for probe, rest in zip(self._probes, self._rest, strict=False):
             fields = probe.model_dump(mode="json")
             if isinstance(probe, ElevationProbe):
                 out.append(ProbeColumn(probe.name, "m", fields | {"rest_height_m": rest, "method": ELEVATION_METHOD}))
@@ -121,7 +119,7 @@ class ProbeSet:
     def sample(self, position: np.ndarray, kind: np.ndarray, pressure: np.ndarray) -> list[float]:
         """Every probe's reading for one particle state, in case order."""
         values = []
-        for probe, rest in zip(self._probes, self._rest):
+        for probe, rest in zip(self._probes, self._rest, strict=False):
             if isinstance(probe, ElevationProbe):
                 values.append(surface_height(position, kind, probe.x_m, self._spacing, near_m=rest) - rest)
             elif isinstance(probe, PressureProbe):

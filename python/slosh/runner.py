@@ -45,7 +45,9 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
     out_dir = Path(out_dir)
     scene = build_scene(case, _core.default_params())
     spacing = case.resolution.spacing_m
-    tank = _core.build_tank(case.tank.length_m, case.tank.height_m, spacing, scene.wall_layers, scene.regions, scene.baffles)
+    tank = _core.build_tank(
+        case.tank.length_m, case.tank.height_m, spacing, scene.wall_layers, scene.regions, scene.baffles
+    )
     n = tank["kind"].shape[0]
     sim = _core.Simulation(
         tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"],
@@ -93,7 +95,9 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
     return RunResult(record["status"], out_dir, record)
 
 
-def _advance_all(case: Case, sim: Any, snapshot: Callable[[], None], sample: Callable[[], None], progress: bool) -> None:
+def _advance_all(
+    case: Case, sim: Any, snapshot: Callable[[], None], sample: Callable[[], None], progress: bool
+) -> None:
     """Advance to the end time, stopping on every probe and snapshot time (counted from 0, not accumulated)."""
     end = case.time.end_s
     intervals = {sample: case.time.probe_interval_s, snapshot: case.time.snapshot_interval_s}
