@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-
 from conftest import MINIMAL_CASE
 from slosh import load_case
 from slosh.runner import _advance_all
