@@ -167,3 +167,22 @@ def test_bad_override_exits_2(write_case, tmp_path):
 def test_missing_file_exits_2(tmp_path):
     result = run_slosh("run", "no_such_case.yaml", cwd=tmp_path)
     assert result.returncode == 2 and "no_such_case.yaml" in result.stderr and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("table", "reason"),
+    [
+        ("t_s,theta_rad\n0,0\n1,0.01\n", "center_m (the roll axis) is required"),
+        ("t_s,theta_deg\n0,0\n1,1\n", "header"),
+        ("t_s,x_m\n0,0\n0,0.01\n", "strictly increase"),
+        ("t_s,x_m\n0,0\n", "at least 2 rows"),
+    ],
+    ids=["roll_without_axis", "unknown_column", "time_not_increasing", "one_row"],
+)
+def test_bad_motion_tables(write_case, table, reason):
+    case = write_case(MINIMAL_CASE + "motion:\n  - {dof: table, file: motion.csv}\n")
+    (case.parent / "motion.csv").write_text(table)
+    with pytest.raises(CaseError) as err:
+        load_case(case)
+    path, message = err.value.issues[0]
+    assert path == "motion.0" and reason in message

@@ -393,12 +393,12 @@ def _issue(err: dict[str, Any], data: Any) -> tuple[str, str]:
     path: list[str] = []
     node = data
     loc = (*err["loc"], err["ctx"]["key"]) if err["type"] == "unknown_key" else err["loc"]
-    for i, part in enumerate(loc):
+    for part in loc:
         if isinstance(node, list) and isinstance(part, int) and part < len(node):
             node = node[part]
         elif isinstance(node, dict) and part in node:
             node = node[part]
-        elif i < len(loc) - 1:
+        elif isinstance(node, dict) and part in (node.get("dof"), node.get("kind")):
             continue  # a union member's tag, not a key of the input
         path.append(str(part))
     reason = "required field is missing" if err["type"] == "missing" else err["msg"]
