@@ -14,7 +14,7 @@ import pytest
 from conftest import CASES, MINIMAL_CASE, run_slosh
 
 RUN_KEYS = {
-    "status", "version", "case_file", "case", "phases", "particles", "models", "params", "frame", "pressure",
+    "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame", "pressure",
     "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
     "phase_seconds", "reference", "snapshots",
 }  # fmt: skip

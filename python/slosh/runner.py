@@ -54,7 +54,7 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
         scene.phase_table, spacing, scene.params, scene.domain_m,
     )  # fmt: skip
     prepare_output(out_dir)
-    record = _initial_record(case, scene, tank)
+    record = _initial_record(case, scene, tank) | {"core_version": _core.__version__}
     write_run_json(out_dir, record)
     if echo:
         echo(_header(case, record, out_dir))
