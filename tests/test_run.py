@@ -14,8 +14,8 @@ import pytest
 from conftest import CASES, MINIMAL_CASE, run_slosh
 
 RUN_KEYS = {
-    "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame", "pressure",
-    "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
+    "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame",
+    "pressure", "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
     "phase_seconds", "reference", "snapshots",
 }  # fmt: skip
 SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind"]
