@@ -124,6 +124,14 @@ impl PressureSystem {
 
     /// Assembles the system for the particle state. `source` is eq. (9)'s
     /// right-hand side per particle (only read for unknowns).
+    ///
+    /// A wall particle of the second type j inside the Laplacian radius of
+    /// row i enters with the hydrostatic difference p_j - p_i =
+    /// rho_i g_body . (r_j - r_i) moved to the right-hand side: a Neumann
+    /// closure dp/dn = rho g . n at the wall. Leaving such pairs out, as the
+    /// plain scheme does, imposes dp/dn = 0, which starves the bottom rows of
+    /// their hydrostatic support and drives a circulation in a still tank.
+    #[allow(clippy::too_many_arguments)]
     pub fn assemble(
         &mut self,
         position: &[[f64; 2]],
@@ -131,6 +139,8 @@ impl PressureSystem {
         kind: &[ParticleKind],
         free_surface: &[u8],
         source: &[f64],
+        density: &[f64],
+        body_acceleration: [f64; 2],
         refv: &ReferenceValues,
     ) {
         let n = position.len();
@@ -186,9 +196,14 @@ impl PressureSystem {
                 let mut diag_slot = None;
                 let mut diag = 0.0;
                 let mut k = 0;
+                let mut wall_closure = 0.0;
                 for &j in neighbours.of(i) {
                     let j = j as usize;
                     if !in_laplacian(kind[j]) {
+                        if let Some(r) = in_row(i, j) {
+                            let (dx, dy) = (position[j][0] - position[i][0], position[j][1] - position[i][1]);
+                            wall_closure += weight(r, re) * density[i] * (body_acceleration[0] * dx + body_acceleration[1] * dy);
+                        }
                         continue;
                     }
                     if let Some(r) = in_row(i, j) {
@@ -209,7 +224,7 @@ impl PressureSystem {
                 cols[slot] = row as u32;
                 vals[slot] = diag;
                 *inv_diag = if diag > 0.0 { 1.0 / diag } else { 0.0 };
-                *rhs = scale * source[i];
+                *rhs = scale * source[i] + wall_closure;
             });
     }
 
@@ -261,7 +276,7 @@ impl PressureSystem {
         for i in 0..pressure.len() {
             if kind[i] != ParticleKind::DummyWall {
                 let row = self.row_of[i];
-                pressure[i] = if row == NOT_A_ROW { 0.0 } else { self.solution[row as usize] };
+                pressure[i] = if row == NOT_A_ROW { 0.0 } else { self.solution[row as usize].max(0.0) };
             }
         }
         Ok(info)
@@ -357,7 +372,7 @@ mod tests {
         let mut list = NeighbourList::default();
         list.build(&pos, refv.re_laplacian);
         let mut sys = PressureSystem::default();
-        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &refv);
+        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], [0.0, -9.81], &refv);
         (sys, pos, kind)
     }
 

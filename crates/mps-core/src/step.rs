@@ -203,7 +203,8 @@ impl Simulation {
 
     /// Phase 5a: the source term (9) and the PPE matrix.
     fn assemble_pressure(&mut self, dt: f64) {
-        let Simulation { particles: p, neighbours, refv, params, scratch, ppe, .. } = self;
+        let Simulation { particles: p, neighbours, refv, params, scratch, ppe, body_acceleration, .. } = self;
+        let g = [params.gravity[0] + body_acceleration[0], params.gravity[1] + body_acceleration[1]];
         let gamma = params.ppe.gamma;
         let n0 = refv.n0_number_density;
         scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
@@ -214,7 +215,7 @@ impl Simulation {
                 mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0)
             };
         });
-        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, refv);
+        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, g, refv);
     }
 
     /// Phase 5b: the pressure solve, then the interpolated pressure of wall

@@ -1,0 +1,55 @@
+//! Still water in a closed tank: the pressure at the bottom must be rho g h
+//! and the water must stay at rest. Run on an optimised build
+//! (`cargo test --release`); the debug build is slower but passes too.
+
+use mps_core::geometry::{FluidRegion, Tank};
+use mps_core::{Advance, ParticleKind, Particles, Phase, Simulation, SimulationParams};
+
+const RHO: f64 = 1000.0;
+const G: f64 = 9.81;
+
+fn still_tank(spacing: f64, depth: f64) -> Simulation {
+    let tank = Tank { length: 0.4, height: 0.5, baffles: vec![] };
+    let params = SimulationParams::default();
+    let layers = params.radii.max().ceil() as usize;
+    let built = tank.particles(spacing, layers, &[FluidRegion { x: [0.0, 0.4], y: [0.0, depth], phase: 0 }]);
+    let n = built.position.len();
+    let phases = vec![Phase { density: RHO, viscosity: 1.0e-3 }];
+    let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);
+    Simulation::new(particles, phases, spacing, params, [0.0, 0.4, 0.0, 0.5]).expect("valid scene")
+}
+
+/// Mean pressure of fluid particles within `radius` of `point`.
+fn probe(sim: &Simulation, point: [f64; 2], radius: f64) -> f64 {
+    let p = sim.particles();
+    let (sum, count) = (0..p.len())
+        .filter(|&i| p.kind[i] == ParticleKind::Fluid)
+        .filter(|&i| (p.position[i][0] - point[0]).hypot(p.position[i][1] - point[1]) < radius)
+        .fold((0.0, 0), |(s, c), i| (s + p.pressure[i], c + 1));
+    sum / count as f64
+}
+
+#[test]
+fn bottom_pressure_is_hydrostatic_and_water_stays_still() {
+    let (spacing, depth) = (0.01, 0.3);
+    let mut sim = still_tank(spacing, depth);
+    let probe_at = [0.2, 0.02];
+    let expected = RHO * G * (depth - probe_at[1]);
+    sim.advance(Advance::Until(1.0)).expect("stable");
+    let mut samples = Vec::new();
+    for k in 1..=100 {
+        sim.advance(Advance::Until(1.0 + 0.01 * k as f64)).expect("stable");
+        samples.push(probe(&sim, probe_at, 2.0 * spacing));
+    }
+    let mean = samples.iter().sum::<f64>() / samples.len() as f64;
+    let rms = (samples.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / samples.len() as f64).sqrt();
+    let p = sim.particles();
+    let speed = (0..p.len())
+        .filter(|&i| p.kind[i] == ParticleKind::Fluid)
+        .map(|i| p.velocity[i][0].hypot(p.velocity[i][1]))
+        .fold(0.0, f64::max);
+    eprintln!("mean {mean:.1} Pa, expected {expected:.1} Pa, rms {rms:.1} Pa, max speed {speed:.4} m/s, steps {}", sim.step_count());
+    assert!((mean - expected).abs() < 0.02 * expected, "mean {mean} vs {expected}");
+    assert!(rms < 0.05 * expected, "rms {rms}");
+    assert!(speed < 0.05, "max speed {speed}");
+}
