@@ -21,7 +21,7 @@ DUMMY_WALL: int
 class SloshError(Exception):
     """Base class of every error raised by the core."""
 
-class InputError(SloshError, ValueError):
+class InputError(SloshError):
     """A parameter or an array handed to the core is invalid; the message names it."""
 
 class DivergedError(SloshError):

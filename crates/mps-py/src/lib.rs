@@ -1,1 +1,424 @@
+//! `slosh._core`: thin PyO3 bindings of `mps-core`. Conversion, error mapping
+//! and GIL handling only; all physics lives in the core.
 
+use mps_core::collision::CollisionParams;
+use mps_core::geometry::{Baffle, FluidRegion, Tank};
+use mps_core::step::StepPhase;
+use mps_core::timestep::TimeStepRule;
+use mps_core::viscosity::ViscosityMean;
+use mps_core::{Advance, Divergence, MpsError, ParticleKind, Particles, Phase, SimulationParams};
+use numpy::ndarray::{ArrayView1, ArrayView2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+create_exception!(_core, SloshError, PyException, "Base class of every error raised by the core.");
+create_exception!(_core, InputError, SloshError, "A parameter or an array handed to the core is invalid.");
+create_exception!(_core, DivergedError, SloshError, "The simulation stopped on a physical failure.");
+
+/// The binding's view of a core error (the orphan rule forbids `From<MpsError> for PyErr` here).
+struct CoreError(MpsError);
+
+impl From<MpsError> for CoreError {
+    fn from(e: MpsError) -> Self {
+        CoreError(e)
+    }
+}
+
+impl From<CoreError> for PyErr {
+    fn from(CoreError(e): CoreError) -> PyErr {
+        let message = e.to_string();
+        match e {
+            MpsError::InvalidInput(_) => InputError::new_err(message),
+            MpsError::Diverged { reason, step, time, particle_id } => Python::attach(|py| {
+                let err = DivergedError::new_err(message);
+                let value = err.value(py);
+                let reason = match reason {
+                    Divergence::NonFinite => "non_finite",
+                    Divergence::LeftDomain => "left_domain",
+                    Divergence::PressureSolve { .. } => "pressure_solve",
+                };
+                let set = || -> PyResult<()> {
+                    value.setattr("reason", reason)?;
+                    value.setattr("step", step)?;
+                    value.setattr("time_s", time)?;
+                    value.setattr("particle_id", particle_id.map_or(-1, |id| id as i64))
+                };
+                set().err().unwrap_or(err)
+            }),
+        }
+    }
+}
+
+fn input_error(msg: impl Into<String>) -> PyErr {
+    InputError::new_err(msg.into())
+}
+
+/// The model parameters as a dict, keys with units in their names.
+fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("gravity_m_s2", p.gravity.to_vec())?;
+    d.set_item("radius_number_density", p.radii.number_density)?;
+    d.set_item("radius_gradient", p.radii.gradient)?;
+    d.set_item("radius_laplacian", p.radii.laplacian)?;
+    d.set_item("neighbour_skin", p.neighbour_skin)?;
+    d.set_item("gamma", p.ppe.gamma)?;
+    d.set_item("surface_alpha", p.free_surface.alpha)?;
+    d.set_item("surface_beta1", p.free_surface.beta1)?;
+    d.set_item("surface_beta2", p.free_surface.beta2)?;
+    d.set_item("viscosity", p.viscosity.is_some())?;
+    d.set_item(
+        "viscosity_mean",
+        match p.viscosity.unwrap_or(ViscosityMean::Harmonic) {
+            ViscosityMean::Harmonic => "harmonic",
+            ViscosityMean::Arithmetic => "arithmetic",
+        },
+    )?;
+    let c = p.collision.unwrap_or_default();
+    d.set_item("collision", p.collision.is_some())?;
+    d.set_item("collision_distance", c.distance)?;
+    d.set_item("collision_epsilon", c.epsilon)?;
+    d.set_item("ppe_rel_tolerance", p.ppe.rel_tolerance)?;
+    d.set_item("ppe_max_iterations", p.ppe.max_iterations)?;
+    let (dt, courant, viscous_number, dt_max) = match p.time_step {
+        TimeStepRule::Fixed(dt) => (dt, 0.2, 0.125, dt),
+        TimeStepRule::Adaptive { courant, viscous_number, dt_max } => (0.0, courant, viscous_number, dt_max),
+    };
+    d.set_item("dt_s", dt)?;
+    d.set_item("courant", courant)?;
+    d.set_item("viscous_number", viscous_number)?;
+    d.set_item("dt_max_s", dt_max)?;
+    d.set_item("threads", p.threads)?;
+    Ok(d)
+}
+
+/// Parameters from a dict; every key optional, unknown keys rejected.
+fn params_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SimulationParams> {
+    let mut p = SimulationParams::default();
+    let mut viscosity_on = true;
+    let mut mean = ViscosityMean::Harmonic;
+    let mut collision_on = true;
+    let mut c = CollisionParams::default();
+    let (mut dt, mut courant, mut viscous_number, mut dt_max) = (0.0, 0.2, 0.125, 1e-3);
+    for (key, value) in d.iter() {
+        let key: String = key.extract()?;
+        let bad = |e: PyErr| input_error(format!("params.{key}: {e}"));
+        match key.as_str() {
+            "gravity_m_s2" => {
+                let g: Vec<f64> = value.extract().map_err(bad)?;
+                if g.len() != 2 {
+                    return Err(input_error("params.gravity_m_s2: needs two components [gx, gy]"));
+                }
+                p.gravity = [g[0], g[1]];
+            }
+            "radius_number_density" => p.radii.number_density = value.extract().map_err(bad)?,
+            "radius_gradient" => p.radii.gradient = value.extract().map_err(bad)?,
+            "radius_laplacian" => p.radii.laplacian = value.extract().map_err(bad)?,
+            "neighbour_skin" => p.neighbour_skin = value.extract().map_err(bad)?,
+            "gamma" => p.ppe.gamma = value.extract().map_err(bad)?,
+            "surface_alpha" => p.free_surface.alpha = value.extract().map_err(bad)?,
+            "surface_beta1" => p.free_surface.beta1 = value.extract().map_err(bad)?,
+            "surface_beta2" => p.free_surface.beta2 = value.extract().map_err(bad)?,
+            "viscosity" => viscosity_on = value.extract().map_err(bad)?,
+            "viscosity_mean" => {
+                mean = match value.extract::<String>().map_err(bad)?.as_str() {
+                    "harmonic" => ViscosityMean::Harmonic,
+                    "arithmetic" => ViscosityMean::Arithmetic,
+                    other => return Err(input_error(format!("params.viscosity_mean: '{other}' is not harmonic or arithmetic"))),
+                }
+            }
+            "collision" => collision_on = value.extract().map_err(bad)?,
+            "collision_distance" => c.distance = value.extract().map_err(bad)?,
+            "collision_epsilon" => c.epsilon = value.extract().map_err(bad)?,
+            "ppe_rel_tolerance" => p.ppe.rel_tolerance = value.extract().map_err(bad)?,
+            "ppe_max_iterations" => p.ppe.max_iterations = value.extract().map_err(bad)?,
+            "dt_s" => dt = value.extract().map_err(bad)?,
+            "courant" => courant = value.extract().map_err(bad)?,
+            "viscous_number" => viscous_number = value.extract().map_err(bad)?,
+            "dt_max_s" => dt_max = value.extract().map_err(bad)?,
+            "threads" => p.threads = value.extract().map_err(bad)?,
+            _ => return Err(input_error(format!("params.{key}: unknown parameter"))),
+        }
+    }
+    p.viscosity = viscosity_on.then_some(mean);
+    p.collision = collision_on.then_some(c);
+    p.time_step = if dt > 0.0 { TimeStepRule::Fixed(dt) } else { TimeStepRule::Adaptive { courant, viscous_number, dt_max } };
+    p.validate().map_err(CoreError)?;
+    Ok(p)
+}
+
+/// Every model parameter with its default value.
+#[pyfunction]
+fn default_params(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    params_to_dict(py, &SimulationParams::default())
+}
+
+/// Particles of a closed rectangular tank on a square lattice (see `_core.pyi`).
+#[pyfunction]
+fn build_tank<'py>(
+    py: Python<'py>,
+    length_m: f64,
+    height_m: f64,
+    spacing_m: f64,
+    wall_layers: usize,
+    regions: Vec<(f64, f64, f64, f64, u32)>,
+    baffles: Vec<(f64, f64, f64)>,
+) -> PyResult<Bound<'py, PyDict>> {
+    if !(length_m > 0.0 && height_m > 0.0 && spacing_m > 0.0) {
+        return Err(input_error("build_tank: length_m, height_m and spacing_m must be > 0"));
+    }
+    if wall_layers == 0 {
+        return Err(input_error("build_tank: wall_layers must be >= 1"));
+    }
+    let tank = Tank {
+        length: length_m,
+        height: height_m,
+        baffles: baffles.into_iter().map(|(x, height, thickness)| Baffle { x, height, thickness }).collect(),
+    };
+    let regions: Vec<FluidRegion> =
+        regions.into_iter().map(|(x0, x1, y0, y1, phase)| FluidRegion { x: [x0, x1], y: [y0, y1], phase }).collect();
+    let built = py.detach(|| tank.particles(spacing_m, wall_layers, &regions));
+    let n = built.position.len();
+    let d = PyDict::new(py);
+    let flat: Vec<f64> = built.position.into_iter().flatten().collect();
+    d.set_item("position", PyArray1::from_vec(py, flat).reshape([n, 2])?)?;
+    d.set_item("kind", PyArray1::from_vec(py, built.kind.into_iter().map(|k| k as u8).collect()))?;
+    d.set_item("phase", PyArray1::from_vec(py, built.phase))?;
+    Ok(d)
+}
+
+/// A 2-D MPS simulation (see `_core.pyi`).
+#[pyclass(module = "slosh._core")]
+struct Simulation {
+    inner: mps_core::Simulation,
+}
+
+/// A read-only NumPy view of Rust-owned memory kept alive by `owner`.
+fn frozen<'py, A>(array: Bound<'py, A>) -> PyResult<Bound<'py, A>> {
+    let kwargs = PyDict::new(array.py());
+    kwargs.set_item("write", false)?;
+    array.as_any().call_method("setflags", (), Some(&kwargs))?;
+    Ok(array)
+}
+
+/// A read-only NumPy view (no copy) of one scalar column of the store.
+fn column_view<'py, T: numpy::Element>(
+    slf: &Bound<'py, Simulation>,
+    pick: impl Fn(&Particles) -> &[T],
+) -> PyResult<Bound<'py, PyArray1<T>>> {
+    let this = slf.borrow();
+    let column = pick(this.inner.particles());
+    // SAFETY: the store's columns are allocated once and never reallocated,
+    // and `slf` becomes the array's base object, so the memory outlives the view.
+    let array = unsafe { PyArray1::borrow_from_array(&ArrayView1::from(column), slf.clone().into_any()) };
+    frozen(array)
+}
+
+/// A read-only (N, 2) NumPy view (no copy) of one vector column of the store.
+fn vector_view<'py>(
+    slf: &Bound<'py, Simulation>,
+    pick: impl Fn(&Particles) -> &[[f64; 2]],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let this = slf.borrow();
+    let column = pick(this.inner.particles()).as_flattened();
+    let view = ArrayView2::from_shape((column.len() / 2, 2), column).expect("(N, 2) layout");
+    // SAFETY: as for `column_view`.
+    let array = unsafe { PyArray2::borrow_from_array(&view, slf.clone().into_any()) };
+    frozen(array)
+}
+
+#[pymethods]
+impl Simulation {
+    #[new]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        position: PyReadonlyArray2<'_, f64>,
+        velocity: PyReadonlyArray2<'_, f64>,
+        kind: PyReadonlyArray1<'_, u8>,
+        phase: PyReadonlyArray1<'_, u32>,
+        phases: Vec<Bound<'_, PyDict>>,
+        spacing_m: f64,
+        params: Bound<'_, PyDict>,
+        domain_m: (f64, f64, f64, f64),
+    ) -> PyResult<Self> {
+        let n = position.shape()[0];
+        if position.shape()[1] != 2 || velocity.shape() != [n, 2] || kind.len() != n || phase.len() != n {
+            return Err(input_error(format!(
+                "Simulation: position and velocity must be (N, 2) and kind, phase (N,), with N = {n}"
+            )));
+        }
+        let pairs = |a: &PyReadonlyArray2<'_, f64>| -> Vec<[f64; 2]> {
+            a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect()
+        };
+        let kinds = kind
+            .as_array()
+            .iter()
+            .enumerate()
+            .map(|(i, &k)| ParticleKind::from_code(k).ok_or_else(|| input_error(format!("kind[{i}]: {k} is not 0, 1 or 2"))))
+            .collect::<PyResult<Vec<_>>>()?;
+        let phases = phases
+            .iter()
+            .enumerate()
+            .map(|(k, d)| {
+                let get = |key: &str| -> PyResult<f64> {
+                    d.get_item(key)?
+                        .ok_or_else(|| input_error(format!("phases[{k}].{key}: missing")))?
+                        .extract()
+                        .map_err(|e| input_error(format!("phases[{k}].{key}: {e}")))
+                };
+                Ok(Phase { density: get("density_kg_m3")?, viscosity: get("viscosity_pa_s")? })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let phase = phase.as_array().to_vec();
+        if let Some(i) = phase.iter().position(|&p| p as usize >= phases.len()) {
+            return Err(input_error(format!("phase[{i}]: {} is not an index into phases", phase[i])));
+        }
+        let params = params_from_dict(&params)?;
+        let particles = Particles::new(pairs(&position), pairs(&velocity), kinds, phase, &phases);
+        let domain = [domain_m.0, domain_m.1, domain_m.2, domain_m.3];
+        let inner = py
+            .detach(|| mps_core::Simulation::new(particles, phases, spacing_m, params, domain))
+            .map_err(CoreError)?;
+        Ok(Self { inner })
+    }
+
+    /// Advance by `steps` steps or until `until_s`; releases the GIL.
+    #[pyo3(signature = (steps=None, until_s=None))]
+    fn advance<'py>(&mut self, py: Python<'py>, steps: Option<u64>, until_s: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
+        let how = match (steps, until_s) {
+            (Some(n), None) => Advance::Steps(n),
+            (None, Some(t)) if t.is_finite() => Advance::Until(t),
+            _ => return Err(input_error("advance: give exactly one of steps or until_s (finite)")),
+        };
+        let info = py.detach(|| self.inner.advance(how)).map_err(CoreError)?;
+        let d = PyDict::new(py);
+        d.set_item("steps", info.steps)?;
+        d.set_item("time_s", self.inner.time())?;
+        d.set_item("dt_s", info.dt)?;
+        let solves = info.solves;
+        d.set_item("cg_iterations_mean", if solves.solves > 0 { solves.iterations as f64 / solves.solves as f64 } else { 0.0 })?;
+        d.set_item("cg_iterations_max", solves.max_iterations)?;
+        d.set_item("cg_residual_max", solves.max_residual)?;
+        Ok(d)
+    }
+
+    /// Uniform extra body acceleration added to gravity, m/s^2.
+    fn set_body_acceleration(&mut self, ax_m_s2: f64, ay_m_s2: f64) -> PyResult<()> {
+        if !(ax_m_s2.is_finite() && ay_m_s2.is_finite()) {
+            return Err(input_error("set_body_acceleration: components must be finite"));
+        }
+        self.inner.set_body_acceleration([ax_m_s2, ay_m_s2]);
+        Ok(())
+    }
+
+    #[getter]
+    fn time_s(&self) -> f64 {
+        self.inner.time()
+    }
+
+    #[getter]
+    fn step_count(&self) -> u64 {
+        self.inner.step_count()
+    }
+
+    #[getter]
+    fn n_particles(&self) -> usize {
+        self.inner.particles().len()
+    }
+
+    /// (N, 2) positions, m (live read-only view).
+    #[getter]
+    fn position<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        vector_view(&slf, |p| &p.position)
+    }
+
+    /// (N, 2) velocities, m/s (live read-only view).
+    #[getter]
+    fn velocity<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        vector_view(&slf, |p| &p.velocity)
+    }
+
+    /// (N,) gauge pressure, Pa (live read-only view).
+    #[getter]
+    fn pressure<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        column_view(&slf, |p| &p.pressure)
+    }
+
+    /// (N,) particle number density (live read-only view).
+    #[getter]
+    fn number_density<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        column_view(&slf, |p| &p.number_density)
+    }
+
+    /// (N,) phase index (live read-only view).
+    #[getter]
+    fn phase<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u32>>> {
+        column_view(&slf, |p| &p.phase)
+    }
+
+    /// (N,) stable particle id (live read-only view).
+    #[getter]
+    fn particle_id<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u64>>> {
+        column_view(&slf, |p| &p.particle_id)
+    }
+
+    /// (N,) free-surface flag (live read-only view).
+    #[getter]
+    fn free_surface<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u8>>> {
+        column_view(&slf, |p| &p.free_surface)
+    }
+
+    /// (N,) density used by the PPE, kg/m^3 (live read-only view).
+    #[getter]
+    fn density<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        column_view(&slf, |p| &p.density)
+    }
+
+    /// (N,) kind codes FLUID / WALL / DUMMY_WALL (live read-only view).
+    #[getter]
+    fn kind<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u8>>> {
+        // SAFETY: ParticleKind is repr(u8), so the column reads as a valid [u8].
+        column_view(&slf, |p| unsafe { std::slice::from_raw_parts(p.kind.as_ptr().cast::<u8>(), p.kind.len()) })
+    }
+
+    /// Totals since construction.
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let s = self.inner.solve_stats();
+        d.set_item("steps", self.inner.step_count())?;
+        d.set_item("cg_iterations_mean", if s.solves > 0 { s.iterations as f64 / s.solves as f64 } else { 0.0 })?;
+        d.set_item("cg_iterations_max", s.max_iterations)?;
+        d.set_item("cg_residual_max", s.max_residual)?;
+        let phases = PyDict::new(py);
+        for phase in StepPhase::ALL {
+            phases.set_item(phase.name(), self.inner.phase_times().get(phase))?;
+        }
+        d.set_item("phase_seconds", phases)?;
+        let r = self.inner.reference_values();
+        d.set_item("n0", r.n0_number_density)?;
+        d.set_item("n0_laplacian", r.n0_laplacian)?;
+        d.set_item("lambda", r.lambda)?;
+        d.set_item("neighbour_pairs", self.inner.neighbour_pairs())?;
+        d.set_item("params", params_to_dict(py, self.inner.params())?)?;
+        Ok(d)
+    }
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("FLUID", ParticleKind::Fluid as u8)?;
+    m.add("WALL", ParticleKind::Wall as u8)?;
+    m.add("DUMMY_WALL", ParticleKind::DummyWall as u8)?;
+    m.add("SloshError", py.get_type::<SloshError>())?;
+    m.add("InputError", py.get_type::<InputError>())?;
+    m.add("DivergedError", py.get_type::<DivergedError>())?;
+    m.add_class::<Simulation>()?;
+    m.add_function(wrap_pyfunction!(build_tank, m)?)?;
+    m.add_function(wrap_pyfunction!(default_params, m)?)?;
+    Ok(())
+}
