@@ -58,7 +58,7 @@ def test_divergence_exits_3_and_keeps_the_outputs(write_case, tmp_path):
     result = run_slosh("run", str(case), "--out", "out", "--set", "solver.time_step.rule=fixed",
                        "--set", "solver.time_step.dt_s=0.05", cwd=tmp_path)  # fmt: skip
     assert result.returncode == 3, result.stderr
-    assert "diverged:" in result.stderr and "Traceback" not in result.stderr
+    assert "diverged at step" in result.stderr and "[reason: " in result.stderr and "Traceback" not in result.stderr
     out = tmp_path / "out"
     record = json.loads((out / "run.json").read_text())
     assert record["status"] == "diverged"

@@ -92,8 +92,8 @@ def _run(args: argparse.Namespace, case: Case) -> int:
     summary = f"{record['steps']} steps to t = {record['simulated_s']:.4g} s in {record['wall_s']:.1f} s wall"
     if result.status == "diverged":
         d = record["diagnostic"]
-        where = f"{d['reason']}, step {d['step']}, t = {d['time_s']:.6g} s, particle {d['particle_id']}"
-        print(f"diverged ({where}): {d['message']}; outputs kept in {out_dir}", file=sys.stderr)
+        # The core's message names the step, the time, the particle and what failed.
+        print(f"error: {d['message']} [reason: {d['reason']}]; outputs kept in {out_dir}", file=sys.stderr)
         return EXIT_DIVERGED
     if result.status == "interrupted":
         print(f"interrupted after {summary}; outputs kept in {out_dir}", file=sys.stderr)
