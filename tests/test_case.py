@@ -138,14 +138,7 @@ def test_bad_input_exits_2_naming_the_field(write_case, tmp_path, what, edit, pa
     ("override", "field"),
     [
         ("motion=[{dof: sway, amplitude_m: 0.01, omega_rad_s: 3.62}]", "motion"),
-        ("layers=[{fluid: water, depth_m: 0.05}, {fluid: diesel, depth_m: 0.05}]", "layers"),
-        ("blocks=[{fluid: diesel, x_m: [0.0, 0.05], y_m: [0.1, 0.15]}]", "layers"),
         ("ramp={duration_s: 1.0}", "ramp"),
-        ("interfacial_tension_n_m={diesel/water: 0.03}", "interfacial_tension_n_m"),
-        ("physics.surface_tension=on", "physics.surface_tension"),
-        ("physics.density_smoothing=on", "physics.density_smoothing"),
-        ("physics.viscosity_mean=arithmetic", "physics.viscosity_mean"),
-        ("probes.1.interface=diesel/water", "probes.1.interface"),
     ],
 )
 def test_later_features_validate_but_do_not_run(write_case, tmp_path, override, field):

@@ -16,7 +16,7 @@ from conftest import CASES, MINIMAL_CASE, run_slosh
 RUN_KEYS = {
     "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame",
     "pressure", "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
-    "phase_seconds", "reference", "snapshots",
+    "phase_seconds", "reference", "snapshots", "wrong_side",
 }  # fmt: skip
 SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind"]
 
@@ -46,6 +46,7 @@ def test_run_writes_the_output_layout(write_case, tmp_path):
     assert record["cg_iterations_max"] >= record["cg_iterations_mean"] > 0
     assert record["phase_seconds"] and record["snapshots"] == 4
     assert record["models"]["viscosity"]["enabled"] and "auto" in record["models"]["viscosity"]["why"]
+    assert record["wrong_side"] == {"water": 0}
 
     frames = [pq.read_table(out / "snapshots" / f"{k:06d}.parquet") for k in range(4)]
     assert all(f.column_names == SNAPSHOT_COLUMNS for f in frames)

@@ -11,7 +11,7 @@ from slosh.scene import build_scene, core_params
 CORE_DEFAULTS = {
     "gravity_m_s2": [0.0, -9.81], "radius_number_density": 2.1, "radius_gradient": 2.1,
     "radius_laplacian": 3.1, "neighbour_skin": 0.2, "gamma": 0.01, "surface_alpha": 0.9,
-    "surface_beta1": 0.8, "surface_beta2": 0.97, "viscosity": True, "collision": True,
+    "surface_beta1": 0.8, "surface_beta2": 0.97, "viscosity": True, "viscosity_mean": "harmonic", "collision": True,
     "collision_distance": 0.5, "collision_epsilon": 0.5, "ppe_rel_tolerance": 1e-7,
     "ppe_max_iterations": 2000, "dt_s": 0.0, "courant": 0.2, "viscous_number": 0.125,
     "dt_max_s": 1e-3, "threads": 0,

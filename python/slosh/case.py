@@ -68,6 +68,8 @@ Count = Annotated[int, BeforeValidator(_reject_bool), Field(gt=0)]
 Point = tuple[Real, Real]
 Switch = Annotated[Literal["auto", "on", "off"], BeforeValidator(_switch)]
 """A model switch: `auto` lets the front-end decide from the scene (recorded in run.json)."""
+OnOff = Annotated[Literal["on", "off"], BeforeValidator(_switch)]
+"""A switch without `auto`: the scene cannot tell whether the user wants it."""
 
 
 class StrictModel(BaseModel):
@@ -246,10 +248,12 @@ class Physics(StrictModel):
     surface_beta1: Fraction | None = None  # neighbour-count thresholds of eqs. (11)-(12)
     surface_beta2: Fraction | None = None
     gravity_m_s2: Positive | None = None  # magnitude, along -y
-    # Multiphase models (not supported yet unless left at auto / unset).
+    # Multiphase models: eq. (14) smoothing, eqs. (15)-(16) mean, CSF/CCSF eqs. (17)-(22).
     surface_tension: Switch = "auto"
     density_smoothing: Switch = "auto"
     viscosity_mean: Literal["harmonic", "arithmetic"] | None = None
+    surface_tension_radius: Radius | None = None  # Gaussian smoothing radius r_s of eq. (20)
+    free_surface_tension: OnOff = "off"  # also apply each liquid's tension against air at the free surface
 
     @model_validator(mode="after")
     def _betas_ordered(self) -> Physics:
@@ -259,6 +263,12 @@ class Physics(StrictModel):
             and self.surface_beta1 > self.surface_beta2
         ):
             raise ValueError("surface_beta1 must not exceed surface_beta2")
+        return self
+
+    @model_validator(mode="after")
+    def _free_surface_tension_needs_the_model(self) -> Physics:
+        if self.free_surface_tension == "on" and self.surface_tension == "off":
+            raise ValueError("free_surface_tension on needs surface_tension on or auto")
         return self
 
 
@@ -294,7 +304,7 @@ class ElevationProbe(StrictModel):
     name: str
     kind: Literal["elevation"]
     x_m: Real
-    interface: str = "free_surface"  # or "fluid_a/fluid_b" (not supported yet)
+    interface: str = "free_surface"  # or "upper/lower", two fluids meeting in the tank
 
 
 class PressureProbe(StrictModel):
@@ -325,7 +335,7 @@ class Case(StrictModel):
     layers: list[Layer] = []
     blocks: list[Block] = []
     fluids: dict[str, Fluid] = {}
-    interfacial_tension_n_m: dict[str, Positive] = {}  # per pair "a/b" (not supported yet)
+    interfacial_tension_n_m: dict[str, Positive] = {}  # per pair "a/b", either order
     motion: list[Motion] = []  # components applied together (not supported yet)
     ramp: Ramp | None = None  # (not supported yet)
     resolution: Resolution
@@ -344,6 +354,16 @@ class Case(StrictModel):
     def fluid_table(self) -> dict[str, FluidProperties]:
         """The built-in fluids with the case's own added or replacing them."""
         return BUILTIN_FLUIDS | {name: f.properties() for name, f in self.fluids.items()}
+
+    def layer_interfaces(self) -> list[tuple[str, str, float]]:
+        """(upper fluid, lower fluid, rest height m) of each boundary between layers of different fluids."""
+        out = []
+        bottom = 0.0
+        for below, above in zip(self.layers, self.layers[1:], strict=False):
+            bottom += below.depth_m
+            if below.fluid != above.fluid:
+                out.append((above.fluid, below.fluid, bottom))
+        return out
 
     def resolved(self) -> dict[str, Any]:
         """The case with every default filled in, as plain JSON-able data."""
@@ -452,8 +472,14 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
             )
             break
 
+    pairs: set[frozenset[str]] = set()
     for pair in case.interfacial_tension_n_m:
-        issues.extend(_pair_issues(f"interfacial_tension_n_m.{pair}", pair, fluids))
+        path = f"interfacial_tension_n_m.{pair}"
+        found = _pair_issues(path, pair, fluids)
+        issues.extend(found)
+        if not found and frozenset(pair.split("/")) in pairs:
+            issues.append((path, f"the pair {pair!r} is given twice (a tension does not depend on the order)"))
+        pairs.add(frozenset(pair.split("/")))
 
     seen: set[str] = set()
     for i, probe in enumerate(case.probes):
@@ -465,8 +491,33 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
         if isinstance(probe, PressureProbe):
             inside(f"probes.{i}.y_m", probe.y_m, 0.0, height, "the height")
         if isinstance(probe, ElevationProbe) and probe.interface != "free_surface":
-            issues.extend(_pair_issues(f"probes.{i}.interface", probe.interface, fluids))
+            path = f"probes.{i}.interface"
+            found = _pair_issues(path, probe.interface, fluids)
+            issues.extend(found or _interface_issues(path, probe.interface, case))
     return issues
+
+
+def _interface_issues(path: str, pair: str, case: Case) -> list[tuple[str, str]]:
+    """An interface probe must name two fluids that meet: adjacent layers (upper/lower) or a block's fluid."""
+    upper, lower = pair.split("/")
+    in_layers = [layer.fluid for layer in case.layers]
+    in_blocks = {block.fluid for block in case.blocks}
+    in_tank = set(in_layers) | in_blocks
+    absent = [n for n in (upper, lower) if n not in in_tank]
+    if absent:
+        held = ", ".join(sorted(in_tank))
+        return [(path, f"fluid {absent[0]!r} is not in the tank (its layers and blocks hold {held})")]
+    if upper in in_blocks or lower in in_blocks:
+        return []  # a block may sit anywhere: the probe looks for the transition where it is
+    adjacent = [f"{a}/{b}" for a, b, _ in case.layer_interfaces()]
+    if pair in adjacent:
+        return []
+    stack = ", ".join(in_layers)
+    if f"{lower}/{upper}" in adjacent:
+        reason = f"{pair!r} names the lower fluid first; an interface is 'upper/lower': use '{lower}/{upper}'"
+    else:
+        reason = f"{upper} and {lower} are not adjacent in the layer stack (bottom to top: {stack})"
+    return [(path, f"{reason}; the interfaces are {', '.join(adjacent) or 'none'}")]
 
 
 def _pair_issues(path: str, pair: str, fluids: dict[str, FluidProperties]) -> list[tuple[str, str]]:

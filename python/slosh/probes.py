@@ -25,6 +25,21 @@ ELEVATION_METHOD = (
     "strip reads a surface at the floor (0 m). The rest height is the lowest surface of the "
     "initial particles."
 )
+INTERFACE_RUN_BINS = 2
+"""Bins of each phase needed on either side of an interface: a stray particle or two is not one."""
+
+INTERFACE_METHOD = (
+    "fluid particles of the two named phases with |x - x_m| < spacing are binned along y in "
+    "bins one spacing tall from the floor; a bin belongs to the phase with more particles in it "
+    "(empty and tied bins are skipped); an interface is where at least "
+    f"{INTERFACE_RUN_BINS} lower-phase bins are followed by at least {INTERFACE_RUN_BINS} "
+    "upper-phase bins (fewer where the strip's particles of those phases end), at the midpoint "
+    "between the highest lower-phase particle of the last lower bin and the lowest upper-phase "
+    "particle of the first upper bin; the interface nearest the rest height is reported, minus "
+    "the rest height. A strip holding only the lower phase reads its top plus half a spacing, "
+    "only the upper phase its bottom minus half a spacing; NaN when it holds neither, or no "
+    "transition. The rest height is the lowest interface of the initial particles."
+)
 PRESSURE_METHOD = (
     "gauge pressure: average of fluid and wall particle pressures within radius_m of "
     "(x_m, y_m), weighted by 1 - r / radius_m; NaN when no such particle"
@@ -57,6 +72,51 @@ def surface_height(position: np.ndarray, kind: np.ndarray, x_m: float, spacing_m
     return float(heights[np.argmin(np.abs(heights - near_m))])
 
 
+def interface_heights(y_lower: np.ndarray, y_upper: np.ndarray, spacing_m: float) -> np.ndarray:
+    """Heights (m) of every interface in a strip with lower-phase particles at `y_lower`, upper at `y_upper`.
+
+    See INTERFACE_METHOD; an array holding NaN when there is none.
+    """
+    if y_upper.size == 0:
+        return np.array([y_lower.max() + spacing_m / 2 if y_lower.size else math.nan])
+    if y_lower.size == 0:
+        return np.array([y_upper.min() - spacing_m / 2])
+    bin_lower = np.maximum(np.floor(y_lower / spacing_m), 0).astype(np.int64)
+    bin_upper = np.maximum(np.floor(y_upper / spacing_m), 0).astype(np.int64)
+    n_bins = max(bin_lower.max(), bin_upper.max()) + 1
+    side = np.sign(np.bincount(bin_lower, minlength=n_bins) - np.bincount(bin_upper, minlength=n_bins))
+    decided = np.flatnonzero(side != 0)  # +1: a lower-phase bin, -1: an upper-phase bin
+    seq = side[decided]
+    heights = []
+    run = INTERFACE_RUN_BINS
+    for k in np.flatnonzero((seq[:-1] > 0) & (seq[1:] < 0)):
+        if np.all(seq[max(0, k - run + 1) : k + 1] > 0) and np.all(seq[k + 1 : k + 1 + run] < 0):
+            top = y_lower[bin_lower == decided[k]].max()
+            bottom = y_upper[bin_upper == decided[k + 1]].min()
+            heights.append((top + bottom) / 2)
+    return np.array(heights or [math.nan])
+
+
+def interface_height(
+    position: np.ndarray,
+    kind: np.ndarray,
+    phase: np.ndarray,
+    upper: int,
+    lower: int,
+    x_m: float,
+    spacing_m: float,
+    near_m: float,
+) -> float:
+    """Height (m) of the interface between phases `upper` and `lower` on the line x = x_m nearest `near_m`."""
+    strip = (kind == FLUID) & (np.abs(position[:, 0] - x_m) < spacing_m)
+    y = position[:, 1]
+    heights = interface_heights(y[strip & (phase == lower)], y[strip & (phase == upper)], spacing_m)
+    distance = np.abs(heights - near_m)
+    if np.all(np.isnan(distance)):
+        return math.nan
+    return float(heights[np.nanargmin(distance)])
+
+
 def probe_pressure(
     position: np.ndarray, kind: np.ndarray, pressure: np.ndarray, x_m: float, y_m: float, radius_m: float
 ) -> float:
@@ -87,15 +147,51 @@ class ProbeColumn:
 
 
 class ProbeSet:
-    """The probes of a case, with rest heights taken from the initial particles."""
+    """The probes of a case, with rest heights taken from the initial particles.
 
-    def __init__(self, probes: list[Probe], spacing_m: float, position: np.ndarray, kind: np.ndarray):
+    `phase` holds the particles' phase indices and `phases` the fluid names they index (needed
+    by interface probes only; by default every particle is of phase 0).
+    """
+
+    def __init__(
+        self,
+        probes: list[Probe],
+        spacing_m: float,
+        position: np.ndarray,
+        kind: np.ndarray,
+        phase: np.ndarray | None = None,
+        phases: list[str] | None = None,
+    ):
         self._probes = list(probes)
         self._spacing = spacing_m
+        phases = phases or []
+        self._pairs: list[tuple[int, int] | None] = []
+        for p in self._probes:
+            if isinstance(p, ElevationProbe) and p.interface != "free_surface":
+                upper, lower = p.interface.split("/")
+                if upper not in phases or lower not in phases:
+                    raise ValueError(f"probe {p.name}: {p.interface} names a fluid not among the phases {phases}")
+                self._pairs.append((phases.index(upper), phases.index(lower)))
+            else:
+                self._pairs.append(None)
+        phase = np.zeros(len(kind), dtype=np.uint32) if phase is None else phase
         self._rest = [
-            surface_height(position, kind, p.x_m, spacing_m, near_m=0.0) if isinstance(p, ElevationProbe) else 0.0
-            for p in self._probes
+            self._elevation(p, pair, position, kind, phase, near_m=0.0) if isinstance(p, ElevationProbe) else 0.0
+            for p, pair in zip(self._probes, self._pairs, strict=True)
         ]
+
+    def _elevation(
+        self,
+        probe: ElevationProbe,
+        pair: tuple[int, int] | None,
+        position: np.ndarray,
+        kind: np.ndarray,
+        phase: np.ndarray,
+        near_m: float,
+    ) -> float:
+        if pair is None:
+            return surface_height(position, kind, probe.x_m, self._spacing, near_m)
+        return interface_height(position, kind, phase, *pair, probe.x_m, self._spacing, near_m)
 
     def radius(self, probe: PressureProbe) -> float:
         """Averaging radius of a pressure probe, m (default two spacings)."""
@@ -105,10 +201,11 @@ class ProbeSet:
     def columns(self) -> list[ProbeColumn]:
         """Name, unit and measurement description of each probe, in case order."""
         out = []
-        for probe, rest in zip(self._probes, self._rest, strict=False):
+        for probe, pair, rest in zip(self._probes, self._pairs, self._rest, strict=True):
             fields = probe.model_dump(mode="json")
             if isinstance(probe, ElevationProbe):
-                out.append(ProbeColumn(probe.name, "m", fields | {"rest_height_m": rest, "method": ELEVATION_METHOD}))
+                method = ELEVATION_METHOD if pair is None else INTERFACE_METHOD
+                out.append(ProbeColumn(probe.name, "m", fields | {"rest_height_m": rest, "method": method}))
             elif isinstance(probe, PressureProbe):
                 fields["radius_m"] = self.radius(probe)
                 out.append(ProbeColumn(probe.name, "Pa", fields | {"method": PRESSURE_METHOD}))
@@ -116,12 +213,15 @@ class ProbeSet:
                 out.append(ProbeColumn(probe.name, "m", fields | {"method": FRONT_METHOD}))
         return out
 
-    def sample(self, position: np.ndarray, kind: np.ndarray, pressure: np.ndarray) -> list[float]:
+    def sample(
+        self, position: np.ndarray, kind: np.ndarray, pressure: np.ndarray, phase: np.ndarray | None = None
+    ) -> list[float]:
         """Every probe's reading for one particle state, in case order."""
+        phase = np.zeros(len(kind), dtype=np.uint32) if phase is None else phase
         values = []
-        for probe, rest in zip(self._probes, self._rest, strict=False):
+        for probe, pair, rest in zip(self._probes, self._pairs, self._rest, strict=True):
             if isinstance(probe, ElevationProbe):
-                values.append(surface_height(position, kind, probe.x_m, self._spacing, near_m=rest) - rest)
+                values.append(self._elevation(probe, pair, position, kind, phase, near_m=rest) - rest)
             elif isinstance(probe, PressureProbe):
                 values.append(probe_pressure(position, kind, pressure, probe.x_m, probe.y_m, self.radius(probe)))
             elif isinstance(probe, FrontProbe):

@@ -17,6 +17,7 @@ import yaml
 
 from ._version import __version__
 from .case import Case
+from .diagnostics import layer_bands, wrong_side
 from .kinds import FLUID, KIND_NAMES
 from .output import FRAME, ProbeLog, prepare_output, write_run_json, write_snapshot
 from .probes import ProbeSet
@@ -60,7 +61,7 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
         echo(_header(case, record, out_dir))
 
     case_text = yaml.safe_dump(case.resolved(), sort_keys=False)
-    probes = ProbeSet(case.probes, spacing, tank["position"], tank["kind"])
+    probes = ProbeSet(case.probes, spacing, tank["position"], tank["kind"], tank["phase"], scene.phases)
     log = ProbeLog(out_dir, probes.columns, case_text)
     started = time.monotonic()
     frames = 0
@@ -71,7 +72,7 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
         frames += 1
 
     def sample() -> None:
-        log.add(sim.time_s, probes.sample(sim.position, sim.kind, sim.pressure))
+        log.add(sim.time_s, probes.sample(sim.position, sim.kind, sim.pressure, sim.phase))
 
     record["status"] = "failed"  # replaced below unless an unexpected error escapes
     try:
@@ -91,6 +92,7 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
     finally:
         log.merge()
         record.update(_totals(sim, time.monotonic() - started, frames))
+        record["wrong_side"] = _wrong_side(case, scene, sim)
         write_run_json(out_dir, record)
     return RunResult(record["status"], out_dir, record)
 
@@ -138,7 +140,17 @@ def _initial_record(case: Case, scene: Scene, tank: dict[str, np.ndarray]) -> di
         "frame": FRAME,
         "pressure": "gauge, Pa",
         "diagnostic": None,
+        "wrong_side": None,
     }
+
+
+def _wrong_side(case: Case, scene: Scene, sim: Any) -> dict[str, int] | None:
+    """Per phase, particles more than two spacings past their layer's interfaces; None unless layered."""
+    bands = layer_bands(case, scene.phases)
+    if bands is None:
+        return None
+    counts = wrong_side(sim.position, sim.kind, sim.phase, bands)
+    return dict(zip(scene.phases, counts, strict=True))
 
 
 def _totals(sim: Any, wall_s: float, frames: int) -> dict[str, Any]:

@@ -1,6 +1,8 @@
 """From a validated case to what the core takes: regions, phases, parameters and model choices.
 
-This is also where features the solver does not have yet are refused, by field path.
+Each `auto` switch is decided here from the scene, and the decision and its reason go to
+run.json's `models`. The multiphase parameters are passed only to a core that has them (see
+`MULTIPHASE_PARAMS`); a model asked for `on` that the installed core lacks is refused by field.
 """
 
 from __future__ import annotations
@@ -9,8 +11,9 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .case import Case, ElevationProbe
+from .case import Case
 from .errors import CaseError
+from .fluids import FluidProperties, antonov_tension
 
 # Case physics keys that map one to one onto core parameters of the same name.
 _PHYSICS_PARAMS = (
@@ -25,6 +28,24 @@ _PHYSICS_PARAMS = (
     "surface_beta2",
 )
 _RADII = ("radius_number_density", "radius_gradient", "radius_laplacian")
+
+MULTIPHASE_PARAMS = (
+    "density_smoothing",
+    "surface_tension",
+    "surface_tension_radius",
+    "interfacial_tension_n_m",
+    "free_surface_tension_n_m",
+)
+"""Core parameters that only a core with the multiphase models has; left out for an older core."""
+
+BOND_LIMIT = 1000.0
+"""Surface tension is switched on by `auto` when an interface's Bond number is below this.
+
+Bo = delta_rho g L^2 / sigma with L the tank length compares gravity with capillarity at the
+scale of the tank's sloshing modes; at Bo = 1000 the capillary correction to a mode-1 wave's
+frequency, about (pi^2 / Bo)^(1/2) relative, is 10%, so below it surface tension shapes the
+flow and above it its cost buys nothing.
+"""
 
 
 @dataclass(frozen=True)
@@ -47,6 +68,19 @@ class Scene:
     models: dict[str, dict[str, Any]]
 
 
+@dataclass(frozen=True)
+class Interface:
+    """Two phases whose regions touch, with what the `auto` decisions need."""
+
+    name: str  # "upper/lower" for a boundary between layers, else the phases in table order
+    phases: tuple[int, int]
+    density_ratio: float  # heavier over lighter
+    delta_rho_kg_m3: float
+    sigma_n_m: float
+    sigma_source: str
+    bond_number: float  # delta_rho g L^2 / sigma, L the tank length; inf where sigma = 0
+
+
 def check_supported(case: Case) -> None:
     """Raise CaseError naming every feature of the case that the solver cannot run yet."""
     issues: list[tuple[str, str]] = []
@@ -54,30 +88,86 @@ def check_supported(case: Case) -> None:
     def refuse(path: str, what: str) -> None:
         issues.append((path, f"not supported yet: {path} ({what})"))
 
-    fluids = {region.fluid for region in (*case.layers, *case.blocks)}
-    if len(fluids) > 1:
-        refuse("layers" if case.layers else "blocks", f"{len(fluids)} different fluids make a multiphase scene")
     if case.motion:
         refuse("motion", "a moving tank")
     if case.ramp is not None:
         refuse("ramp", "a ramp of the tank motion")
-    if case.interfacial_tension_n_m:
-        refuse("interfacial_tension_n_m", "interfacial tension between fluids")
-    if case.physics.surface_tension == "on":
-        refuse("physics.surface_tension", "a surface tension model")
-    if case.physics.density_smoothing == "on":
-        refuse("physics.density_smoothing", "density smoothing across interfaces")
-    if case.physics.viscosity_mean is not None:
-        refuse("physics.viscosity_mean", "the viscosity mean across interfaces")
-    for i, probe in enumerate(case.probes):
-        if isinstance(probe, ElevationProbe) and probe.interface != "free_surface":
-            refuse(f"probes.{i}.interface", "elevation of an interface between fluids")
     if issues:
         raise CaseError(case.source, issues)
 
 
+def phase_names(case: Case) -> list[str]:
+    """The phase table: the distinct fluids of the layers (bottom to top) then the blocks, in order of use."""
+    return list(dict.fromkeys(region.fluid for region in (*case.layers, *case.blocks)))
+
+
+def regions(case: Case, phases: list[str]) -> list[tuple[float, float, float, float, int]]:
+    """(x0, x1, y0, y1, phase) of the layers, bottom up, then the blocks, m."""
+    out = []
+    bottom = 0.0
+    for layer in case.layers:
+        out.append((0.0, case.tank.length_m, bottom, bottom + layer.depth_m, phases.index(layer.fluid)))
+        bottom += layer.depth_m
+    for block in case.blocks:
+        out.append((*block.x_m, *block.y_m, phases.index(block.fluid)))
+    return out
+
+
+def interfaces(case: Case, phases: list[str], gravity_m_s2: float) -> list[Interface]:
+    """Every pair of phases whose regions share an edge or overlap (a block may hide part of a layer)."""
+    fluids = case.fluid_table()
+    layer_names = {frozenset((upper, lower)): f"{upper}/{lower}" for upper, lower, _ in case.layer_interfaces()}
+    rects = regions(case, phases)
+    pairs = sorted(
+        {
+            tuple(sorted((a[4], b[4])))
+            for i, a in enumerate(rects)
+            for b in rects[i + 1 :]
+            if a[4] != b[4] and a[0] <= b[1] and b[0] <= a[1] and a[2] <= b[3] and b[2] <= a[3]
+        }
+    )
+    return [_interface(case, phases[i], phases[j], (i, j), fluids, layer_names, gravity_m_s2) for i, j in pairs]
+
+
+def _interface(
+    case: Case,
+    a: str,
+    b: str,
+    indices: tuple[int, int],
+    fluids: dict[str, FluidProperties],
+    layer_names: dict[frozenset[str], str],
+    gravity_m_s2: float,
+) -> Interface:  # fmt: skip
+    fa, fb = fluids[a], fluids[b]
+    sigma, source = pair_tension(case, a, b)
+    delta_rho = abs(fa.density_kg_m3 - fb.density_kg_m3)
+    bond = delta_rho * gravity_m_s2 * case.tank.length_m**2 / sigma if sigma > 0 else math.inf
+    return Interface(
+        name=layer_names.get(frozenset((a, b)), f"{a}/{b}"),
+        phases=indices,
+        density_ratio=max(fa.density_kg_m3, fb.density_kg_m3) / min(fa.density_kg_m3, fb.density_kg_m3),
+        delta_rho_kg_m3=delta_rho,
+        sigma_n_m=sigma,
+        sigma_source=source,
+        bond_number=bond,
+    )
+
+
+def pair_tension(case: Case, a: str, b: str) -> tuple[float, str]:
+    """Interfacial tension of fluids `a` and `b`, N/m, and where it comes from: the case, else Antonov's rule."""
+    given = {frozenset(pair.split("/")): value for pair, value in case.interfacial_tension_n_m.items()}
+    if frozenset((a, b)) in given:
+        return given[frozenset((a, b))], "interfacial_tension_n_m in the case"
+    fluids = case.fluid_table()
+    sigma = antonov_tension(fluids[a].surface_tension_n_m, fluids[b].surface_tension_n_m)
+    return sigma, "estimate |sigma_a - sigma_b| from the tensions against air (Antonov's rule)"
+
+
 def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
-    """The core's parameter dict (its `defaults` overridden by the case) and the `auto` decisions."""
+    """The core's parameter dict (its `defaults` overridden by the case) and the `auto` decisions.
+
+    Raises CaseError for a model set `on` that the core in `defaults` does not have.
+    """
     params = dict(defaults)
     physics, solver, step = case.physics, case.solver, case.solver.time_step
 
@@ -98,19 +188,87 @@ def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], d
     put("courant", step.courant)
     put("viscous_number", step.viscous_number)
     put("dt_max_s", step.dt_max_s)
+    put("viscosity_mean", physics.viscosity_mean)
 
+    phases = phase_names(case)
+    gravity = math.hypot(*params["gravity_m_s2"])
+    contacts = interfaces(case, phases, gravity)
     models = {
-        "viscosity": _decide(physics.viscosity, "the viscous term is cheap and every fluid has a viscosity"),
-        "collision": _decide(physics.collision, "it keeps particles from clustering in splashes and near walls"),
+        "viscosity": _decide(physics.viscosity, True, "the viscous term is cheap and every fluid has a viscosity"),
+        "collision": _decide(physics.collision, True, "it keeps particles from clustering in splashes and near walls"),
+        "density_smoothing": _decide(physics.density_smoothing, *_smoothing_auto(phases, contacts)),
+        "surface_tension": _decide(physics.surface_tension, *_surface_tension_auto(case, contacts)),
+        "viscosity_mean": {
+            "setting": params["viscosity_mean"],
+            "why": "set in the case" if physics.viscosity_mean else "the core's default (eq. 16, harmonic mean)",
+        },
     }
-    for key, decision in models.items():
-        put(key, decision["enabled"])
+    models["surface_tension"]["interfaces"] = [
+        {
+            "interface": c.name,
+            "density_ratio": c.density_ratio,
+            "delta_rho_kg_m3": c.delta_rho_kg_m3,
+            "sigma_n_m": c.sigma_n_m,
+            "sigma_source": c.sigma_source,
+            "bond_number": c.bond_number,
+        }
+        for c in contacts
+    ]
+    for key in ("viscosity", "collision"):
+        put(key, models[key]["enabled"])
+
+    issues = []
+    for key in ("density_smoothing", "surface_tension"):
+        decision = models[key]
+        if key in params:
+            params[key] = decision["enabled"]
+        elif decision["setting"] == "on":
+            issues.append((f"physics.{key}", "on, but the installed solver core has no such model yet"))
+        elif decision["enabled"]:
+            decision["enabled"] = False
+            decision["why"] += "; but the installed solver core has no such model yet, so it is off"
+    if issues:
+        raise CaseError(case.source, issues)
+
+    fluids = case.fluid_table()
+    # Every pair, touching or not: phases apart at the start may meet later.
+    tension = [[0.0 if a == b else pair_tension(case, a, b)[0] for b in phases] for a in phases]
+    free = [fluids[n].surface_tension_n_m if physics.free_surface_tension == "on" else 0.0 for n in phases]
+    for key, value in (
+        ("surface_tension_radius", physics.surface_tension_radius),
+        ("interfacial_tension_n_m", tension),
+        ("free_surface_tension_n_m", free),
+    ):
+        if key in params and value is not None:
+            params[key] = value
     return params, models
 
 
-def _decide(switch: str, why_on: str) -> dict[str, Any]:
+def _smoothing_auto(phases: list[str], contacts: list[Interface]) -> tuple[bool, str]:
+    if len(phases) == 1:
+        return False, "one phase: there is no interface to smooth across"
+    jumps = [c for c in contacts if c.density_ratio > 1.0]
+    if not jumps:
+        return False, "no two touching phases differ in density"
+    listed = ", ".join(f"{c.name} (density ratio {c.density_ratio:.4g})" for c in jumps)
+    return True, f"the density jumps at {listed}"
+
+
+def _surface_tension_auto(case: Case, contacts: list[Interface]) -> tuple[bool, str]:
+    if case.physics.free_surface_tension == "on":
+        return True, "physics.free_surface_tension is on"
+    if not contacts:
+        return False, "no liquid-liquid interface, and free-surface tension is off (physics.free_surface_tension)"
+    bonds = ", ".join(f"{c.name} Bo = {c.bond_number:.3g}" for c in contacts)
+    rule = f"Bond number delta_rho g L^2 / sigma (L = {case.tank.length_m:g} m, the tank length)"
+    if any(c.bond_number < BOND_LIMIT for c in contacts):
+        return True, f"an interface has {rule} below {BOND_LIMIT:g}: {bonds}"
+    return False, f"every interface has {rule} of at least {BOND_LIMIT:g}: {bonds}"
+
+
+def _decide(switch: str, auto_on: bool, why_auto: str) -> dict[str, Any]:
     if switch == "auto":
-        return {"enabled": True, "setting": "auto", "why": f"auto: on, as {why_on}"}
+        return {"enabled": auto_on, "setting": "auto", "why": f"auto: {'on' if auto_on else 'off'}: {why_auto}"}
     return {"enabled": switch == "on", "setting": switch, "why": "set in the case"}
 
 
@@ -118,29 +276,21 @@ def build_scene(case: Case, defaults: dict[str, Any]) -> Scene:
     """The core's inputs for `case`, with `defaults` the core's `default_params()`; CaseError if unsupported."""
     check_supported(case)
     fluid_table = case.fluid_table()
-    phases: list[str] = []
-    for region in (*case.layers, *case.blocks):
-        if region.fluid not in phases:
-            phases.append(region.fluid)
-    length, height = case.tank.length_m, case.tank.height_m
-    regions = []
-    bottom = 0.0
-    for layer in case.layers:
-        regions.append((0.0, length, bottom, bottom + layer.depth_m, phases.index(layer.fluid)))
-        bottom += layer.depth_m
-    for block in case.blocks:
-        regions.append((*block.x_m, *block.y_m, phases.index(block.fluid)))
+    phases = phase_names(case)
     params, models = core_params(case, defaults)
+    radii = [params[key] for key in _RADII]
+    if params.get("surface_tension") and "surface_tension_radius" in params:
+        radii.append(params["surface_tension_radius"])
     return Scene(
         phases=phases,
         phase_table=[
             {"density_kg_m3": fluid_table[n].density_kg_m3, "viscosity_pa_s": fluid_table[n].viscosity_pa_s}
             for n in phases
         ],
-        regions=regions,
+        regions=regions(case, phases),
         baffles=[(b.x_m, b.height_m, b.thickness_m) for b in case.tank.baffles],
-        wall_layers=math.ceil(max(params[key] for key in _RADII) - 1e-9),
-        domain_m=(0.0, length, 0.0, height),
+        wall_layers=math.ceil(max(radii) - 1e-9),
+        domain_m=(0.0, case.tank.length_m, 0.0, case.tank.height_m),
         params=params,
         models=models,
     )

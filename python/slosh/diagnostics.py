@@ -1,0 +1,64 @@
+"""Diagnostics of a particle state against the scene it started from (pure NumPy).
+
+`wrong_side` counts particles that crossed an interface of a layered scene: the measure of
+phases mixing or penetrating (a particle moved across by more than two spacings).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .case import Case
+from .kinds import FLUID
+
+WRONG_SIDE_SPACINGS = 2.0
+"""How far past its interface (in spacings) a particle must be to count as on the wrong side."""
+
+WRONG_SIDE_METHOD = (
+    f"fluid particles of a phase lower than {WRONG_SIDE_SPACINGS:g} spacings below the rest height "
+    f"of the interface under their layer, or higher than {WRONG_SIDE_SPACINGS:g} spacings above "
+    "the one over it (tank frame; the floor and the free surface bound nothing; a phase in "
+    "several layers may be in any of them); layered scenes only"
+)
+
+
+def layer_bands(case: Case, phases: list[str]) -> list[list[tuple[float, float]]] | None:
+    """Per phase, the height bands (m) its particles may occupy; None for a scene with blocks.
+
+    A band is a run of layers of one fluid widened by WRONG_SIDE_SPACINGS spacings past each
+    interface; the bottom run reaches down and the top run up without bound.
+    """
+    if case.blocks or not case.layers:
+        return None
+    margin = WRONG_SIDE_SPACINGS * case.resolution.spacing_m
+    runs: list[list] = []  # [fluid, bottom, top] of consecutive layers of one fluid
+    bottom = 0.0
+    for layer in case.layers:
+        if runs and runs[-1][0] == layer.fluid:
+            runs[-1][2] += layer.depth_m
+        else:
+            runs.append([layer.fluid, bottom, bottom + layer.depth_m])
+        bottom += layer.depth_m
+    bands: list[list[tuple[float, float]]] = [[] for _ in phases]
+    for k, (fluid, low, high) in enumerate(runs):
+        lower = -math.inf if k == 0 else low - margin
+        upper = math.inf if k == len(runs) - 1 else high + margin
+        bands[phases.index(fluid)].append((lower, upper))
+    return bands
+
+
+def wrong_side(
+    position: np.ndarray, kind: np.ndarray, phase: np.ndarray, bands: list[list[tuple[float, float]]]
+) -> list[int]:
+    """Per phase, the number of fluid particles outside every band of their phase (see WRONG_SIDE_METHOD)."""
+    y = position[:, 1]
+    counts = []
+    for p, phase_bands in enumerate(bands):
+        mine = (kind == FLUID) & (phase == p)
+        inside = np.zeros(len(y), dtype=bool)
+        for low, high in phase_bands:
+            inside |= (y >= low) & (y <= high)
+        counts.append(int(np.sum(mine & ~inside)))
+    return counts
