@@ -10,6 +10,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 from conftest import CASES, run_slosh
+from slosh import _core, load_case
 
 RHO, G = 1000.0, 9.81
 
@@ -71,3 +72,72 @@ def test_dam_break_front_follows_martin_and_moyce(tmp_path):
     worst = int(np.argmax(error))
     at = f"T = {T[window][worst]:.2f}: Z = {Z[window][worst]:.3f} against {expected[worst]:.3f}"
     assert error.max() < 0.10, f"front off by {error.max():.1%} at {at}"
+
+
+HAS_MULTIPHASE = "density_smoothing" in _core.default_params()
+needs_multiphase = pytest.mark.skipif(
+    not HAS_MULTIPHASE, reason="the installed core has no multiphase models (no density_smoothing in default_params)"
+)
+
+
+def layered_pressure(case, y: float) -> float:
+    """Hydrostatic gauge pressure at height y under the case's layers, Pa: sum of rho_i g h_i above y."""
+    fluids = case.fluid_table()
+    bottom, p = 0.0, 0.0
+    for layer in case.layers:
+        top = bottom + layer.depth_m
+        p += fluids[layer.fluid].density_kg_m3 * G * max(0.0, top - max(bottom, y))
+        bottom = top
+    return p
+
+
+@pytest.fixture(scope="module")
+def three_layer_rest(tmp_path_factory):
+    out = tmp_path_factory.mktemp("three_layer_rest") / "out"
+    record, probes = run_case(out, CASES / "three_layer_rest.yaml")
+    snapshots = [pq.read_table(p).to_pydict() for p in sorted((out / "snapshots").glob("*.parquet"))]
+    return load_case(CASES / "three_layer_rest.yaml"), record, probes, snapshots
+
+
+@needs_multiphase
+def test_three_layer_rest_pressures_are_hydrostatic(three_layer_rest):
+    case, record, probes, _ = three_layer_rest
+    assert case.time.end_s >= 3.0 and record["models"]["density_smoothing"]["enabled"]
+    window = probes["t_s"] >= case.time.end_s - 1.0 - 1e-9
+    readings = []
+    for name, tolerance in (("P_bottom", 0.02), ("P_WD", 0.03), ("P_CW", 0.03)):
+        y = next(p.y_m for p in case.probes if p.name == name)
+        theory = layered_pressure(case, y)
+        mean = probes[name][window].mean()
+        readings.append((name, mean, theory, abs(mean - theory) / theory, tolerance))
+    assert all(error < tol for *_, error, tol in readings), "; ".join(
+        f"{n}: {m:.1f} Pa vs {t:.1f} Pa ({e:.2%}, limit {tol:.0%})" for n, m, t, e, tol in readings
+    )
+
+
+@needs_multiphase
+def test_three_layer_rest_interfaces_stay_put(three_layer_rest):
+    case, _, probes, _ = three_layer_rest
+    spacing = case.resolution.spacing_m
+    names = [p.name for p in case.probes if getattr(p, "interface", "free_surface") != "free_surface"]
+    drift = {name: float(np.nanmax(np.abs(probes[name]))) for name in names}
+    assert all(np.isfinite(probes[name]).all() for name in names)
+    assert max(drift.values()) < spacing, f"largest interface excursion (m) per probe: {drift}"
+
+
+@needs_multiphase
+def test_three_layer_rest_phases_do_not_mix(three_layer_rest):
+    from slosh.diagnostics import layer_bands, wrong_side
+
+    case, record, _, snapshots = three_layer_rest
+    phases = record["phases"]
+    bands = layer_bands(case, phases)
+    fluid_count = record["particles"]["by_kind"]["fluid"]
+    worst = max(
+        sum(wrong_side(np.column_stack([f["x_m"], f["y_m"]]), np.array(f["kind"]), np.array(f["phase"]), bands))
+        for f in snapshots
+    )
+    final = sum(record["wrong_side"].values())
+    assert max(worst, final) < 0.005 * fluid_count, (
+        f"{max(worst, final)} of {fluid_count} particles on the wrong side; at the end {record['wrong_side']}"
+    )
