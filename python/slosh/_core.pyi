@@ -137,4 +137,13 @@ class Simulation:
         phase_seconds (dict of wall seconds per step phase), n0, lambda."""
 
 def default_params() -> dict[str, Any]:
-    """Every model parameter with its default value (keys and units in their names)."""
+    """Every model parameter with its default value (keys and units in their names).
+
+    The multiphase keys, which the front-end passes only when this dict has them:
+    `density_smoothing` (bool, eq. 14); `viscosity_mean` ("harmonic" | "arithmetic",
+    eqs. 15-16); `collision` (bool), `collision_distance`, `collision_epsilon` (eqs. 23-24,
+    each particle's own density); `surface_tension` (bool, eqs. 17-22),
+    `surface_tension_radius` (r_s of eq. 20, ratio of the spacing),
+    `interfacial_tension_n_m` (P x P list of lists for P phases, symmetric, zero diagonal,
+    N/m), `free_surface_tension_n_m` (P values against air, N/m; zeros unless the case asks).
+    """
