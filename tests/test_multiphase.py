@@ -252,3 +252,13 @@ def test_wrong_side_counts_particles_past_their_interfaces(write_case):
         layer_bands(load_case(write_case(PAPER_STACK), ["blocks=[{fluid: water, x_m: [0, 0.1], y_m: [0.7, 0.8]}]"]), [])
         is None
     )
+
+
+def test_interface_survives_a_mixed_bin_at_the_transition():
+    s = 0.01
+    position, kind, phase = stack([20, 20], s, nx=1)  # one column: one particle per bin
+    ruffled = phase.copy()
+    ruffled[[19, 20]] = [1, 0]  # the two particles either side of the interface at 0.2 m swapped
+    heights = interface_heights(position[ruffled == 0, 1], position[ruffled == 1, 1], s)
+    assert heights == pytest.approx([0.19, 0.21])  # the swap blurs it by a spacing either way, but keeps it
+    assert abs(interface_height(position, kind, ruffled, 1, 0, 0.005, s, near_m=0.2) - 0.2) == pytest.approx(s)

@@ -25,15 +25,20 @@ ELEVATION_METHOD = (
     "strip reads a surface at the floor (0 m). The rest height is the lowest surface of the "
     "initial particles."
 )
-INTERFACE_RUN_BINS = 2
-"""Bins of each phase needed on either side of an interface: a stray particle or two is not one."""
+INTERFACE_WINDOW_BINS = 3
+"""Bins on each side of a candidate interface that must be mostly of that side's phase.
+
+Three, not one: a stray particle of one phase among the other is not an interface; a majority,
+not all: a mixed bin at a ruffled interface must not hide it.
+"""
 
 INTERFACE_METHOD = (
     "fluid particles of the two named phases with |x - x_m| < spacing are binned along y in "
     "bins one spacing tall from the floor; a bin belongs to the phase with more particles in it "
-    "(empty and tied bins are skipped); an interface is where at least "
-    f"{INTERFACE_RUN_BINS} lower-phase bins are followed by at least {INTERFACE_RUN_BINS} "
-    "upper-phase bins (fewer where the strip's particles of those phases end), at the midpoint "
+    "(empty and tied bins are skipped); an interface is where a lower-phase bin is followed by "
+    f"an upper-phase bin, the {INTERFACE_WINDOW_BINS} bins up to it hold more lower- than "
+    f"upper-phase bins and the {INTERFACE_WINDOW_BINS} from the next one more upper- than "
+    "lower-phase bins (fewer where the strip's particles of those phases end), at the midpoint "
     "between the highest lower-phase particle of the last lower bin and the lowest upper-phase "
     "particle of the first upper bin; the interface nearest the rest height is reported, minus "
     "the rest height. A strip holding only the lower phase reads its top plus half a spacing, "
@@ -88,9 +93,9 @@ def interface_heights(y_lower: np.ndarray, y_upper: np.ndarray, spacing_m: float
     decided = np.flatnonzero(side != 0)  # +1: a lower-phase bin, -1: an upper-phase bin
     seq = side[decided]
     heights = []
-    run = INTERFACE_RUN_BINS
+    window = INTERFACE_WINDOW_BINS
     for k in np.flatnonzero((seq[:-1] > 0) & (seq[1:] < 0)):
-        if np.all(seq[max(0, k - run + 1) : k + 1] > 0) and np.all(seq[k + 1 : k + 1 + run] < 0):
+        if seq[max(0, k - window + 1) : k + 1].sum() > 0 and seq[k + 1 : k + 1 + window].sum() < 0:
             top = y_lower[bin_lower == decided[k]].max()
             bottom = y_upper[bin_upper == decided[k + 1]].min()
             heights.append((top + bottom) / 2)

@@ -137,7 +137,7 @@ def _interface(
     fluids: dict[str, FluidProperties],
     layer_names: dict[frozenset[str], str],
     gravity_m_s2: float,
-) -> Interface:  # fmt: skip
+) -> Interface:
     fa, fb = fluids[a], fluids[b]
     sigma, source = pair_tension(case, a, b)
     delta_rho = abs(fa.density_kg_m3 - fb.density_kg_m3)
