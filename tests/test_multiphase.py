@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
+import pyarrow.parquet as pq
 import pytest
-from conftest import run_slosh
+from conftest import CASES, run_slosh
 from hypothesis import given
 from hypothesis import strategies as st
 from slosh import CaseError, _core, load_case
@@ -262,3 +264,21 @@ def test_interface_survives_a_mixed_bin_at_the_transition():
     heights = interface_heights(position[ruffled == 0, 1], position[ruffled == 1, 1], s)
     assert heights == pytest.approx([0.19, 0.21])  # the swap blurs it by a spacing either way, but keeps it
     assert abs(interface_height(position, kind, ruffled, 1, 0, 0.005, s, near_m=0.2) - 0.2) == pytest.approx(s)
+
+
+def test_three_layer_run_records_phases_models_and_interfaces(tmp_path):
+    result = run_slosh("run", str(CASES / "three_layer_rest.yaml"), "--out", "out", "--end-time", "0.02", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    record = json.loads((tmp_path / "out" / "run.json").read_text())
+    assert record["phases"] == ["dichloromethane", "water", "cyclohexane"]
+    assert record["particles"]["by_phase"] == {"dichloromethane": 400, "water": 400, "cyclohexane": 400}  # 40 x 10
+    assert record["wrong_side"] == {"dichloromethane": 0, "water": 0, "cyclohexane": 0}
+    assert record["models"]["density_smoothing"]["why"].startswith("auto: on")
+    bonds = [i["bond_number"] for i in record["models"]["surface_tension"]["interfaces"]]
+    assert bonds == pytest.approx([300 * G * 0.2**2 / 0.0449, 220 * G * 0.2**2 / 0.048])  # 2622 and 1798
+    probes = pq.read_table(tmp_path / "out" / "probes.parquet")
+    meta = json.loads(probes.schema.metadata[b"probes"])
+    assert [meta[n]["rest_height_m"] for n in ("WD_mid", "CW_mid", "WD_left", "CW_left")] == pytest.approx(
+        [0.05, 0.1, 0.05, 0.1]
+    )
+    assert [probes.column(n)[0].as_py() for n in ("WD_mid", "CW_mid")] == [0.0, 0.0]

@@ -170,7 +170,8 @@ def _totals(sim: Any, wall_s: float, frames: int) -> dict[str, Any]:
 def _header(case: Case, record: dict[str, Any], out_dir: Path) -> str:
     counts = record["particles"]
     kinds = ", ".join(f"{n} {k}" for k, n in counts["by_kind"].items())
-    return (
-        f"slosh {record['version']}: {case.name}: {counts['total']} particles ({kinds}), "
-        f"spacing {case.resolution.spacing_m:g} m, until t = {case.time.end_s:g} s -> {out_dir}"
-    )
+    line = f"slosh {record['version']}: {case.name}: {counts['total']} particles ({kinds})"
+    if len(record["phases"]) > 1:
+        fluids = ", ".join(f"{n} {phase}" for phase, n in counts["by_phase"].items())
+        line += f" in {len(record['phases'])} phases ({fluids})"
+    return f"{line}, spacing {case.resolution.spacing_m:g} m, until t = {case.time.end_s:g} s -> {out_dir}"
