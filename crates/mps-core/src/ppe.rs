@@ -127,10 +127,18 @@ impl PressureSystem {
     ///
     /// A wall particle of the second type j inside the Laplacian radius of
     /// row i enters with the hydrostatic difference p_j - p_i =
-    /// rho_i g_body . (r_j - r_i) moved to the right-hand side: a Neumann
-    /// closure dp/dn = rho g . n at the wall. Leaving such pairs out, as the
-    /// plain scheme does, imposes dp/dn = 0, which starves the bottom rows of
-    /// their hydrostatic support and drives a circulation in a still tank.
+    /// rho_i g_body . (r_j - r_i) moved to the right-hand side: the Neumann
+    /// condition dp/dn = rho g . n of the projection at a wall at rest, the
+    /// same extrapolation that gives the dummies their pressure (Adami, Hu &
+    /// Adams 2012). It is consistent only with a source whose divergence
+    /// leaves out the jump of dt g between fluid and walls (see
+    /// `Simulation::assemble_pressure`): with both, the walls carry the weight
+    /// of the water twice. Leaving such pairs out instead imposes dp/dn = 0
+    /// and the divergence of u* must then supply the wall's support, which
+    /// it does only in part: the pairs between fluid and the second wall
+    /// layer have no row on the wall side, and more of them are missing at
+    /// the corners, so the pressure sags towards the side walls and drives a
+    /// circulation in a still tank.
     #[allow(clippy::too_many_arguments)]
     pub fn assemble(
         &mut self,
@@ -232,6 +240,13 @@ impl PressureSystem {
     /// particle), and writes the result back into `pressure` for every
     /// unknown and zero for free-surface particles. Dummy-wall entries are
     /// left untouched.
+    ///
+    /// Negative pressures are set to zero, as MPS-Basic does after its solve
+    /// (Koshizuka, Shibata & Murozono, "Moving Particle Semi-implicit
+    /// Method", 2018): a liquid without dissolved gas cannot hold tension at
+    /// this resolution, and a particle just under the surface that the
+    /// detection (10)-(12) misses sees a number density below n0 and would
+    /// otherwise be sucked towards the bulk at metres per second.
     pub fn solve(&mut self, pressure: &mut [f64], kind: &[ParticleKind], params: &PpeParams) -> Result<PpeInfo, PpeFailure> {
         let rows = self.unknowns();
         self.solution.resize(rows, 0.0);

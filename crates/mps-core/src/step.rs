@@ -186,7 +186,8 @@ impl Simulation {
     }
 
     /// Phase 4: number density at x* for every particle, and the free-surface
-    /// flag for the particles that take part in the PPE.
+    /// flag for the particles that take part in the PPE: eqs. (10)-(12) for
+    /// fluid, the density test alone for wall particles of the first type.
     fn detect_free_surface(&mut self) {
         let Simulation { particles: p, neighbours, refv, params, .. } = self;
         let re = refv.re_number_density;
@@ -194,10 +195,18 @@ impl Simulation {
         p.number_density.par_iter_mut().zip(p.free_surface.par_iter_mut()).enumerate().for_each(|(i, (n, fs))| {
             let nbr = neighbours.of(i);
             *n = number_density(i, nbr, &p.position, re);
-            *fs = u8::from(
-                p.kind[i] != ParticleKind::DummyWall
-                    && is_free_surface(*n, || asymmetry(i, nbr, &p.position, refv), refv, &fs_params),
-            );
+            *fs = u8::from(match p.kind[i] {
+                ParticleKind::Fluid => is_free_surface(*n, || asymmetry(i, nbr, &p.position, refv), refv, &fs_params),
+                // Behind a wall particle the dummies fill the kernel by
+                // construction, so the asymmetry (10) cannot see the water
+                // line; a wall particle is dry when fluid is missing from
+                // its support, the density test of Koshizuka & Oka (1996)
+                // with beta2. Without it the wall particle level with the
+                // surface row keeps a positive pressure and pushes the
+                // surface particles off the wall.
+                ParticleKind::Wall => *n < fs_params.beta2 * refv.n0_number_density,
+                ParticleKind::DummyWall => false,
+            });
         });
     }
 
@@ -207,11 +216,21 @@ impl Simulation {
         let g = [params.gravity[0] + body_acceleration[0], params.gravity[1] + body_acceleration[1]];
         let gamma = params.ppe.gamma;
         let n0 = refv.n0_number_density;
+        // The divergence sees the walls moving with u_wall + dt g: the body
+        // force's share of u* is carried to the walls by the hydrostatic
+        // Neumann closure of the assembly, so counting the jump of dt g
+        // between fluid and walls here too would load the walls twice (a still
+        // tank then starts at twice rho g h). What is left is the velocity
+        // relative to the wall, the impermeability the walls must enforce.
+        scratch.delta.par_iter_mut().zip(p.velocity.par_iter()).zip(p.kind.par_iter()).for_each(|((u, v), k)| {
+            *u = if *k == ParticleKind::Fluid { *v } else { [v[0] + dt * g[0], v[1] + dt * g[1]] };
+        });
+        let projected = &scratch.delta;
         scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
             *s = if p.kind[i] == ParticleKind::DummyWall || p.free_surface[i] != 0 {
                 0.0
             } else {
-                let div = divergence(i, neighbours.of(i), &p.position, &p.velocity, refv);
+                let div = divergence(i, neighbours.of(i), &p.position, projected, refv);
                 mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0)
             };
         });
