@@ -1,6 +1,6 @@
 //! Still water in a closed tank: the pressure at the bottom must be rho g h
 //! and the water must stay at rest. Run on an optimised build
-//! (`cargo test --release`); the debug build is slower but passes too.
+//! (`cargo test --release`); the debug build skips it, being too slow.
 
 use mps_core::geometry::{FluidRegion, Tank};
 use mps_core::{Advance, ParticleKind, Particles, Phase, Simulation, SimulationParams};
@@ -30,6 +30,7 @@ fn probe(sim: &Simulation, point: [f64; 2], radius: f64) -> f64 {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "physics regression: run with --release")]
 fn bottom_pressure_is_hydrostatic_and_water_stays_still() {
     let (spacing, depth) = (0.01, 0.3);
     let mut sim = still_tank(spacing, depth);
@@ -52,4 +53,21 @@ fn bottom_pressure_is_hydrostatic_and_water_stays_still() {
     assert!((mean - expected).abs() < 0.02 * expected, "mean {mean} vs {expected}");
     assert!(rms < 0.05 * expected, "rms {rms}");
     assert!(speed < 0.05, "max speed {speed}");
+}
+
+/// The first pressure solve of a tank at rest must already be hydrostatic
+/// along the bottom, at the side walls as in the middle: the wall closure
+/// and the divergence source must not both carry the water's weight (which
+/// doubles the pressure), nor neither (which lets it sag at the corners).
+#[test]
+fn first_solve_is_hydrostatic_along_the_bottom() {
+    let (spacing, depth) = (0.01, 0.3);
+    let mut sim = still_tank(spacing, depth);
+    sim.advance(Advance::Steps(1)).expect("stable");
+    for x in [0.005, 0.025, 0.105, 0.205, 0.395] {
+        let point = [x, 0.005];
+        let expected = RHO * G * (depth - point[1]);
+        let p = probe(&sim, point, 0.5 * spacing);
+        assert!((p - expected).abs() < 0.02 * expected, "p({x}, 0.005) = {p:.1} Pa, hydrostatic {expected:.1} Pa");
+    }
 }
