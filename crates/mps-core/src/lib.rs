@@ -16,7 +16,9 @@ pub mod particles;
 pub mod ppe;
 pub mod pressure_gradient;
 pub mod simulation;
+pub mod smoothing;
 pub mod step;
+pub mod surface_tension;
 pub mod timestep;
 pub mod viscosity;
 

@@ -5,6 +5,7 @@ use crate::error::MpsError;
 use crate::free_surface::FreeSurfaceParams;
 use crate::operators::Radii;
 use crate::ppe::PpeParams;
+use crate::surface_tension::SurfaceTensionParams;
 use crate::timestep::TimeStepRule;
 use crate::viscosity::ViscosityMean;
 
@@ -28,6 +29,12 @@ pub struct SimulationParams {
     pub viscosity: Option<ViscosityMean>,
     /// Collision model, eqs. (23)-(24); `None` for off.
     pub collision: Option<CollisionParams>,
+    /// Density smoothing near phase interfaces, eq. (14). It acts only where
+    /// a particle has neighbours of another phase, and not at all in a
+    /// single-phase scene.
+    pub density_smoothing: bool,
+    /// Interfacial tension, eqs. (17)-(22); `None` for off.
+    pub surface_tension: Option<SurfaceTensionParams>,
     /// Time-step rule.
     pub time_step: TimeStepRule,
     /// Worker threads; 0 takes one per core.
@@ -44,6 +51,8 @@ impl Default for SimulationParams {
             ppe: PpeParams::default(),
             viscosity: Some(ViscosityMean::Harmonic),
             collision: Some(CollisionParams::default()),
+            density_smoothing: true,
+            surface_tension: None,
             time_step: TimeStepRule::default(),
             threads: 0,
         }
@@ -76,6 +85,17 @@ impl SimulationParams {
         if let Some(c) = &self.collision {
             require(c.distance > 0.0 && c.distance < 1.0, "collision_distance", "must be a ratio of the spacing in (0, 1)")?;
             require((0.0..=1.0).contains(&c.epsilon), "collision_epsilon", "must be in [0, 1]")?;
+        }
+        if let Some(st) = &self.surface_tension {
+            let reach = self.radii.max() + self.neighbour_skin;
+            require(st.radius > 1.0 && st.radius <= reach, "surface_tension_radius", "must be a ratio of the spacing above 1 and within the neighbour list")?;
+            require(st.pair_tension.len() == st.phases * st.phases, "interfacial_tension_n_m", "must be a P x P table for P phases")?;
+            for a in 0..st.phases {
+                for b in 0..st.phases {
+                    let (s_ab, s_ba) = (st.pair_tension[a * st.phases + b], st.pair_tension[b * st.phases + a]);
+                    require(s_ab.is_finite() && s_ab >= 0.0 && s_ab == s_ba, "interfacial_tension_n_m", "must be symmetric, finite and >= 0")?;
+                }
+            }
         }
         match self.time_step {
             TimeStepRule::Fixed(dt) => require(dt > 0.0 && dt.is_finite(), "dt_s", "must be > 0")?,

@@ -20,6 +20,8 @@ pub(crate) struct Scratch {
     pub delta: Vec<[f64; 2]>,
     /// A per-particle scalar: PPE source, then interpolated pressures.
     pub source: Vec<f64>,
+    /// Surface-tension acceleration, m/s^2.
+    pub surface: Vec<[f64; 2]>,
     saved_position: Vec<[f64; 2]>,
     saved_velocity: Vec<[f64; 2]>,
     saved_pressure: Vec<f64>,
@@ -32,6 +34,7 @@ impl Scratch {
         Self {
             delta: vec![[0.0; 2]; n],
             source: vec![0.0; n],
+            surface: vec![[0.0; 2]; n],
             saved_position: vec![[0.0; 2]; n],
             saved_velocity: vec![[0.0; 2]; n],
             saved_pressure: vec![0.0; n],
@@ -91,6 +94,8 @@ pub enum Advance {
 pub struct Simulation {
     pub(crate) particles: Particles,
     pub(crate) phases: Vec<Phase>,
+    /// Density of each phase, kg/m^3.
+    pub(crate) phase_density: Vec<f64>,
     pub(crate) params: SimulationParams,
     pub(crate) refv: ReferenceValues,
     /// Fluid must stay inside [x0, x1] x [y0, y1], m.
@@ -161,9 +166,11 @@ impl Simulation {
                 .map_err(|e| MpsError::InvalidInput(format!("threads: {e}")))?,
         );
         let refv = ReferenceValues::from_lattice(spacing, &params.radii);
+        let phase_density = phases.iter().map(|p| p.density).collect();
         let mut sim = Self {
             particles,
             phases,
+            phase_density,
             refv,
             domain,
             neighbours: NeighbourList::default(),

@@ -2,6 +2,9 @@
 //! fixed sequence of phases, each a function with one job and a timer:
 //!
 //! 1. neighbours: rebuild the cell-grid neighbour list, reused by every phase;
+//! 1b. density: smoothing (14) near phase interfaces, and the density walls
+//!    take from the liquid beside them (multiphase scenes only);
+//! 1c. surface tension (17)-(22) at phase interfaces, if on;
 //! 2. explicit forces: viscosity (16), gravity and body forces give u*;
 //!    prediction moves particles to x* = x + dt u*;
 //! 3. collision (23)-(24) corrects close approaching pairs;
@@ -23,11 +26,14 @@ use crate::ppe::mixed_source;
 use crate::pressure_gradient::{interpolated_wall_pressure, modified_gradient};
 use crate::simulation::Simulation;
 use crate::viscosity;
+use crate::{smoothing, surface_tension};
 
 /// The timed phases of a step, in order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StepPhase {
     Neighbours,
+    Density,
+    SurfaceTension,
     ExplicitForces,
     Collision,
     NumberDensity,
@@ -38,8 +44,10 @@ pub enum StepPhase {
 
 impl StepPhase {
     /// All phases in step order.
-    pub const ALL: [StepPhase; 7] = [
+    pub const ALL: [StepPhase; 9] = [
         StepPhase::Neighbours,
+        StepPhase::Density,
+        StepPhase::SurfaceTension,
         StepPhase::ExplicitForces,
         StepPhase::Collision,
         StepPhase::NumberDensity,
@@ -52,6 +60,8 @@ impl StepPhase {
     pub fn name(self) -> &'static str {
         match self {
             StepPhase::Neighbours => "neighbours",
+            StepPhase::Density => "density",
+            StepPhase::SurfaceTension => "surface_tension",
             StepPhase::ExplicitForces => "explicit_forces",
             StepPhase::Collision => "collision",
             StepPhase::NumberDensity => "number_density",
@@ -115,6 +125,12 @@ impl Simulation {
     fn try_step(&mut self, dt: f64) -> Result<StepInfo, Divergence> {
         let mut timers = std::mem::take(&mut self.timers);
         timers.time(StepPhase::Neighbours, || self.rebuild_neighbours());
+        if self.phases.len() > 1 {
+            timers.time(StepPhase::Density, || self.update_density());
+        }
+        if self.params.surface_tension.is_some() {
+            timers.time(StepPhase::SurfaceTension, || self.surface_tension());
+        }
         timers.time(StepPhase::ExplicitForces, || self.predict(dt));
         if self.params.collision.is_some() {
             timers.time(StepPhase::Collision, || self.collide(dt));
@@ -135,9 +151,43 @@ impl Simulation {
         self.neighbours.build(&self.particles.position, radius);
     }
 
-    /// Phase 2: u* = u + dt (F^V / rho + g + a_body) and x* = x + dt u* for fluid.
+    /// Phase 1b: fluid densities by eq. (14) where smoothing is on (phase
+    /// densities otherwise), and wall densities from the adjacent liquid.
+    fn update_density(&mut self) {
+        let Simulation { particles: p, neighbours, refv, params, phase_density, .. } = self;
+        let re = refv.re_number_density;
+        let smoothing = params.density_smoothing;
+        let (position, phase, kind) = (&p.position, &p.phase, &p.kind);
+        p.density.par_iter_mut().enumerate().for_each(|(i, rho)| {
+            let nbr = neighbours.of(i);
+            *rho = match kind[i] {
+                ParticleKind::Fluid if smoothing => {
+                    smoothing::smoothed_density(i, nbr, position, phase, kind, phase_density, re)
+                }
+                ParticleKind::Fluid => phase_density[phase[i] as usize],
+                _ => smoothing::wall_density(i, nbr, position, phase, kind, phase_density, re, phase_density[phase[i] as usize]),
+            };
+        });
+    }
+
+    /// Phase 1c: the surface-tension acceleration of every fluid particle.
+    fn surface_tension(&mut self) {
+        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
+        let Some(st) = &params.surface_tension else { return };
+        scratch.surface.par_iter_mut().enumerate().for_each(|(i, a)| {
+            *a = if p.kind[i] == ParticleKind::Fluid {
+                surface_tension::acceleration(i, neighbours.of(i), &p.position, &p.phase, &p.density, &p.kind, st, refv.spacing)
+            } else {
+                [0.0; 2]
+            };
+        });
+    }
+
+    /// Phase 2: u* = u + dt (F^V / rho + F^S / rho + g + a_body) and
+    /// x* = x + dt u* for fluid.
     fn predict(&mut self, dt: f64) {
         let Simulation { particles: p, neighbours, refv, params, scratch, body_acceleration, .. } = self;
+        let surface = params.surface_tension.is_some().then_some(&scratch.surface);
         let g = [params.gravity[0] + body_acceleration[0], params.gravity[1] + body_acceleration[1]];
         let viscosity_mean = params.viscosity;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, a)| {
@@ -158,7 +208,8 @@ impl Simulation {
                     ),
                     None => [0.0; 2],
                 };
-                [v[0] + g[0], v[1] + g[1]]
+                let s = surface.map_or([0.0; 2], |s| s[i]);
+                [v[0] + s[0] + g[0], v[1] + s[1] + g[1]]
             };
         });
         let delta = &scratch.delta;

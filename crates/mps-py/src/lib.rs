@@ -4,6 +4,7 @@
 use mps_core::collision::CollisionParams;
 use mps_core::geometry::{Baffle, FluidRegion, Tank};
 use mps_core::step::StepPhase;
+use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
 use mps_core::viscosity::ViscosityMean;
 use mps_core::{Advance, Divergence, MpsError, ParticleKind, Particles, Phase, SimulationParams};
@@ -80,6 +81,12 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("collision", p.collision.is_some())?;
     d.set_item("collision_distance", c.distance)?;
     d.set_item("collision_epsilon", c.epsilon)?;
+    d.set_item("density_smoothing", p.density_smoothing)?;
+    d.set_item("surface_tension", p.surface_tension.is_some())?;
+    d.set_item("surface_tension_radius", p.surface_tension.as_ref().map_or(DEFAULT_SURFACE_TENSION_RADIUS, |s| s.radius))?;
+    let table: Vec<Vec<f64>> = p.surface_tension.as_ref().map_or_else(Vec::new, |s| s.pair_tension.chunks(s.phases).map(<[f64]>::to_vec).collect());
+    d.set_item("interfacial_tension_n_m", table)?;
+    d.set_item("free_surface_tension_n_m", Vec::<f64>::new())?;
     d.set_item("ppe_rel_tolerance", p.ppe.rel_tolerance)?;
     d.set_item("ppe_max_iterations", p.ppe.max_iterations)?;
     let (dt, courant, viscous_number, dt_max) = match p.time_step {
@@ -94,14 +101,21 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     Ok(d)
 }
 
-/// Parameters from a dict; every key optional, unknown keys rejected.
-fn params_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SimulationParams> {
+/// Gaussian radius of eq. (20), ratio of the spacing (see `SurfaceTensionParams::radius`).
+const DEFAULT_SURFACE_TENSION_RADIUS: f64 = 3.1;
+
+/// Parameters from a dict for a scene of `phases` phases; every key optional,
+/// unknown keys rejected.
+fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<SimulationParams> {
     let mut p = SimulationParams::default();
     let mut viscosity_on = true;
     let mut mean = ViscosityMean::Harmonic;
     let mut collision_on = true;
     let mut c = CollisionParams::default();
     let (mut dt, mut courant, mut viscous_number, mut dt_max) = (0.0, 0.2, 0.125, 1e-3);
+    let mut surface_tension_on = false;
+    let mut surface_tension_radius = DEFAULT_SURFACE_TENSION_RADIUS;
+    let mut pair_tension = vec![0.0; phases * phases];
     for (key, value) in d.iter() {
         let key: String = key.extract()?;
         let bad = |e: PyErr| input_error(format!("params.{key}: {e}"));
@@ -132,6 +146,22 @@ fn params_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SimulationParams> {
             "collision" => collision_on = value.extract().map_err(bad)?,
             "collision_distance" => c.distance = value.extract().map_err(bad)?,
             "collision_epsilon" => c.epsilon = value.extract().map_err(bad)?,
+            "density_smoothing" => p.density_smoothing = value.extract().map_err(bad)?,
+            "surface_tension" => surface_tension_on = value.extract().map_err(bad)?,
+            "surface_tension_radius" => surface_tension_radius = value.extract().map_err(bad)?,
+            "interfacial_tension_n_m" => {
+                let table: Vec<Vec<f64>> = value.extract().map_err(bad)?;
+                if table.len() != phases || table.iter().any(|row| row.len() != phases) {
+                    return Err(input_error(format!("params.interfacial_tension_n_m: needs a {phases} x {phases} table, one row per phase")));
+                }
+                pair_tension = table.concat();
+            }
+            "free_surface_tension_n_m" => {
+                let sigma: Vec<f64> = value.extract().map_err(bad)?;
+                if sigma.iter().any(|&s| s != 0.0) {
+                    return Err(input_error("params.free_surface_tension_n_m: surface tension at the free surface is not supported yet"));
+                }
+            }
             "ppe_rel_tolerance" => p.ppe.rel_tolerance = value.extract().map_err(bad)?,
             "ppe_max_iterations" => p.ppe.max_iterations = value.extract().map_err(bad)?,
             "dt_s" => dt = value.extract().map_err(bad)?,
@@ -144,6 +174,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SimulationParams> {
     }
     p.viscosity = viscosity_on.then_some(mean);
     p.collision = collision_on.then_some(c);
+    p.surface_tension = surface_tension_on.then(|| SurfaceTensionParams { radius: surface_tension_radius, pair_tension, phases });
     p.time_step = if dt > 0.0 { TimeStepRule::Fixed(dt) } else { TimeStepRule::Adaptive { courant, viscous_number, dt_max } };
     p.validate().map_err(CoreError)?;
     Ok(p)
@@ -276,7 +307,7 @@ impl Simulation {
         if let Some(i) = phase.iter().position(|&p| p as usize >= phases.len()) {
             return Err(input_error(format!("phase[{i}]: {} is not an index into phases", phase[i])));
         }
-        let params = params_from_dict(&params)?;
+        let params = params_from_dict(&params, phases.len())?;
         let particles = Particles::new(pairs(&position), pairs(&velocity), kinds, phase, &phases);
         let domain = [domain_m.0, domain_m.1, domain_m.2, domain_m.3];
         let inner = py
