@@ -18,6 +18,9 @@ pub struct NeighbourList {
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
     sorted: Vec<u32>,
+    /// Positions in `sorted` order, so that the candidates of a cell row are
+    /// read from contiguous memory.
+    sorted_position: Vec<[f64; 2]>,
 }
 
 /// The cell grid covering a particle set.
@@ -116,6 +119,8 @@ impl NeighbourList {
             self.sorted[fill[c as usize] as usize] = i as u32;
             fill[c as usize] += 1;
         }
+        self.sorted_position.clear();
+        self.sorted_position.extend(self.sorted.iter().map(|&i| position[i as usize]));
     }
 
     /// Fills the fixed-stride lists; returns the largest neighbour count
@@ -125,6 +130,7 @@ impl NeighbourList {
         let stride = self.stride;
         let cell_start = &self.cell_start;
         let sorted = &self.sorted;
+        let sorted_position = &self.sorted_position;
         self.index
             .par_chunks_mut(stride)
             .zip(self.count.par_iter_mut())
@@ -133,21 +139,17 @@ impl NeighbourList {
                 let p = position[i];
                 let (cx, cy) = grid.coords(&p);
                 let mut found = 0usize;
+                let (x_lo, x_hi) = (cx.saturating_sub(1), (cx + 1).min(grid.nx - 1));
                 for ny in cy.saturating_sub(1)..=(cy + 1).min(grid.ny - 1) {
-                    for nx in cx.saturating_sub(1)..=(cx + 1).min(grid.nx - 1) {
-                        let c = ny * grid.nx + nx;
-                        for &j in &sorted[cell_start[c] as usize..cell_start[c + 1] as usize] {
-                            if j as usize == i {
-                                continue;
+                    // The three cells of a grid row are contiguous in `sorted`.
+                    let range = cell_start[ny * grid.nx + x_lo] as usize..cell_start[ny * grid.nx + x_hi + 1] as usize;
+                    for (&j, q) in sorted[range.clone()].iter().zip(&sorted_position[range]) {
+                        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                        if dx * dx + dy * dy < r2 && j as usize != i {
+                            if found < stride {
+                                slots[found] = j;
                             }
-                            let q = position[j as usize];
-                            let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
-                            if dx * dx + dy * dy < r2 {
-                                if found < stride {
-                                    slots[found] = j;
-                                }
-                                found += 1;
-                            }
+                            found += 1;
                         }
                     }
                 }
