@@ -20,6 +20,7 @@ pub mod smoothing;
 pub mod step;
 pub mod surface_tension;
 pub mod timestep;
+pub mod velocity_smoothing;
 pub mod viscosity;
 
 pub use error::{Divergence, MpsError};

@@ -7,6 +7,7 @@ use crate::operators::Radii;
 use crate::ppe::PpeParams;
 use crate::surface_tension::SurfaceTensionParams;
 use crate::timestep::TimeStepRule;
+use crate::velocity_smoothing::VelocitySmoothing;
 use crate::viscosity::ViscosityMean;
 
 /// Parameters of a simulation. A model set to `None` is off and costs nothing.
@@ -35,6 +36,10 @@ pub struct SimulationParams {
     pub density_smoothing: bool,
     /// Interfacial tension, eqs. (17)-(22); `None` for off.
     pub surface_tension: Option<SurfaceTensionParams>,
+    /// XSPH velocity smoothing (Monaghan 1989) after the correction, the
+    /// stabilisation of eq. (13) against row sliding of the lattice; `None`
+    /// for off. See [`crate::velocity_smoothing`].
+    pub velocity_smoothing: Option<VelocitySmoothing>,
     /// Time-step rule.
     pub time_step: TimeStepRule,
     /// Worker threads; 0 takes one per core.
@@ -53,6 +58,7 @@ impl Default for SimulationParams {
             collision: Some(CollisionParams::default()),
             density_smoothing: true,
             surface_tension: None,
+            velocity_smoothing: Some(VelocitySmoothing::default()),
             time_step: TimeStepRule::default(),
             threads: 0,
         }
@@ -96,6 +102,9 @@ impl SimulationParams {
                     require(s_ab.is_finite() && s_ab >= 0.0 && s_ab == s_ba, "interfacial_tension_n_m", "must be symmetric, finite and >= 0")?;
                 }
             }
+        }
+        if let Some(s) = &self.velocity_smoothing {
+            require((0.0..=0.5).contains(&s.epsilon), "velocity_smoothing_epsilon", "must be in [0, 0.5]")?;
         }
         match self.time_step {
             TimeStepRule::Fixed(dt) => require(dt > 0.0 && dt.is_finite(), "dt_s", "must be > 0")?,

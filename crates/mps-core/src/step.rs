@@ -11,7 +11,8 @@
 //! 4. number density (7) at x* and free-surface detection (10)-(12);
 //! 5. PPE assembly with the mixed source (9), and its solve; wall particles
 //!    of the second type get interpolated pressures;
-//! 6. correction by the modified pressure gradient (13).
+//! 6. correction by the modified pressure gradient (13), then the XSPH
+//!    velocity smoothing that keeps (13) from shearing the lattice.
 
 use std::time::Instant;
 
@@ -25,6 +26,7 @@ use crate::particles::ParticleKind;
 use crate::ppe::mixed_source;
 use crate::pressure_gradient::{interpolated_wall_pressure, modified_gradient};
 use crate::simulation::Simulation;
+use crate::velocity_smoothing;
 use crate::viscosity;
 use crate::{smoothing, surface_tension};
 
@@ -309,10 +311,10 @@ impl Simulation {
         Ok(info)
     }
 
-    /// Phase 6: u = u* - dt grad(p) / rho by eq. (13), and the matching
-    /// position correction.
+    /// Phase 6: u = u* - dt grad(p) / rho by eq. (13), the matching
+    /// position correction, then the velocity smoothing if it is on.
     fn correct(&mut self, dt: f64) {
-        let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
+        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
             *du = if p.kind[i] == ParticleKind::Fluid {
                 let g = modified_gradient(i, neighbours.of(i), &p.position, &p.pressure, refv);
@@ -322,6 +324,33 @@ impl Simulation {
             };
         });
         apply_velocity_change(&mut p.velocity, &mut p.position, &scratch.delta, dt);
+        if let Some(smoothing) = params.velocity_smoothing {
+            // Velocities only: the positions of the step are final. All
+            // changes come from the corrected velocities before any is
+            // applied, so the result does not depend on particle order.
+            let (re, n0) = (refv.re_number_density, refv.n0_number_density);
+            scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
+                *du = if p.kind[i] == ParticleKind::Fluid {
+                    velocity_smoothing::velocity_change(
+                        i,
+                        neighbours.of(i),
+                        &p.position,
+                        &p.velocity,
+                        &p.density,
+                        &p.kind,
+                        re,
+                        n0,
+                        smoothing.epsilon,
+                    )
+                } else {
+                    [0.0; 2]
+                };
+            });
+            p.velocity.par_iter_mut().zip(scratch.delta.par_iter()).for_each(|(u, du)| {
+                u[0] += du[0];
+                u[1] += du[1];
+            });
+        }
     }
 
     /// Fails on a non-finite state or a fluid particle outside the domain.

@@ -6,6 +6,7 @@ use mps_core::geometry::{Baffle, FluidRegion, Tank};
 use mps_core::step::StepPhase;
 use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
+use mps_core::velocity_smoothing::VelocitySmoothing;
 use mps_core::viscosity::ViscosityMean;
 use mps_core::{Advance, Divergence, MpsError, ParticleKind, Particles, Phase, SimulationParams};
 use numpy::ndarray::{ArrayView1, ArrayView2};
@@ -82,6 +83,7 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("collision_distance", c.distance)?;
     d.set_item("collision_epsilon", c.epsilon)?;
     d.set_item("density_smoothing", p.density_smoothing)?;
+    d.set_item("velocity_smoothing_epsilon", p.velocity_smoothing.map_or(0.0, |v| v.epsilon))?;
     d.set_item("surface_tension", p.surface_tension.is_some())?;
     d.set_item("surface_tension_radius", p.surface_tension.as_ref().map_or(DEFAULT_SURFACE_TENSION_RADIUS, |s| s.radius))?;
     let table: Vec<Vec<f64>> = p.surface_tension.as_ref().map_or_else(Vec::new, |s| s.pair_tension.chunks(s.phases).map(<[f64]>::to_vec).collect());
@@ -147,6 +149,10 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "collision_distance" => c.distance = value.extract().map_err(bad)?,
             "collision_epsilon" => c.epsilon = value.extract().map_err(bad)?,
             "density_smoothing" => p.density_smoothing = value.extract().map_err(bad)?,
+            "velocity_smoothing_epsilon" => {
+                let epsilon: f64 = value.extract().map_err(bad)?;
+                p.velocity_smoothing = (epsilon > 0.0).then_some(VelocitySmoothing { epsilon });
+            }
             "surface_tension" => surface_tension_on = value.extract().map_err(bad)?,
             "surface_tension_radius" => surface_tension_radius = value.extract().map_err(bad)?,
             "interfacial_tension_n_m" => {

@@ -1,0 +1,106 @@
+//! XSPH velocity smoothing after Monaghan (1989), "On the problem of
+//! penetration in particle methods", J. Comput. Phys. 82, 1-15, eq. (2.4),
+//! written with the MPS kernel and number density. Not a model of Wen, Zhao &
+//! Wan (2021): a stabilisation of its pressure gradient eq. (13).
+//!
+//! Why it is needed: eq. (13) replaces P_i by the neighbourhood minimum, so
+//! in still water every pair repels with a force of order 2 rho g l0. Under
+//! that isotropic prestress the initial square lattice is unstable to rows
+//! sliding past each other (the alternating shear mode grows at ~28 1/s in a
+//! 0.3 m tank at l0 = 0.01 m). Row sliding changes neither the divergence nor
+//! the number density at first order, so the PPE cannot restore it, and the
+//! physical viscosity damps that wavelength at only nu (pi / l0)^2 ~ 0.1 1/s.
+//! Smoothing each velocity towards its neighbours' mean damps exactly the
+//! mode that differs from particle to particle, and is cheap: one pass over
+//! the number-density neighbours.
+
+use crate::kernel::weight;
+use crate::particles::ParticleKind;
+
+/// Parameters of the velocity smoothing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VelocitySmoothing {
+    /// epsilon of Monaghan's XSPH, dimensionless, per step. In the
+    /// alternating row-sliding mode on the square lattice (r_e = 2.1 l0) the
+    /// rows above and below hold 64 % of n0, so a step removes 2 x 0.64 x
+    /// epsilon of the mode. Measured on the still tank of
+    /// `tests/hydrostatic.rs` (0.3 m deep, l0 = 0.01 m, 2 s): epsilon = 0.05
+    /// still lets the shear mode reach 0.14 m/s, 0.1 holds it to 0.016 m/s but
+    /// it still creeps up, 0.2 keeps it below 0.01 m/s; hence 0.2, at or below
+    /// the 0.5 Monaghan used. On a smooth field the pass acts like a viscosity
+    /// epsilon lambda / (2 D dt) (about 9e-3 m^2/s at l0 = 0.01 m, dt = 0.8
+    /// ms), which vanishes on irrotational flow (grad^2 u = 0) but not near
+    /// the free surface or in shear layers: set `None` to study its effect.
+    pub epsilon: f64,
+}
+
+impl Default for VelocitySmoothing {
+    fn default() -> Self {
+        Self { epsilon: 0.2 }
+    }
+}
+
+/// Velocity change of fluid particle `i`:
+/// `epsilon sum_j 2 rho_j / (rho_i + rho_j) (u_j - u_i) W(r_ij, r_e) / n0`
+/// over its fluid neighbours within `re`. The density weight makes
+/// `rho_i du_i` antisymmetric in the pair, so the smoothing conserves
+/// momentum exactly (Monaghan's m_j / rho_ij in the MPS form). Walls are left
+/// out, so that it adds no wall friction.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn velocity_change(
+    i: usize,
+    nbr: &[u32],
+    position: &[[f64; 2]],
+    velocity: &[[f64; 2]],
+    density: &[f64],
+    kind: &[ParticleKind],
+    re: f64,
+    n0: f64,
+    epsilon: f64,
+) -> [f64; 2] {
+    let (p, u, rho_i) = (position[i], velocity[i], density[i]);
+    let mut du = [0.0; 2];
+    for &j in nbr {
+        let j = j as usize;
+        if kind[j] != ParticleKind::Fluid {
+            continue;
+        }
+        let q = position[j];
+        let w = weight(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(), re);
+        if w > 0.0 {
+            let c = 2.0 * density[j] / (rho_i + density[j]) * w;
+            du[0] += c * (velocity[j][0] - u[0]);
+            du[1] += c * (velocity[j][1] - u[1]);
+        }
+    }
+    let s = epsilon / n0;
+    [du[0] * s, du[1] * s]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn conserves_momentum_and_keeps_a_uniform_velocity(
+            ux in -2.0f64..2.0, uy in -2.0f64..2.0, vx in -2.0f64..2.0, vy in -2.0f64..2.0,
+            dx in -0.02f64..0.02, dy in -0.02f64..0.02, rho_b in 500.0f64..2000.0,
+        ) {
+            let position = vec![[0.0, 0.0], [dx, dy]];
+            let density = vec![1000.0, rho_b];
+            let kind = vec![ParticleKind::Fluid; 2];
+            let velocity = vec![[ux, uy], [vx, vy]];
+            let da = velocity_change(0, &[1], &position, &velocity, &density, &kind, 0.021, 4.9, 0.1);
+            let db = velocity_change(1, &[0], &position, &velocity, &density, &kind, 0.021, 4.9, 0.1);
+            for d in 0..2 {
+                prop_assert!((density[0] * da[d] + density[1] * db[d]).abs() < 1e-9);
+            }
+            let uniform = vec![[ux, uy]; 2];
+            let du = velocity_change(0, &[1], &position, &uniform, &density, &kind, 0.021, 4.9, 0.1);
+            prop_assert!(du == [0.0, 0.0]);
+        }
+    }
+}
