@@ -8,8 +8,10 @@ pub enum TimeStepRule {
     Fixed(f64),
     /// `dt = min(C l0 / U, K l0^2 / nu_max, dt_max)`.
     Adaptive {
-        /// Courant number C. 0.2 is the usual bound for semi-implicit MPS,
-        /// where particles must not cross a large part of the kernel per step.
+        /// Courant number C. 0.15: the 2-D dam break of `tests/dam_break.rs`
+        /// at a/20 blows up near the left wall at t = 0.22 s with 0.2 and runs
+        /// 2 s cleanly with 0.15 (and 0.1); particles must not cross a large
+        /// part of the kernel per step.
         courant: f64,
         /// Viscous number K; 0.125 bounds explicit viscous diffusion in 2-D.
         viscous_number: f64,
@@ -20,7 +22,7 @@ pub enum TimeStepRule {
 
 impl Default for TimeStepRule {
     fn default() -> Self {
-        TimeStepRule::Adaptive { courant: 0.2, viscous_number: 0.125, dt_max: 1e-3 }
+        TimeStepRule::Adaptive { courant: 0.15, viscous_number: 0.125, dt_max: 1e-3 }
     }
 }
 
