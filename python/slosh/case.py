@@ -241,6 +241,7 @@ class Physics(StrictModel):
     collision_distance: Annotated[Real, Field(gt=0, lt=1)] | None = None  # closest approach before collision
     collision_epsilon: Annotated[Real, Field(ge=0, le=1)] | None = None  # restitution-like coefficient
     gamma: Annotated[Real, Field(ge=0, lt=1)] | None = None  # mixed-source blend, eq. (9)
+    velocity_smoothing_epsilon: Annotated[Real, Field(ge=0, le=0.5)] | None = None  # XSPH stabiliser; 0 turns it off
     radius_number_density: Radius | None = None
     radius_gradient: Radius | None = None
     radius_laplacian: Radius | None = None

@@ -20,6 +20,7 @@ _PHYSICS_PARAMS = (
     "collision_distance",
     "collision_epsilon",
     "gamma",
+    "velocity_smoothing_epsilon",
     "radius_number_density",
     "radius_gradient",
     "radius_laplacian",
