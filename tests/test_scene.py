@@ -5,17 +5,16 @@ from __future__ import annotations
 import pytest
 from conftest import MINIMAL_CASE
 from slosh import load_case
-from slosh.scene import build_scene, core_params
+from slosh import _core
+from slosh.scene import MULTIPHASE_PARAMS, build_scene, core_params
 
-# The core's parameter names and defaults, as documented for `slosh._core.default_params()`.
-CORE_DEFAULTS = {
-    "gravity_m_s2": [0.0, -9.81], "radius_number_density": 2.1, "radius_gradient": 2.1,
-    "radius_laplacian": 3.1, "neighbour_skin": 0.2, "gamma": 0.01, "surface_alpha": 0.9,
-    "surface_beta1": 0.8, "surface_beta2": 0.97, "viscosity": True, "viscosity_mean": "harmonic", "collision": True,
-    "collision_distance": 0.5, "collision_epsilon": 0.5, "ppe_rel_tolerance": 1e-7,
-    "ppe_max_iterations": 2000, "dt_s": 0.0, "courant": 0.2, "viscous_number": 0.125,
-    "dt_max_s": 1e-3, "threads": 0,
-}  # fmt: skip
+# The core's parameter names and defaults, from the installed core itself so they cannot drift.
+CORE_DEFAULTS = _core.default_params()
+
+
+def generic(params: dict) -> dict:
+    """The parameters every scene sets, without the multiphase ones a one-phase scene fills in."""
+    return {k: v for k, v in params.items() if k not in MULTIPHASE_PARAMS}
 
 
 def test_layers_and_blocks_become_regions(write_case):
@@ -44,17 +43,17 @@ def test_case_keys_map_onto_core_params(write_case):
         "solver.time_step.rule=fixed", "solver.time_step.dt_s=2.0e-4",
     ]  # fmt: skip
     params, models = core_params(load_case(write_case(MINIMAL_CASE), overrides), CORE_DEFAULTS)
-    assert params == CORE_DEFAULTS | {
+    assert generic(params) == generic(CORE_DEFAULTS | {
         "gravity_m_s2": [0.0, -9.8], "radius_laplacian": 2.5, "collision": False, "gamma": 0.05,
         "ppe_rel_tolerance": 1e-6, "ppe_max_iterations": 300, "threads": 2, "dt_s": 2e-4,
-    }  # fmt: skip
+    })  # fmt: skip
     assert models["collision"]["setting"] == "off" and not models["collision"]["enabled"]
     assert models["viscosity"]["enabled"] and models["viscosity"]["why"].startswith("auto: on")
 
 
 def test_adaptive_step_and_defaults_pass_through(write_case):
     params, _ = core_params(load_case(write_case(MINIMAL_CASE), ["solver.time_step.courant=0.1"]), CORE_DEFAULTS)
-    assert params == CORE_DEFAULTS | {"courant": 0.1, "dt_s": 0.0}
+    assert generic(params) == generic(CORE_DEFAULTS | {"courant": 0.1, "dt_s": 0.0})
 
 
 def test_a_core_without_a_parameter_is_a_clear_bug(write_case):
