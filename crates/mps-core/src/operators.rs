@@ -192,6 +192,16 @@ mod tests {
         (0..n * n).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect()
     }
 
+    /// An n x n lattice at l0 = 0.01 m with its reference values and neighbour list.
+    fn lattice_with_neighbours(n: usize) -> (Vec<[f64; 2]>, ReferenceValues, NeighbourList) {
+        let l0 = 0.01;
+        let pos = lattice(n, l0);
+        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
+        let mut list = NeighbourList::default();
+        list.build(&pos, refv.re_laplacian);
+        (pos, refv, list)
+    }
+
     #[test]
     fn n0_and_lambda_equal_hand_sums() {
         // Radius 2.1: shells at 1 (4 points), sqrt2 (4), 2 (4); W = re/(0.85 r + 0.15 re) - 1.
@@ -212,11 +222,7 @@ mod tests {
 
     #[test]
     fn lattice_number_density_is_n0_inside() {
-        let l0 = 0.01;
-        let pos = lattice(15, l0);
-        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
-        let mut list = NeighbourList::default();
-        list.build(&pos, refv.re_laplacian);
+        let (pos, refv, list) = lattice_with_neighbours(15);
         let centre = 7 * 15 + 7;
         let n = number_density(centre, list.of(centre), &pos, refv.re_number_density);
         assert!((n - refv.n0_number_density).abs() < 1e-12);
@@ -224,11 +230,7 @@ mod tests {
 
     #[test]
     fn gradient_of_linear_field_is_exact_inside() {
-        let l0 = 0.01;
-        let pos = lattice(15, l0);
-        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
-        let mut list = NeighbourList::default();
-        list.build(&pos, refv.re_laplacian);
+        let (pos, refv, list) = lattice_with_neighbours(15);
         let phi: Vec<f64> = pos.iter().map(|p| 3.0 * p[0] - 2.0 * p[1] + 1.0).collect();
         for i in 0..pos.len() {
             let (cx, cy) = (i % 15, i / 15);
@@ -241,11 +243,7 @@ mod tests {
 
     #[test]
     fn laplacian_of_r_squared_is_four() {
-        let l0 = 0.01;
-        let pos = lattice(21, l0);
-        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
-        let mut list = NeighbourList::default();
-        list.build(&pos, refv.re_laplacian);
+        let (pos, refv, list) = lattice_with_neighbours(21);
         let phi: Vec<f64> = pos.iter().map(|p| p[0] * p[0] + p[1] * p[1]).collect();
         let centre = 10 * 21 + 10;
         let lap = laplacian(centre, list.of(centre), &pos, &phi, &refv);
@@ -254,11 +252,7 @@ mod tests {
 
     #[test]
     fn divergence_of_linear_field_is_exact_inside() {
-        let l0 = 0.01;
-        let pos = lattice(15, l0);
-        let refv = ReferenceValues::from_lattice(l0, &Radii::default());
-        let mut list = NeighbourList::default();
-        list.build(&pos, refv.re_laplacian);
+        let (pos, refv, list) = lattice_with_neighbours(15);
         let u: Vec<[f64; 2]> = pos.iter().map(|p| [2.0 * p[0], -0.5 * p[1] + p[0]]).collect();
         let centre = 7 * 15 + 7;
         let div = divergence(centre, list.of(centre), &pos, &u, &refv);
