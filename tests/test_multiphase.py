@@ -16,14 +16,11 @@ from slosh.case import ElevationProbe
 from slosh.diagnostics import layer_bands, wrong_side
 from slosh.kinds import FLUID
 from slosh.probes import ProbeSet, interface_height, interface_heights
-from slosh.scene import build_scene, core_params
-from test_scene import CORE_DEFAULTS
+from slosh.scene import MULTIPHASE_PARAMS, build_scene, core_params
 
-# A core with the multiphase models, as its `default_params()` will list them.
-MULTIPHASE_CORE = CORE_DEFAULTS | {
-    "density_smoothing": True, "surface_tension": False, "surface_tension_radius": 3.1,
-    "interfacial_tension_n_m": [[0.0]], "free_surface_tension_n_m": [0.0],
-}  # fmt: skip
+# The installed core, which has the multiphase models, and an older core without them.
+MULTIPHASE_CORE = _core.default_params()
+OLDER_CORE = {k: v for k, v in MULTIPHASE_CORE.items() if k not in MULTIPHASE_PARAMS}
 G = 9.81
 
 # The seed paper's three-layer stack (section 2.2): L = 1 m, 0.2 m per layer.
@@ -192,11 +189,11 @@ def test_one_phase_turns_the_multiphase_models_off(write_case):
 
 def test_a_core_without_the_models_is_told_nothing_about_them(write_case):
     case = load_case(write_case(PAPER_STACK))
-    params, models = core_params(case, CORE_DEFAULTS)
-    assert set(params) == set(CORE_DEFAULTS)
+    params, models = core_params(case, OLDER_CORE)
+    assert set(params) == set(OLDER_CORE)
     assert not models["density_smoothing"]["enabled"] and "no such model yet" in models["density_smoothing"]["why"]
     with pytest.raises(CaseError) as err:
-        core_params(load_case(write_case(PAPER_STACK), ["physics.density_smoothing=on"]), CORE_DEFAULTS)
+        core_params(load_case(write_case(PAPER_STACK), ["physics.density_smoothing=on"]), OLDER_CORE)
     assert err.value.issues == [
         ("physics.density_smoothing", "on, but the installed solver core has no such model yet")
     ]
