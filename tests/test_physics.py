@@ -10,7 +10,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 from conftest import CASES, run_slosh
-from slosh import _core, load_case
+from slosh import load_case
 
 RHO, G = 1000.0, 9.81
 
@@ -74,12 +74,6 @@ def test_dam_break_front_follows_martin_and_moyce(tmp_path):
     assert error.max() < 0.10, f"front off by {error.max():.1%} at {at}"
 
 
-HAS_MULTIPHASE = "density_smoothing" in _core.default_params()
-needs_multiphase = pytest.mark.skipif(
-    not HAS_MULTIPHASE, reason="the installed core has no multiphase models (no density_smoothing in default_params)"
-)
-
-
 def layered_pressure(case, y: float) -> float:
     """Hydrostatic gauge pressure at height y under the case's layers, Pa: sum of rho_i g h_i above y."""
     fluids = case.fluid_table()
@@ -99,7 +93,6 @@ def three_layer_rest(tmp_path_factory):
     return load_case(CASES / "three_layer_rest.yaml"), record, probes, snapshots
 
 
-@needs_multiphase
 def test_three_layer_rest_pressures_are_hydrostatic(three_layer_rest):
     case, record, probes, _ = three_layer_rest
     assert case.time.end_s >= 3.0 and record["models"]["density_smoothing"]["enabled"]
@@ -115,7 +108,6 @@ def test_three_layer_rest_pressures_are_hydrostatic(three_layer_rest):
     )
 
 
-@needs_multiphase
 def test_three_layer_rest_interfaces_stay_put(three_layer_rest):
     case, _, probes, _ = three_layer_rest
     spacing = case.resolution.spacing_m
@@ -125,7 +117,6 @@ def test_three_layer_rest_interfaces_stay_put(three_layer_rest):
     assert max(drift.values()) < spacing, f"largest interface excursion (m) per probe: {drift}"
 
 
-@needs_multiphase
 def test_three_layer_rest_phases_do_not_mix(three_layer_rest):
     from slosh.diagnostics import layer_bands, wrong_side
 
