@@ -14,6 +14,12 @@ pub fn weight(r: f64, re: f64) -> f64 {
     }
 }
 
+/// Kernel weight between the points `p` and `q`: W(|q - p|, r_e), eq. (3).
+#[inline]
+pub fn weight_between(p: [f64; 2], q: [f64; 2], re: f64) -> f64 {
+    weight(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(), re)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,7 +3,7 @@
 //!
 //! All radii here are in metres; the caller converts ratios of the spacing.
 
-use crate::kernel::weight;
+use crate::kernel::{weight, weight_between};
 
 /// Number of space dimensions, D in eqs. (4)-(6).
 pub const DIM: f64 = 2.0;
@@ -177,7 +177,7 @@ pub fn number_density(i: usize, nbr: &[u32], position: &[[f64; 2]], re: f64) -> 
     nbr.iter()
         .map(|&j| {
             let q = position[j as usize];
-            weight(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(), re)
+            weight_between(p, q, re)
         })
         .sum()
 }

@@ -2,7 +2,7 @@
 //! (2021) after Shakibaeinia & Jin (2012), and the density that wall
 //! particles take from the liquid beside them.
 
-use crate::kernel::weight;
+use crate::kernel::{weight, weight_between};
 use crate::particles::ParticleKind;
 
 /// Kernel-weighted sums over the fluid neighbours of `i` within `re`:
@@ -28,7 +28,7 @@ fn fluid_density_sums(
             continue;
         }
         let q = position[j];
-        let w = weight(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(), re);
+        let w = weight_between(p, q, re);
         if w > 0.0 {
             mixed |= phase[j] != own;
             sum += w * phase_density[phase[j] as usize];

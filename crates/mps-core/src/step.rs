@@ -190,7 +190,7 @@ impl Simulation {
     fn predict(&mut self, dt: f64) {
         let Simulation { particles: p, neighbours, refv, params, scratch, body_acceleration, .. } = self;
         let surface = params.surface_tension.is_some().then_some(&scratch.surface);
-        let g = [params.gravity[0] + body_acceleration[0], params.gravity[1] + body_acceleration[1]];
+        let g = body_force(params.gravity, *body_acceleration);
         let viscosity_mean = params.viscosity;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, a)| {
             *a = if p.kind[i] != ParticleKind::Fluid {
@@ -266,7 +266,7 @@ impl Simulation {
     /// Phase 5a: the source term (9) and the PPE matrix.
     fn assemble_pressure(&mut self, dt: f64) {
         let Simulation { particles: p, neighbours, refv, params, scratch, ppe, body_acceleration, .. } = self;
-        let g = [params.gravity[0] + body_acceleration[0], params.gravity[1] + body_acceleration[1]];
+        let g = body_force(params.gravity, *body_acceleration);
         let gamma = params.ppe.gamma;
         let n0 = refv.n0_number_density;
         // The divergence sees the walls moving with u_wall + dt g: the body
@@ -298,7 +298,7 @@ impl Simulation {
             .solve(&mut self.particles.pressure, &self.particles.kind, &self.params.ppe)
             .map_err(|f| Divergence::PressureSolve { iterations: f.iterations, residual: f.residual })?;
         let Simulation { particles: p, neighbours, refv, params, scratch, body_acceleration, .. } = self;
-        let g = [params.gravity[0] + body_acceleration[0], params.gravity[1] + body_acceleration[1]];
+        let g = body_force(params.gravity, *body_acceleration);
         scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
             *s = if p.kind[i] == ParticleKind::DummyWall {
                 interpolated_wall_pressure(i, neighbours.of(i), &p.position, &p.pressure, &p.density, &p.kind, g, refv)
@@ -374,6 +374,12 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// Gravity plus the extra uniform body acceleration, m/s^2.
+#[inline]
+fn body_force(gravity: [f64; 2], extra: [f64; 2]) -> [f64; 2] {
+    [gravity[0] + extra[0], gravity[1] + extra[1]]
 }
 
 /// u += du and x += dt du for every particle.

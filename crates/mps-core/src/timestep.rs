@@ -20,9 +20,16 @@ pub enum TimeStepRule {
     },
 }
 
+impl TimeStepRule {
+    /// The default adaptive rule's Courant number, viscous number and cap (s);
+    /// see the fields of [`TimeStepRule::Adaptive`] for why.
+    pub const DEFAULT_ADAPTIVE: (f64, f64, f64) = (0.15, 0.125, 1e-3);
+}
+
 impl Default for TimeStepRule {
     fn default() -> Self {
-        TimeStepRule::Adaptive { courant: 0.15, viscous_number: 0.125, dt_max: 1e-3 }
+        let (courant, viscous_number, dt_max) = Self::DEFAULT_ADAPTIVE;
+        TimeStepRule::Adaptive { courant, viscous_number, dt_max }
     }
 }
 

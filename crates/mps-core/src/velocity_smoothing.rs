@@ -14,7 +14,7 @@
 //! mode that differs from particle to particle, and is cheap: one pass over
 //! the number-density neighbours.
 
-use crate::kernel::weight;
+use crate::kernel::weight_between;
 use crate::particles::ParticleKind;
 
 /// Parameters of the velocity smoothing.
@@ -67,7 +67,7 @@ pub fn velocity_change(
             continue;
         }
         let q = position[j];
-        let w = weight(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(), re);
+        let w = weight_between(p, q, re);
         if w > 0.0 {
             let c = 2.0 * density[j] / (rho_i + density[j]) * w;
             du[0] += c * (velocity[j][0] - u[0]);

@@ -2,7 +2,7 @@
 //! viscosity, eqs. (15)-(16) of Wen, Zhao & Wan (2021) after Shakibaeinia &
 //! Jin (2012).
 
-use crate::kernel::weight;
+use crate::kernel::weight_between;
 use crate::operators::ReferenceValues;
 use crate::particles::ParticleKind;
 
@@ -55,7 +55,7 @@ pub fn acceleration(
     for &j in nbr {
         let j = j as usize;
         let q = position[j];
-        let w = weight(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(), re);
+        let w = weight_between(p, q, re);
         if w > 0.0 {
             let mu = if kind[j] == ParticleKind::Fluid { mean.pair(mu_i, viscosity[j]) } else { mu_i };
             a[0] += mu * (velocity[j][0] - u[0]) * w;

@@ -60,7 +60,7 @@ fn input_error(msg: impl Into<String>) -> PyErr {
 
 /// The model parameters as a dict, keys with units in their names.
 fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<'py, PyDict>> {
-    let (default_courant, default_viscous_number, _) = adaptive_defaults();
+    let (default_courant, default_viscous_number, _) = TimeStepRule::DEFAULT_ADAPTIVE;
     let d = PyDict::new(py);
     d.set_item("gravity_m_s2", p.gravity.to_vec())?;
     d.set_item("radius_number_density", p.radii.number_density)?;
@@ -104,14 +104,6 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     Ok(d)
 }
 
-/// Courant number, viscous number and step cap of the core's default rule.
-fn adaptive_defaults() -> (f64, f64, f64) {
-    match TimeStepRule::default() {
-        TimeStepRule::Adaptive { courant, viscous_number, dt_max } => (courant, viscous_number, dt_max),
-        TimeStepRule::Fixed(dt) => (0.15, 0.125, dt),
-    }
-}
-
 /// Gaussian radius of eq. (20), ratio of the spacing (see `SurfaceTensionParams::radius`).
 const DEFAULT_SURFACE_TENSION_RADIUS: f64 = 3.1;
 
@@ -123,7 +115,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
     let mut mean = ViscosityMean::Harmonic;
     let mut collision_on = true;
     let mut c = CollisionParams::default();
-    let (courant0, viscous_number0, dt_max0) = adaptive_defaults();
+    let (courant0, viscous_number0, dt_max0) = TimeStepRule::DEFAULT_ADAPTIVE;
     let (mut dt, mut courant, mut viscous_number, mut dt_max) = (0.0, courant0, viscous_number0, dt_max0);
     let mut surface_tension_on = false;
     let mut surface_tension_radius = DEFAULT_SURFACE_TENSION_RADIUS;
