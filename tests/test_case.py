@@ -134,19 +134,34 @@ def test_bad_input_exits_2_naming_the_field(write_case, tmp_path, what, edit, pa
     assert reason in result.stderr
 
 
+ROLL = "{dof: roll, amplitude_deg: 1.0, omega_rad_s: 1.83, center_m: [0.1, 0.0]}"
+
+
 @pytest.mark.parametrize(
-    ("override", "field"),
+    ("motion", "path", "reason"),
     [
-        ("motion=[{dof: sway, amplitude_m: 0.01, omega_rad_s: 3.62}]", "motion"),
-        ("ramp={duration_s: 1.0}", "ramp"),
+        (f"motion=[{ROLL}, {{dof: roll, amplitude_deg: 1.0, omega_rad_s: 3.6, center_m: [0.0, 0.0]}}]",
+         "motion.1.center_m", "every rolling component must turn about the same centre"),
+        ("ramp={duration_s: 1.0}", "ramp", "a ramp needs a motion to ramp"),
+        ("motion=[{dof: sway, amplitude_m: 0.01}]", "motion.0", "give exactly one of omega_rad_s and frequency_hz"),
+        ("motion=[{dof: roll, amplitude_deg: 1.0, omega_rad_s: 1.83}]", "motion.0.center_m", "required"),
+        ("probes.0.name=tank_theta_rad", "probes.0.name", "reserved"),
     ],
+    ids=["two_roll_centres", "ramp_without_motion", "no_frequency", "roll_without_centre", "reserved_probe_name"],
 )
-def test_later_features_validate_but_do_not_run(write_case, tmp_path, override, field):
+def test_bad_motion_exits_2_naming_the_field(write_case, tmp_path, motion, path, reason):
     case = write_case(MINIMAL_CASE)
-    assert run_slosh("check", str(case), "--set", override, cwd=tmp_path).returncode == 0
-    result = run_slosh("run", str(case), "--set", override, cwd=tmp_path)
-    assert result.returncode == 2 and "Traceback" not in result.stderr
-    assert f"{field}: not supported yet: {field}" in result.stderr
+    result = run_slosh("check", str(case), "--set", motion, cwd=tmp_path)
+    assert result.returncode == 2 and "Traceback" not in result.stderr, result.stderr
+    assert f"{path}: " in result.stderr and reason in result.stderr, result.stderr
+
+
+def test_ramp_in_periods_needs_a_harmonic_component(write_case):
+    case = write_case(MINIMAL_CASE + "motion:\n  - {dof: table, file: motion.csv}\nramp: {periods: 2}\n")
+    (case.parent / "motion.csv").write_text("t_s,x_m\n0,0\n1,0.01\n")
+    with pytest.raises(CaseError) as err:
+        load_case(case)
+    assert err.value.issues == [("ramp.periods", "a table has no period: give ramp.duration_s instead")]
 
 
 def test_bad_override_exits_2(write_case, tmp_path):

@@ -16,8 +16,9 @@ from conftest import CASES, MINIMAL_CASE, run_slosh
 RUN_KEYS = {
     "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame",
     "pressure", "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
-    "phase_seconds", "reference", "snapshots", "wrong_side",
+    "phase_seconds", "reference", "snapshots", "wrong_side", "motion",
 }  # fmt: skip
+TANK_UNITS = {"tank_x_m": "m", "tank_y_m": "m", "tank_theta_rad": "rad"}
 SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind"]
 
 
@@ -30,14 +31,14 @@ def test_run_writes_the_output_layout(write_case, tmp_path):
     assert sorted(p.name for p in (out / "snapshots").iterdir()) == [f"{k:06d}.parquet" for k in range(4)]
 
     probes = pq.read_table(out / "probes.parquet")
-    assert probes.column_names == ["t_s", "P", "FS"]
+    assert probes.column_names == ["t_s", "P", "FS", *TANK_UNITS]
     assert probes.column("t_s").to_pylist() == pytest.approx([0.01 * k for k in range(7)], abs=1e-12)
-    assert json.loads(probes.schema.metadata[b"units"]) == {"t_s": "s", "P": "Pa", "FS": "m"}
+    assert json.loads(probes.schema.metadata[b"units"]) == {"t_s": "s", "P": "Pa", "FS": "m"} | TANK_UNITS
     assert b"small tank" in probes.schema.metadata[b"case"]
 
     record = json.loads((out / "run.json").read_text())
     assert set(record) == RUN_KEYS
-    assert record["status"] == "completed" and record["diagnostic"] is None
+    assert record["status"] == "completed" and record["diagnostic"] is None and record["motion"] is None
     assert record["phases"] == ["water"]
     particles = record["particles"]
     assert particles["by_phase"] == {"water": 200} and particles["by_kind"]["fluid"] == 200

@@ -97,8 +97,26 @@ class Simulation:
     def advance(self, steps: int | None = None, until_s: float | None = None) -> AdvanceInfo:
         """Advance by `steps` steps, or until simulated time `until_s` (the last
         step is shortened to land on it). Releases the GIL. Raises DivergedError."""
-    def set_body_acceleration(self, ax_m_s2: float, ay_m_s2: float) -> None:
-        """Uniform extra body acceleration added to gravity from the next step on."""
+    def set_motion(
+        self,
+        harmonics: list[tuple[str, float, float, float]],
+        center_m: tuple[float, float] = (0.0, 0.0),
+        ramp_s: float = 0.0,
+        table: dict[str, np.ndarray] | None = None,
+    ) -> None:
+        """Move the tank from the next step on; the simulation runs in the tank-fixed frame.
+
+        harmonics: (dof, amplitude, omega_rad_s, phase_rad) with dof "sway" or "heave"
+        (amplitude in m) or "roll" (amplitude in rad, counter-clockwise positive), each
+        amplitude * sin(omega t + phase). center_m: the roll centre in the tank frame, m.
+        ramp_s: a half-cosine ramp of the whole motion over this many seconds (0: none).
+        table: float64 arrays "t_s" and any of "x_m", "y_m", "theta_rad", added to the
+        harmonics through natural cubic splines (held at the end values outside the table).
+        No harmonics and no table: the tank is at rest.
+        """
+    def tank_kinematics(self, t_s: float) -> dict[str, float]:
+        """The tank's motion at t_s: x_m, y_m (displacement of the roll centre), theta_rad,
+        their rates vx_m_s, vy_m_s, omega_rad_s and accelerations ax_m_s2, ay_m_s2, alpha_rad_s2."""
     @property
     def time_s(self) -> float: ...
     @property

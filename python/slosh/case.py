@@ -4,9 +4,6 @@ Every length is in metres, time in seconds, angle in the unit its key names. Pos
 are in the tank-fixed frame: origin at the bottom-left inner corner of the tank, x along
 the bottom, y up the tank's vertical. Unknown keys are rejected; every error names the
 file, the field path and the reason (see `slosh.errors.CaseError`).
-
-Fields marked "not supported yet" parse and validate here; `slosh.scene` refuses to run
-them until the solver has the matching model.
 """
 
 from __future__ import annotations
@@ -17,6 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import numpy as np
 import yaml
 from pydantic import (
     BaseModel,
@@ -36,6 +34,9 @@ from .errors import CaseError
 from .fluids import BUILTIN_FLUIDS, FluidProperties
 from .motion_table import read_motion_table
 from .overrides import apply_overrides
+
+RESERVED_COLUMNS = ("t_s", "tank_x_m", "tank_y_m", "tank_theta_rad")
+"""Probe-log columns that are not probes: time and the tank's motion."""
 
 MIN_PARTICLES_ACROSS = 4
 """Fewest particles allowed across the smallest fluid dimension (a layer's depth, a block's side)."""
@@ -195,13 +196,25 @@ class Table(StrictModel):
     file: str
     center_m: Point | None = None  # roll axis; required when the table has theta_rad
 
+    _columns: dict[str, np.ndarray] = PrivateAttr(default_factory=dict)
+
     @model_validator(mode="after")
     def _readable(self, info: ValidationInfo) -> Table:
         base = (info.context or {}).get("base_dir", Path.cwd())
-        columns = read_motion_table(Path(base) / self.file)
-        if "theta_rad" in columns and self.center_m is None:
+        self._columns = read_motion_table(Path(base) / self.file)
+        if "theta_rad" in self._columns and self.center_m is None:
             raise ValueError("center_m (the roll axis) is required with a theta_rad column")
         return self
+
+    @property
+    def columns(self) -> dict[str, np.ndarray]:
+        """The table's columns as read: t_s and any of x_m, y_m, theta_rad."""
+        return self._columns
+
+    @property
+    def rolls(self) -> bool:
+        """Whether the table turns the tank."""
+        return "theta_rad" in self._columns
 
 
 Motion = Annotated[Sway | Heave | Roll | Table, Discriminator("dof")]
@@ -337,8 +350,8 @@ class Case(StrictModel):
     blocks: list[Block] = []
     fluids: dict[str, Fluid] = {}
     interfacial_tension_n_m: dict[str, Positive] = {}  # per pair "a/b", either order
-    motion: list[Motion] = []  # components applied together (not supported yet)
-    ramp: Ramp | None = None  # (not supported yet)
+    motion: list[Motion] = []  # components applied together
+    ramp: Ramp | None = None
     resolution: Resolution
     time: Time
     physics: Physics = Physics()
@@ -482,10 +495,12 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
             issues.append((path, f"the pair {pair!r} is given twice (a tension does not depend on the order)"))
         pairs.add(frozenset(pair.split("/")))
 
+    issues.extend(_motion_issues(case))
     seen: set[str] = set()
     for i, probe in enumerate(case.probes):
-        if not probe.name or probe.name == "t_s" or probe.name in seen:
-            issues.append((f"probes.{i}.name", f"probe name {probe.name!r} is empty, reserved (t_s) or used twice"))
+        if not probe.name or probe.name in RESERVED_COLUMNS or probe.name in seen:
+            reserved = ", ".join(RESERVED_COLUMNS)
+            issues.append((f"probes.{i}.name", f"probe name {probe.name!r} is empty, reserved ({reserved}) or used twice"))
         seen.add(probe.name)
         if isinstance(probe, (ElevationProbe, PressureProbe)):
             inside(f"probes.{i}.x_m", probe.x_m, 0.0, length, "the length")
@@ -495,6 +510,33 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
             path = f"probes.{i}.interface"
             found = _pair_issues(path, probe.interface, fluids)
             issues.extend(found or _interface_issues(path, probe.interface, case))
+    return issues
+
+
+def _motion_issues(case: Case) -> list[tuple[str, str]]:
+    """One roll centre for every turning component, at most one table, a ramp only with a motion it can measure."""
+    issues: list[tuple[str, str]] = []
+    turning = [
+        (i, tuple(c.center_m))
+        for i, c in enumerate(case.motion)
+        if isinstance(c, Roll) or (isinstance(c, Table) and c.rolls)
+    ]
+    for i, center in turning[1:]:
+        if center != turning[0][1]:
+            issues.append(
+                (
+                    f"motion.{i}.center_m",
+                    f"{list(center)} differs from motion.{turning[0][0]}.center_m {list(turning[0][1])}: "
+                    "every rolling component must turn about the same centre",
+                )
+            )
+    tables = [i for i, c in enumerate(case.motion) if isinstance(c, Table)]
+    for i in tables[1:]:
+        issues.append((f"motion.{i}", "only one table component is allowed: merge the tables into one file"))
+    if case.ramp is not None and not case.motion:
+        issues.append(("ramp", "a ramp needs a motion to ramp"))
+    elif case.ramp is not None and case.ramp.periods is not None and len(tables) == len(case.motion):
+        issues.append(("ramp.periods", "a table has no period: give ramp.duration_s instead"))
     return issues
 
 

@@ -17,7 +17,6 @@ import yaml
 from ._version import __version__
 from .case import Case, load_case
 from .errors import CaseError
-from .scene import check_supported
 
 EXIT_OK, EXIT_BROKEN, EXIT_INPUT, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -74,7 +73,6 @@ def _slug(name: str) -> str:
 
 
 def _run(args: argparse.Namespace, case: Case) -> int:
-    check_supported(case)  # before needing the compiled core
     try:
         from . import _core
     except ImportError as e:

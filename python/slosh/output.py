@@ -37,13 +37,15 @@ def prepare_output(out_dir: Path) -> None:
 
 
 class ProbeLog:
-    """Probe samples of a run: `t_s` then one float64 column per probe, SI units.
+    """Probe samples of a run: `t_s`, one float64 column per probe, then the tank's motion; SI units.
 
     `add` buffers a sample and writes a closed part when `flush_every_s` of wall time
     have passed; `merge` joins the parts into probes.parquet and removes them.
     """
 
-    def __init__(self, out_dir: Path, columns: list[ProbeColumn], case_text: str, flush_every_s: float = 2.0):
+    def __init__(
+        self, out_dir: Path, columns: list[ProbeColumn], case_text: str, motion: str = "", flush_every_s: float = 2.0
+    ):
         self._out_dir = out_dir
         self._parts_dir = out_dir / PARTS_DIR
         self._parts_dir.mkdir(exist_ok=True)
@@ -56,6 +58,7 @@ class ProbeLog:
                 "frame": FRAME,
                 "pressure": "gauge, Pa, over fluid and wall particles",
                 "case": case_text,
+                "motion": motion,
             },
         )
         self._rows: list[list[float]] = []

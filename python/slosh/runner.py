@@ -19,8 +19,9 @@ from ._version import __version__
 from .case import Case
 from .diagnostics import layer_bands, wrong_side
 from .kinds import FLUID, KIND_NAMES
+from .motion import TANK_COLUMNS, motion_plan
 from .output import FRAME, ProbeLog, prepare_output, write_run_json, write_snapshot
-from .probes import ProbeSet
+from .probes import ProbeColumn, ProbeSet
 from .progress import Progress
 from .scene import Scene, build_scene
 
@@ -37,8 +38,8 @@ class RunResult:
 def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[str], None] | None = None) -> RunResult:
     """Run `case` from rest to `case.time.end_s`, writing into `out_dir`.
 
-    Raises CaseError for a feature not supported yet and `slosh._core.InputError` for
-    input the core refuses; divergence and Ctrl-C end the run with everything written
+    Raises CaseError for a model the installed core lacks and `slosh._core.InputError`
+    for input the core refuses; divergence and Ctrl-C end the run with everything written
     so far kept, and are reported in the result's status.
     """
     from . import _core
@@ -54,15 +55,20 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
         tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"],
         scene.phase_table, spacing, scene.params, scene.domain_m,
     )  # fmt: skip
+    motion = motion_plan(case)
+    if motion is not None:
+        motion.apply(sim)
     prepare_output(out_dir)
     record = _initial_record(case, scene, tank) | {"core_version": _core.__version__}
+    record["motion"] = None if motion is None else motion.formula
     write_run_json(out_dir, record)
     if echo:
         echo(_header(case, record, out_dir))
 
     case_text = yaml.safe_dump(case.resolved(), sort_keys=False)
     probes = ProbeSet(case.probes, spacing, tank["position"], tank["kind"], tank["phase"], scene.phases)
-    log = ProbeLog(out_dir, probes.columns, case_text)
+    tank_columns = [ProbeColumn(name, unit, {"meaning": meaning}) for name, (unit, meaning) in TANK_COLUMNS.items()]
+    log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=record["motion"] or "none: the tank is at rest")
     started = time.monotonic()
     frames = 0
 
@@ -72,7 +78,9 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
         frames += 1
 
     def sample() -> None:
-        log.add(sim.time_s, probes.sample(sim.position, sim.kind, sim.pressure, sim.phase))
+        tank = sim.tank_kinematics(sim.time_s)
+        readings = probes.sample(sim.position, sim.kind, sim.pressure, sim.phase)
+        log.add(sim.time_s, [*readings, tank["x_m"], tank["y_m"], tank["theta_rad"]])
 
     record["status"] = "failed"  # replaced below unless an unexpected error escapes
     try:
@@ -174,4 +182,7 @@ def _header(case: Case, record: dict[str, Any], out_dir: Path) -> str:
     if len(record["phases"]) > 1:
         fluids = ", ".join(f"{n} {phase}" for phase, n in counts["by_phase"].items())
         line += f" in {len(record['phases'])} phases ({fluids})"
-    return f"{line}, spacing {case.resolution.spacing_m:g} m, until t = {case.time.end_s:g} s -> {out_dir}"
+    line += f", spacing {case.resolution.spacing_m:g} m, until t = {case.time.end_s:g} s -> {out_dir}"
+    if record["motion"] is not None:
+        line += f"\nmotion: {record['motion']}"
+    return line

@@ -82,21 +82,6 @@ class Interface:
     bond_number: float  # delta_rho g L^2 / sigma, L the tank length; inf where sigma = 0
 
 
-def check_supported(case: Case) -> None:
-    """Raise CaseError naming every feature of the case that the solver cannot run yet."""
-    issues: list[tuple[str, str]] = []
-
-    def refuse(path: str, what: str) -> None:
-        issues.append((path, f"not supported yet: {path} ({what})"))
-
-    if case.motion:
-        refuse("motion", "a moving tank")
-    if case.ramp is not None:
-        refuse("ramp", "a ramp of the tank motion")
-    if issues:
-        raise CaseError(case.source, issues)
-
-
 def phase_names(case: Case) -> list[str]:
     """The phase table: the distinct fluids of the layers (bottom to top) then the blocks, in order of use."""
     return list(dict.fromkeys(region.fluid for region in (*case.layers, *case.blocks)))
@@ -275,7 +260,6 @@ def _decide(switch: str, auto_on: bool, why_auto: str) -> dict[str, Any]:
 
 def build_scene(case: Case, defaults: dict[str, Any]) -> Scene:
     """The core's inputs for `case`, with `defaults` the core's `default_params()`; CaseError if unsupported."""
-    check_supported(case)
     fluid_table = case.fluid_table()
     phases = phase_names(case)
     params, models = core_params(case, defaults)

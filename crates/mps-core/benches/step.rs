@@ -4,6 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mps_core::geometry::{FluidRegion, Tank};
+use mps_core::motion::frame::BodyForce;
 use mps_core::neighbours::NeighbourList;
 use mps_core::ppe::{mixed_source, PpeParams, PressureSystem};
 use mps_core::{Advance, Particles, Phase, Simulation, SimulationParams};
@@ -46,7 +47,7 @@ fn benches(c: &mut Criterion) {
         let mut pressure = p.pressure.clone();
         group.bench_with_input(BenchmarkId::new("ppe_assembly_and_solve", count), &(), |b, _| {
             b.iter(|| {
-                system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, [0.0, -9.81], &refv);
+                system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, &BodyForce::still([0.0, -9.81]), &refv);
                 system.solve(&mut pressure, &p.kind, &PpeParams::default()).expect("converges")
             })
         });

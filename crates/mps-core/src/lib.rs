@@ -9,6 +9,7 @@ pub mod error;
 pub mod free_surface;
 pub mod geometry;
 pub mod kernel;
+pub mod motion;
 pub mod neighbours;
 pub mod operators;
 pub mod params;

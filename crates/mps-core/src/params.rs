@@ -13,7 +13,8 @@ use crate::viscosity::ViscosityMean;
 /// Parameters of a simulation. A model set to `None` is off and costs nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimulationParams {
-    /// Gravity in the tank frame, m/s^2.
+    /// Gravity in the inertial frame, m/s^2 (the tank frame's at rest; a
+    /// rolling tank sees it rotated, see [`crate::motion::frame`]).
     pub gravity: [f64; 2],
     /// Interaction radii, ratios of the spacing.
     pub radii: Radii,

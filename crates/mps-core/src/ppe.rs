@@ -17,6 +17,7 @@ use faer::{ColMut, ColRef, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
 use crate::kernel::weight;
+use crate::motion::frame::BodyForce;
 use crate::operators::ReferenceValues;
 use crate::particles::ParticleKind;
 
@@ -127,8 +128,8 @@ impl PressureSystem {
     ///
     /// A wall particle of the second type j inside the Laplacian radius of
     /// row i enters with the hydrostatic difference p_j - p_i =
-    /// rho_i g_body . (r_j - r_i) moved to the right-hand side: the Neumann
-    /// condition dp/dn = rho g . n of the projection at a wall at rest, the
+    /// rho_i f_i . (r_j - r_i) moved to the right-hand side, f_i the body
+    /// force at i: the Neumann condition dp/dn = rho f . n of the projection at a wall at rest, the
     /// same extrapolation that gives the dummies their pressure (Adami, Hu &
     /// Adams 2012). It is consistent only with a source whose divergence
     /// leaves out the jump of dt g between fluid and walls (see
@@ -148,7 +149,7 @@ impl PressureSystem {
         free_surface: &[u8],
         source: &[f64],
         density: &[f64],
-        body_acceleration: [f64; 2],
+        body: &BodyForce,
         refv: &ReferenceValues,
     ) {
         let n = position.len();
@@ -205,12 +206,13 @@ impl PressureSystem {
                 let mut diag = 0.0;
                 let mut k = 0;
                 let mut wall_closure = 0.0;
+                let f = body.at(position[i]);
                 for &j in neighbours.of(i) {
                     let j = j as usize;
                     if !in_laplacian(kind[j]) {
                         if let Some(r) = in_row(i, j) {
                             let (dx, dy) = (position[j][0] - position[i][0], position[j][1] - position[i][1]);
-                            wall_closure += weight(r, re) * density[i] * (body_acceleration[0] * dx + body_acceleration[1] * dy);
+                            wall_closure += weight(r, re) * density[i] * (f[0] * dx + f[1] * dy);
                         }
                         continue;
                     }
@@ -387,7 +389,7 @@ mod tests {
         let mut list = NeighbourList::default();
         list.build(&pos, refv.re_laplacian);
         let mut sys = PressureSystem::default();
-        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], [0.0, -9.81], &refv);
+        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv);
         (sys, pos, kind)
     }
 

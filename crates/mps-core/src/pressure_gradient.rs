@@ -3,6 +3,7 @@
 //! particles of the second type (section 1.5).
 
 use crate::kernel::weight;
+use crate::motion::frame::BodyForce;
 use crate::operators::{gradient, ReferenceValues};
 use crate::particles::ParticleKind;
 
@@ -26,7 +27,8 @@ pub fn modified_gradient(i: usize, nbr: &[u32], position: &[[f64; 2]], pressure:
 
 /// Pressure of a wall particle of the second type: the kernel-weighted mean
 /// of its PPE neighbours' pressures, each carried to the dummy's position
-/// along the hydrostatic gradient rho_j * g_body. Zero with no such neighbour.
+/// along the hydrostatic gradient rho_j f_j of the body force at j. Zero
+/// with no such neighbour.
 #[inline]
 pub fn interpolated_wall_pressure(
     i: usize,
@@ -35,7 +37,7 @@ pub fn interpolated_wall_pressure(
     pressure: &[f64],
     density: &[f64],
     kind: &[ParticleKind],
-    body_acceleration: [f64; 2],
+    body: &BodyForce,
     refv: &ReferenceValues,
 ) -> f64 {
     let re = refv.re_number_density;
@@ -50,7 +52,8 @@ pub fn interpolated_wall_pressure(
         let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
         let w = weight((dx * dx + dy * dy).sqrt(), re);
         if w > 0.0 {
-            let hydrostatic = density[j] * (body_acceleration[0] * dx + body_acceleration[1] * dy);
+            let f = body.at(q);
+            let hydrostatic = density[j] * (f[0] * dx + f[1] * dy);
             sum += w * (pressure[j] + hydrostatic);
             wsum += w;
         }

@@ -6,6 +6,8 @@ use std::sync::Arc;
 use rayon::{ThreadPool, ThreadPoolBuilder};
 
 use crate::error::MpsError;
+use crate::motion::frame::BodyForce;
+use crate::motion::{Kinematics, TankMotion};
 use crate::neighbours::NeighbourList;
 use crate::operators::ReferenceValues;
 use crate::params::SimulationParams;
@@ -104,7 +106,8 @@ pub struct Simulation {
     pub(crate) ppe: PressureSystem,
     pub(crate) scratch: Scratch,
     pub(crate) timers: PhaseTimes,
-    pub(crate) body_acceleration: [f64; 2],
+    /// The tank's prescribed motion; `None` for a tank at rest.
+    pub(crate) motion: Option<TankMotion>,
     pub(crate) time: f64,
     pub(crate) steps: u64,
     solve_stats: SolveStats,
@@ -177,7 +180,7 @@ impl Simulation {
             ppe: PressureSystem::default(),
             scratch: Scratch::new(n),
             timers: PhaseTimes::default(),
-            body_acceleration: [0.0; 2],
+            motion: None,
             time: 0.0,
             steps: 0,
             solve_stats: SolveStats::default(),
@@ -307,9 +310,28 @@ impl Simulation {
         self.solve_stats
     }
 
-    /// Sets a uniform body acceleration added to gravity, m/s^2.
-    pub fn set_body_acceleration(&mut self, a: [f64; 2]) {
-        self.body_acceleration = a;
+    /// Sets the tank's motion (`None` for a tank at rest); the simulation
+    /// then runs in the tank-fixed frame with the fictitious forces of
+    /// [`crate::motion::frame`].
+    pub fn set_motion(&mut self, motion: Option<TankMotion>) -> Result<(), MpsError> {
+        if let Some(m) = &motion {
+            m.validate()?;
+        }
+        self.motion = motion;
+        Ok(())
+    }
+
+    /// The tank's displacement and angle at time `t`, s (zero at rest).
+    pub fn tank_kinematics(&self, t: f64) -> Kinematics {
+        self.motion.as_ref().map_or_else(Kinematics::default, |m| m.at(t))
+    }
+
+    /// The tank frame's body force at time `t`, s.
+    pub(crate) fn body_force(&self, t: f64) -> BodyForce {
+        match &self.motion {
+            None => BodyForce::still(self.params.gravity),
+            Some(m) => BodyForce::of_tank(self.params.gravity, &m.at(t), m.center),
+        }
     }
 
     /// Pairs in the neighbour list of the last step.

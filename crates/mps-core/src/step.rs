@@ -5,7 +5,8 @@
 //! 1b. density: smoothing (14) near phase interfaces, and the density walls
 //!    take from the liquid beside them (multiphase scenes only);
 //! 1c. surface tension (17)-(22) at phase interfaces, if on;
-//! 2. explicit forces: viscosity (16), gravity and body forces give u*;
+//! 2. explicit forces: viscosity (16), gravity and the fictitious forces of
+//!    the tank's motion (evaluated at mid-step) give u*;
 //!    prediction moves particles to x* = x + dt u*;
 //! 3. collision (23)-(24) corrects close approaching pairs;
 //! 4. number density (7) at x* and free-surface detection (10)-(12);
@@ -21,6 +22,7 @@ use rayon::prelude::*;
 use crate::collision;
 use crate::error::{Divergence, MpsError};
 use crate::free_surface::{asymmetry, is_free_surface};
+use crate::motion::frame::BodyForce;
 use crate::operators::{divergence, number_density};
 use crate::particles::ParticleKind;
 use crate::ppe::mixed_source;
@@ -126,6 +128,7 @@ impl Simulation {
 
     fn try_step(&mut self, dt: f64) -> Result<StepInfo, Divergence> {
         let mut timers = std::mem::take(&mut self.timers);
+        let body = self.body_force(self.time + 0.5 * dt);
         timers.time(StepPhase::Neighbours, || self.rebuild_neighbours());
         if self.phases.len() > 1 {
             timers.time(StepPhase::Density, || self.update_density());
@@ -133,13 +136,13 @@ impl Simulation {
         if self.params.surface_tension.is_some() {
             timers.time(StepPhase::SurfaceTension, || self.surface_tension());
         }
-        timers.time(StepPhase::ExplicitForces, || self.predict(dt));
+        timers.time(StepPhase::ExplicitForces, || self.predict(dt, &body));
         if self.params.collision.is_some() {
             timers.time(StepPhase::Collision, || self.collide(dt));
         }
         timers.time(StepPhase::NumberDensity, || self.detect_free_surface());
-        timers.time(StepPhase::PpeAssembly, || self.assemble_pressure(dt));
-        let solved = timers.time(StepPhase::PpeSolve, || self.solve_pressure());
+        timers.time(StepPhase::PpeAssembly, || self.assemble_pressure(dt, &body));
+        let solved = timers.time(StepPhase::PpeSolve, || self.solve_pressure(&body));
         let result = solved.and_then(|info| {
             timers.time(StepPhase::Correction, || self.correct(dt));
             self.check_state().map(|()| StepInfo { dt, cg_iterations: info.iterations, cg_residual: info.residual })
@@ -185,12 +188,11 @@ impl Simulation {
         });
     }
 
-    /// Phase 2: u* = u + dt (F^V / rho + F^S / rho + g + a_body) and
-    /// x* = x + dt u* for fluid.
-    fn predict(&mut self, dt: f64) {
-        let Simulation { particles: p, neighbours, refv, params, scratch, body_acceleration, .. } = self;
+    /// Phase 2: u* = u + dt (F^V / rho + F^S / rho + f_body + f_Coriolis)
+    /// and x* = x + dt u* for fluid.
+    fn predict(&mut self, dt: f64, body: &BodyForce) {
+        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
         let surface = params.surface_tension.is_some().then_some(&scratch.surface);
-        let g = body_force(params.gravity, *body_acceleration);
         let viscosity_mean = params.viscosity;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, a)| {
             *a = if p.kind[i] != ParticleKind::Fluid {
@@ -211,7 +213,8 @@ impl Simulation {
                     None => [0.0; 2],
                 };
                 let s = surface.map_or([0.0; 2], |s| s[i]);
-                [v[0] + s[0] + g[0], v[1] + s[1] + g[1]]
+                let (f, c) = (body.at(p.position[i]), body.coriolis(p.velocity[i]));
+                [v[0] + s[0] + f[0] + c[0], v[1] + s[1] + f[1] + c[1]]
             };
         });
         let delta = &scratch.delta;
@@ -264,19 +267,24 @@ impl Simulation {
     }
 
     /// Phase 5a: the source term (9) and the PPE matrix.
-    fn assemble_pressure(&mut self, dt: f64) {
-        let Simulation { particles: p, neighbours, refv, params, scratch, ppe, body_acceleration, .. } = self;
-        let g = body_force(params.gravity, *body_acceleration);
+    fn assemble_pressure(&mut self, dt: f64, body: &BodyForce) {
+        let Simulation { particles: p, neighbours, refv, params, scratch, ppe, .. } = self;
         let gamma = params.ppe.gamma;
         let n0 = refv.n0_number_density;
-        // The divergence sees the walls moving with u_wall + dt g: the body
+        // The divergence sees the walls moving with u_wall + dt f: the body
         // force's share of u* is carried to the walls by the hydrostatic
         // Neumann closure of the assembly, so counting the jump of dt g
         // between fluid and walls here too would load the walls twice (a still
         // tank then starts at twice rho g h). What is left is the velocity
         // relative to the wall, the impermeability the walls must enforce.
-        scratch.delta.par_iter_mut().zip(p.velocity.par_iter()).zip(p.kind.par_iter()).for_each(|((u, v), k)| {
-            *u = if *k == ParticleKind::Fluid { *v } else { [v[0] + dt * g[0], v[1] + dt * g[1]] };
+        scratch.delta.par_iter_mut().enumerate().for_each(|(i, u)| {
+            let v = p.velocity[i];
+            *u = if p.kind[i] == ParticleKind::Fluid {
+                v
+            } else {
+                let f = body.at(p.position[i]);
+                [v[0] + dt * f[0], v[1] + dt * f[1]]
+            };
         });
         let projected = &scratch.delta;
         scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
@@ -287,21 +295,20 @@ impl Simulation {
                 mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0)
             };
         });
-        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, g, refv);
+        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, body, refv);
     }
 
     /// Phase 5b: the pressure solve, then the interpolated pressure of wall
     /// particles of the second type.
-    fn solve_pressure(&mut self) -> Result<crate::ppe::PpeInfo, Divergence> {
+    fn solve_pressure(&mut self, body: &BodyForce) -> Result<crate::ppe::PpeInfo, Divergence> {
         let info = self
             .ppe
             .solve(&mut self.particles.pressure, &self.particles.kind, &self.params.ppe)
             .map_err(|f| Divergence::PressureSolve { iterations: f.iterations, residual: f.residual })?;
-        let Simulation { particles: p, neighbours, refv, params, scratch, body_acceleration, .. } = self;
-        let g = body_force(params.gravity, *body_acceleration);
+        let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
         scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
             *s = if p.kind[i] == ParticleKind::DummyWall {
-                interpolated_wall_pressure(i, neighbours.of(i), &p.position, &p.pressure, &p.density, &p.kind, g, refv)
+                interpolated_wall_pressure(i, neighbours.of(i), &p.position, &p.pressure, &p.density, &p.kind, body, refv)
             } else {
                 p.pressure[i]
             };
@@ -374,12 +381,6 @@ impl Simulation {
         }
         Ok(())
     }
-}
-
-/// Gravity plus the extra uniform body acceleration, m/s^2.
-#[inline]
-fn body_force(gravity: [f64; 2], extra: [f64; 2]) -> [f64; 2] {
-    [gravity[0] + extra[0], gravity[1] + extra[1]]
 }
 
 /// u += du and x += dt du for every particle.

@@ -3,6 +3,7 @@
 
 use mps_core::collision::CollisionParams;
 use mps_core::geometry::{Baffle, FluidRegion, Tank};
+use mps_core::motion::{Dof, Harmonic, MotionTable, TankMotion};
 use mps_core::step::StepPhase;
 use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
@@ -228,6 +229,25 @@ fn build_tank<'py>(
     Ok(d)
 }
 
+/// A motion table from a dict of 1-D arrays: `t_s` and any of `x_m`, `y_m`, `theta_rad`.
+fn motion_table(d: &Bound<'_, PyDict>) -> PyResult<MotionTable> {
+    let column = |name: &str| -> PyResult<Option<Vec<f64>>> {
+        d.get_item(name)?
+            .map(|v| v.extract::<Vec<f64>>())
+            .transpose()
+            .map_err(|e| input_error(format!("motion table: {name}: {e}")))
+    };
+    for key in d.keys() {
+        let key: String = key.extract()?;
+        if !["t_s", "x_m", "y_m", "theta_rad"].contains(&key.as_str()) {
+            return Err(input_error(format!("motion table: unknown column {key}")));
+        }
+    }
+    let t = column("t_s")?.ok_or_else(|| input_error("motion table: t_s is missing"))?;
+    let (x, y, theta) = (column("x_m")?, column("y_m")?, column("theta_rad")?);
+    MotionTable::new(&t, x.as_deref(), y.as_deref(), theta.as_deref()).map_err(|e| CoreError(e).into())
+}
+
 /// A 2-D MPS simulation (see `_core.pyi`).
 #[pyclass(module = "slosh._core")]
 struct Simulation {
@@ -344,13 +364,56 @@ impl Simulation {
         Ok(d)
     }
 
-    /// Uniform extra body acceleration added to gravity, m/s^2.
-    fn set_body_acceleration(&mut self, ax_m_s2: f64, ay_m_s2: f64) -> PyResult<()> {
-        if !(ax_m_s2.is_finite() && ay_m_s2.is_finite()) {
-            return Err(input_error("set_body_acceleration: components must be finite"));
+    /// The tank's motion (see `_core.pyi`); no components and no table for a tank at rest.
+    #[pyo3(signature = (harmonics, center_m=(0.0, 0.0), ramp_s=0.0, table=None))]
+    fn set_motion(
+        &mut self,
+        harmonics: Vec<(String, f64, f64, f64)>,
+        center_m: (f64, f64),
+        ramp_s: f64,
+        table: Option<Bound<'_, PyDict>>,
+    ) -> PyResult<()> {
+        let harmonics = harmonics
+            .into_iter()
+            .enumerate()
+            .map(|(k, (dof, amplitude, omega, phase))| {
+                let dof = match dof.as_str() {
+                    "sway" => Dof::Sway,
+                    "heave" => Dof::Heave,
+                    "roll" => Dof::Roll,
+                    other => return Err(input_error(format!("motion[{k}].dof: '{other}' is not sway, heave or roll"))),
+                };
+                Ok(Harmonic { dof, amplitude, omega, phase })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let table = table.map(|t| motion_table(&t)).transpose()?;
+        let motion = (!harmonics.is_empty() || table.is_some()).then(|| TankMotion {
+            harmonics,
+            table,
+            center: [center_m.0, center_m.1],
+            ramp_duration: ramp_s,
+        });
+        self.inner.set_motion(motion).map_err(|e| CoreError(e).into())
+    }
+
+    /// Displacement, angle and their rates at `t_s` (see `_core.pyi`).
+    fn tank_kinematics<'py>(&self, py: Python<'py>, t_s: f64) -> PyResult<Bound<'py, PyDict>> {
+        let k = self.inner.tank_kinematics(t_s);
+        let d = PyDict::new(py);
+        for (name, value) in [
+            ("x_m", k.x.value),
+            ("y_m", k.y.value),
+            ("theta_rad", k.theta.value),
+            ("vx_m_s", k.x.rate),
+            ("vy_m_s", k.y.rate),
+            ("omega_rad_s", k.theta.rate),
+            ("ax_m_s2", k.x.acceleration),
+            ("ay_m_s2", k.y.acceleration),
+            ("alpha_rad_s2", k.theta.acceleration),
+        ] {
+            d.set_item(name, value)?;
         }
-        self.inner.set_body_acceleration([ax_m_s2, ay_m_s2]);
-        Ok(())
+        Ok(d)
     }
 
     #[getter]
