@@ -20,8 +20,9 @@ TANK = (0.06, 0.07)  # m; the outer liquid fills 0.06 m, free surface above
 def relaxed_drop(end_s: float) -> tuple[_core.Simulation, float]:
     length, height = TANK
     centre = (0.5 * length, 0.03)
-    drop = (centre[0] - SIDE / 2, centre[0] + SIDE / 2, centre[1] - SIDE / 2, centre[1] + SIDE / 2, 1)
-    tank = _core.build_tank(length, height, SPACING, 4, [(0.0, length, 0.0, 0.06, 0), drop], [])
+    flat = ((0.0, 0.0), (0.0, 0.0))  # no wave on either edge
+    drop = (centre[0] - SIDE / 2, centre[0] + SIDE / 2, centre[1] - SIDE / 2, centre[1] + SIDE / 2, 1, *flat)
+    tank = _core.build_tank(length, height, SPACING, 4, [(0.0, length, 0.0, 0.06, 0, *flat), drop], [])
     n = tank["kind"].shape[0]
     params = _core.default_params() | {
         "surface_tension": True,

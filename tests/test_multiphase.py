@@ -79,7 +79,8 @@ def test_blocks_of_other_fluids_extend_the_phase_table(write_case):
     )
     scene = build_scene(load_case(write_case(text)), MULTIPHASE_CORE)
     assert scene.phases == ["dichloromethane", "water", "cyclohexane", "diesel"]
-    assert scene.regions[3:] == [(0.0, 0.1, 0.6, 0.7, 3), (0.8, 0.9, 0.0, 0.1, 1)]
+    flat = ((0.0, 0.0), (0.0, 0.0))
+    assert scene.regions[3:] == [(0.0, 0.1, 0.6, 0.7, 3, *flat), (0.8, 0.9, 0.0, 0.1, 1, *flat)]
     names = [i["interface"] for i in scene.models["surface_tension"]["interfaces"]]
     assert names == ["water/dichloromethane", "cyclohexane/water", "cyclohexane/diesel"]
     assert len(scene.params["interfacial_tension_n_m"]) == 4

@@ -30,7 +30,11 @@ def test_layers_and_blocks_become_regions(write_case):
     scene = build_scene(load_case(write_case(text)), CORE_DEFAULTS)
     assert scene.phases == ["water"]
     assert scene.phase_table == [{"density_kg_m3": 1000.0, "viscosity_pa_s": 1.0e-3}]
-    assert scene.regions == [(0.0, 0.2, 0.0, 0.05, 0), (0.0, 0.2, 0.05, 0.1, 0), (0.0, 0.05, 0.08, 0.15, 0)]
+    flat = ((0.0, 0.0), (0.0, 0.0))
+    assert scene.regions == [
+        (0.0, 0.2, 0.0, 0.05, 0, *flat), (0.0, 0.2, 0.05, 0.1, 0, *flat), (0.0, 0.05, 0.08, 0.15, 0, *flat),
+    ]  # fmt: skip
+    assert scene.rest_regions == scene.regions
     assert scene.baffles == [(0.1, 0.04, 0.01)]
     assert scene.domain_m == (0.0, 0.2, 0.0, 0.2)
     assert scene.wall_layers == 4  # ceil(3.1)

@@ -48,14 +48,16 @@ def build_tank(
     height_m: float,
     spacing_m: float,
     wall_layers: int,
-    regions: list[tuple[float, float, float, float, int]],
+    regions: list[tuple[float, float, float, float, int, tuple[float, float], tuple[float, float]]],
     baffles: list[tuple[float, float, float]],
 ) -> TankParticles:
     """Particles of a closed rectangular tank [0, L] x [0, H] on a square lattice.
 
     Lattice points sit at ((i + 1/2) s, (j + 1/2) s). `regions` are fluid
-    rectangles (x0, x1, y0, y1, phase) in metres; a lattice point takes the
-    phase of the last region that contains it. `baffles` are vertical plates
+    regions (x0, x1, y0, y1, phase, bottom_wave, top_wave) in metres: x0 < x < x1
+    and y0 + b cos(kb x) < y < y1 + a cos(ka x), each wave given as (amplitude m,
+    wavenumber rad/m), (0, 0) for a flat edge; a lattice point takes the phase of
+    the last region that contains it. `baffles` are vertical plates
     (x_centre, height, thickness) standing on the bottom. Walls are
     `wall_layers` particles thick; the layer touching the interior is WALL,
     the rest DUMMY_WALL.

@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import numpy as np
 import yaml
 from pydantic import (
     BaseModel,
@@ -107,11 +108,35 @@ class Tank(StrictModel):
     baffles: list[Baffle] = []
 
 
+class Wave(StrictModel):
+    """An initial standing wave on the top of a layer: displaced by a cos(n pi x / L).
+
+    n = `mode`, a = `amplitude_m` (negative: a trough at the left wall), L the tank length,
+    x from the left wall: the n-th standing mode of the tank, which leaves it from rest.
+    """
+
+    mode: Annotated[int, BeforeValidator(_reject_bool), Field(ge=1)]
+    amplitude_m: Real
+
+    def wavenumber(self, length_m: float) -> float:
+        """k = n pi / L, rad/m."""
+        return self.mode * math.pi / length_m
+
+    def displacement(self, x_m: Any, length_m: float) -> Any:
+        """a cos(k x), m, at `x_m` (a number or an array)."""
+        return self.amplitude_m * np.cos(self.wavenumber(length_m) * np.asarray(x_m))
+
+
 class Layer(StrictModel):
-    """A fluid layer spanning the tank's length; layers stack from the bottom up."""
+    """A fluid layer spanning the tank's length; layers stack from the bottom up.
+
+    `wave` displaces the layer's top (its interface with the layer above, or the free
+    surface) at the start; the rest height stays the flat one.
+    """
 
     fluid: str
     depth_m: Positive
+    wave: Wave | None = None
 
 
 class Block(StrictModel):
@@ -456,6 +481,7 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
     for i, layer in enumerate(case.layers):
         known_fluid(f"layers.{i}.fluid", layer.fluid)
         dimensions.append((f"layers.{i}.depth_m", layer.depth_m))
+        issues.extend(_wave_issues(case, i))
     for i, block in enumerate(case.blocks):
         known_fluid(f"blocks.{i}.fluid", block.fluid)
         for axis, (low, high), extent in (("x_m", block.x_m, length), ("y_m", block.y_m, height)):
@@ -496,6 +522,29 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
             found = _pair_issues(path, probe.interface, fluids)
             issues.extend(found or _interface_issues(path, probe.interface, case))
     return issues
+
+
+def _wave_issues(case: Case, i: int) -> list[tuple[str, str]]:
+    """A layer's wave must keep each adjacent layer at least half its depth and stay inside the tank."""
+    wave = case.layers[i].wave
+    if wave is None:
+        return []
+    path = f"layers.{i}.wave.amplitude_m"
+    size = abs(wave.amplitude_m)
+    beside = [(f"layers.{i}", case.layers[i])]
+    if i + 1 < len(case.layers):
+        beside.append((f"layers.{i + 1}", case.layers[i + 1]))
+    for name, layer in beside:
+        if not size < layer.depth_m / 2:
+            reason = f"|{wave.amplitude_m:g}| m must be less than half the depth of {name} ({layer.depth_m:g} m)"
+            return [(path, reason)]
+    if i + 1 < len(case.layers) and case.layers[i + 1].fluid == case.layers[i].fluid:
+        reason = f"the layer above is also {case.layers[i].fluid}: there is no interface to displace"
+        return [(f"layers.{i}.wave", reason)]
+    top = sum(layer.depth_m for layer in case.layers[: i + 1]) + size
+    if i + 1 == len(case.layers) and top > case.tank.height_m:
+        return [(path, f"the crest at {top:g} m is above the lid of the {case.tank.height_m:g} m tall tank")]
+    return []
 
 
 def _interface_issues(path: str, pair: str, case: Case) -> list[tuple[str, str]]:

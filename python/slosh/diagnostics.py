@@ -20,31 +20,35 @@ WRONG_SIDE_METHOD = (
     f"fluid particles of a phase lower than {WRONG_SIDE_SPACINGS:g} spacings below the rest height "
     f"of the interface under their layer, or higher than {WRONG_SIDE_SPACINGS:g} spacings above "
     "the one over it (tank frame; the floor and the free surface bound nothing; a phase in "
-    "several layers may be in any of them); layered scenes only"
+    "several layers may be in any of them); an interface given an initial wave widens the "
+    "margin by its amplitude; layered scenes only"
 )
 
 
 def layer_bands(case: Case, phases: list[str]) -> list[list[tuple[float, float]]] | None:
     """Per phase, the height bands (m) its particles may occupy; None for a scene with blocks.
 
-    A band is a run of layers of one fluid widened by WRONG_SIDE_SPACINGS spacings past each
-    interface; the bottom run reaches down and the top run up without bound.
+    A band is a run of layers of one fluid widened past each interface by WRONG_SIDE_SPACINGS
+    spacings plus the amplitude of the interface's initial wave; the bottom run reaches down
+    and the top run up without bound.
     """
     if case.blocks or not case.layers:
         return None
     margin = WRONG_SIDE_SPACINGS * case.resolution.spacing_m
-    runs: list[list] = []  # [fluid, bottom, top] of consecutive layers of one fluid
-    bottom = 0.0
+    runs: list[list] = []  # [fluid, bottom, top, wave below, wave above] of consecutive layers of one fluid
+    bottom, below = 0.0, 0.0
     for layer in case.layers:
+        wave = abs(layer.wave.amplitude_m) if layer.wave is not None else 0.0
         if runs and runs[-1][0] == layer.fluid:
             runs[-1][2] += layer.depth_m
+            runs[-1][4] = wave
         else:
-            runs.append([layer.fluid, bottom, bottom + layer.depth_m])
-        bottom += layer.depth_m
+            runs.append([layer.fluid, bottom, bottom + layer.depth_m, below, wave])
+        bottom, below = bottom + layer.depth_m, wave
     bands: list[list[tuple[float, float]]] = [[] for _ in phases]
-    for k, (fluid, low, high) in enumerate(runs):
-        lower = -math.inf if k == 0 else low - margin
-        upper = math.inf if k == len(runs) - 1 else high + margin
+    for k, (fluid, low, high, wave_low, wave_high) in enumerate(runs):
+        lower = -math.inf if k == 0 else low - margin - wave_low
+        upper = math.inf if k == len(runs) - 1 else high + margin + wave_high
         bands[phases.index(fluid)].append((lower, upper))
     return bands
 

@@ -23,7 +23,7 @@ ELEVATION_METHOD = (
     "the top of the particles) is a surface, at the highest particle of the bin plus half a "
     "spacing; the surface nearest the rest height is reported, minus the rest height; a dry "
     "strip reads a surface at the floor (0 m). The rest height is the lowest surface of the "
-    "initial particles."
+    "particles of the scene with every layer flat (an initial wave left out)."
 )
 INTERFACE_WINDOW_BINS = 3
 """Bins on each side of a candidate interface that must be mostly of that side's phase.
@@ -43,7 +43,8 @@ INTERFACE_METHOD = (
     "particle of the first upper bin; the interface nearest the rest height is reported, minus "
     "the rest height. A strip holding only the lower phase reads its top plus half a spacing, "
     "only the upper phase its bottom minus half a spacing; NaN when it holds neither, or no "
-    "transition. The rest height is the lowest interface of the initial particles."
+    "transition. The rest height is the lowest interface of the particles of the scene with "
+    "every layer flat (an initial wave left out)."
 )
 PRESSURE_METHOD = (
     "gauge pressure: average of fluid and wall particle pressures within radius_m of "
@@ -152,7 +153,10 @@ class ProbeColumn:
 
 
 class ProbeSet:
-    """The probes of a case, with rest heights taken from the initial particles.
+    """The probes of a case, with rest heights taken from the particles of the rest state.
+
+    `position`, `kind` and `phase` are that rest state: the initial particles, or for a scene
+    whose layers start with a wave, the particles of the same scene with flat layers.
 
     `phase` holds the particles' phase indices and `phases` the fluid names they index (needed
     by interface probes only; by default every particle is of phase 0).

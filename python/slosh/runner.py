@@ -46,9 +46,7 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
     out_dir = Path(out_dir)
     scene = build_scene(case, _core.default_params())
     spacing = case.resolution.spacing_m
-    tank = _core.build_tank(
-        case.tank.length_m, case.tank.height_m, spacing, scene.wall_layers, scene.regions, scene.baffles
-    )
+    tank = _build_tank(_core, case, scene, scene.regions)
     n = tank["kind"].shape[0]
     sim = _core.Simulation(
         tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"],
@@ -61,7 +59,9 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
         echo(_header(case, record, out_dir))
 
     case_text = yaml.safe_dump(case.resolved(), sort_keys=False)
-    probes = ProbeSet(case.probes, spacing, tank["position"], tank["kind"], tank["phase"], scene.phases)
+    # Rest heights are those of the flat layers, so an initial wave reads as its displacement.
+    rest = tank if scene.rest_regions == scene.regions else _build_tank(_core, case, scene, scene.rest_regions)
+    probes = ProbeSet(case.probes, spacing, rest["position"], rest["kind"], rest["phase"], scene.phases)
     log = ProbeLog(out_dir, probes.columns, case_text)
     started = time.monotonic()
     frames = 0
@@ -95,6 +95,12 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
         record["wrong_side"] = _wrong_side(case, scene, sim)
         write_run_json(out_dir, record)
     return RunResult(record["status"], out_dir, record)
+
+
+def _build_tank(core: Any, case: Case, scene: Scene, regions: list[Any]) -> dict[str, np.ndarray]:
+    return core.build_tank(
+        case.tank.length_m, case.tank.height_m, case.resolution.spacing_m, scene.wall_layers, regions, scene.baffles
+    )
 
 
 def _advance_all(

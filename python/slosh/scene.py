@@ -54,14 +54,16 @@ class Scene:
     """The core's inputs for a case.
 
     phases: fluid names, indexed by the particles' `phase`; phase_table: their properties
-    for `Simulation`; regions: (x0, x1, y0, y1, phase) rectangles, m, later ones win;
+    for `Simulation`; regions: fluid rectangles with waved edges (see `Region`), later ones
+    win; rest_regions: the same with every edge flat, the state rest heights refer to;
     baffles: (x_centre, height, thickness), m; domain_m: the tank interior (x0, x1, y0, y1);
     params: the full core parameter dict; models: what each `auto` switch became, and why.
     """
 
     phases: list[str]
     phase_table: list[dict[str, float]]
-    regions: list[tuple[float, float, float, float, int]]
+    regions: list[Region]
+    rest_regions: list[Region]
     baffles: list[tuple[float, float, float]]
     wall_layers: int
     domain_m: tuple[float, float, float, float]
@@ -102,15 +104,29 @@ def phase_names(case: Case) -> list[str]:
     return list(dict.fromkeys(region.fluid for region in (*case.layers, *case.blocks)))
 
 
-def regions(case: Case, phases: list[str]) -> list[tuple[float, float, float, float, int]]:
-    """(x0, x1, y0, y1, phase) of the layers, bottom up, then the blocks, m."""
+Region = tuple[float, float, float, float, int, tuple[float, float], tuple[float, float]]
+"""(x0, x1, y0, y1, phase, bottom wave, top wave): a fluid rectangle, m, whose bottom and top
+edges are displaced by a cos(k x), each wave given as (a m, k rad/m); (0, 0) is flat."""
+
+FLAT = (0.0, 0.0)
+
+
+def regions(case: Case, phases: list[str], waves: bool = True) -> list[Region]:
+    """The layers, bottom up, then the blocks; `waves=False` gives the flat rest state.
+
+    A layer's wave displaces its top and the bottom of the layer above alike, so the two
+    stay in contact.
+    """
     out = []
-    bottom = 0.0
+    bottom, below = 0.0, FLAT
     for layer in case.layers:
-        out.append((0.0, case.tank.length_m, bottom, bottom + layer.depth_m, phases.index(layer.fluid)))
-        bottom += layer.depth_m
+        top = FLAT
+        if waves and layer.wave is not None:
+            top = (layer.wave.amplitude_m, layer.wave.wavenumber(case.tank.length_m))
+        out.append((0.0, case.tank.length_m, bottom, bottom + layer.depth_m, phases.index(layer.fluid), below, top))
+        bottom, below = bottom + layer.depth_m, top
     for block in case.blocks:
-        out.append((*block.x_m, *block.y_m, phases.index(block.fluid)))
+        out.append((*block.x_m, *block.y_m, phases.index(block.fluid), FLAT, FLAT))
     return out
 
 
@@ -289,6 +305,7 @@ def build_scene(case: Case, defaults: dict[str, Any]) -> Scene:
             for n in phases
         ],
         regions=regions(case, phases),
+        rest_regions=regions(case, phases, waves=False),
         baffles=[(b.x_m, b.height_m, b.thickness_m) for b in case.tank.baffles],
         wall_layers=math.ceil(max(radii) - 1e-9),
         domain_m=(0.0, case.tank.length_m, 0.0, case.tank.height_m),

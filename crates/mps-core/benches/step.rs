@@ -16,7 +16,7 @@ fn tank(n: usize) -> Simulation {
     let params = SimulationParams::default();
     let layers = params.radii.max().ceil() as usize;
     let t = Tank { length, height: 0.6 * length, baffles: vec![] };
-    let built = t.particles(spacing, layers, &[FluidRegion { x: [0.0, length], y: [0.0, 0.5 * length], phase: 0 }]);
+    let built = t.particles(spacing, layers, &[FluidRegion::rectangle([0.0, length], [0.0, 0.5 * length], 0)]);
     let count = built.position.len();
     let phases = vec![Phase { density: 1000.0, viscosity: 1.0e-3 }];
     let particles = Particles::new(built.position, vec![[0.0; 2]; count], built.kind, built.phase, &phases);

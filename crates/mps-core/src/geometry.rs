@@ -4,12 +4,44 @@
 
 use crate::particles::ParticleKind;
 
-/// A rectangle of fluid of one phase, m.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A displacement `amplitude * cos(wavenumber * x)` of a horizontal edge, m,
+/// x from the tank's left wall: with `wavenumber = n pi / length` the n-th
+/// standing mode of the tank. The default is a flat edge.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wave {
+    /// m; negative puts a trough at the left wall.
+    pub amplitude: f64,
+    /// rad/m.
+    pub wavenumber: f64,
+}
+
+impl Wave {
+    /// The edge's displacement at `x`, m.
+    pub fn at(&self, x: f64) -> f64 {
+        self.amplitude * (self.wavenumber * x).cos()
+    }
+}
+
+/// Fluid of one phase between x[0] and x[1] and between the bottom edge
+/// y[0] + bottom_wave(x) and the top edge y[1] + top_wave(x), m.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FluidRegion {
     pub x: [f64; 2],
     pub y: [f64; 2],
     pub phase: u32,
+    pub bottom_wave: Wave,
+    pub top_wave: Wave,
+}
+
+impl FluidRegion {
+    /// A rectangle with flat edges.
+    pub fn rectangle(x: [f64; 2], y: [f64; 2], phase: u32) -> Self {
+        Self { x, y, phase, ..Self::default() }
+    }
+
+    fn contains(&self, x: f64, y: f64) -> bool {
+        x > self.x[0] && x < self.x[1] && y > self.y[0] + self.bottom_wave.at(x) && y < self.y[1] + self.top_wave.at(x)
+    }
 }
 
 /// A vertical plate standing on the tank bottom, m.
@@ -69,7 +101,7 @@ impl Tank {
                 let phase = regions
                     .iter()
                     .rev()
-                    .find(|r| x > r.x[0] && x < r.x[1] && y > r.y[0] && y < r.y[1])
+                    .find(|r| r.contains(x, y))
                     .map(|r| r.phase);
                 if let Some(phase) = phase {
                     out.position.push([x, y]);
@@ -107,7 +139,7 @@ mod tests {
     #[test]
     fn counts_of_a_small_tank() {
         let tank = Tank { length: 0.1, height: 0.1, baffles: vec![] };
-        let region = FluidRegion { x: [0.0, 0.1], y: [0.0, 0.05], phase: 0 };
+        let region = FluidRegion::rectangle([0.0, 0.1], [0.0, 0.05], 0);
         let p = tank.particles(0.01, 3, &[region]);
         let fluid = p.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count();
         let wall = p.kind.iter().filter(|&&k| k == ParticleKind::Wall).count();
@@ -121,10 +153,30 @@ mod tests {
     #[test]
     fn baffle_cuts_the_fluid_and_adds_walls() {
         let tank = Tank { length: 0.2, height: 0.1, baffles: vec![Baffle { x: 0.1, height: 0.04, thickness: 0.02 }] };
-        let region = FluidRegion { x: [0.0, 0.2], y: [0.0, 0.05], phase: 0 };
+        let region = FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0);
         let p = tank.particles(0.01, 3, &[region]);
         let fluid = p.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count();
         assert_eq!(fluid, 100 - 8);
         assert!(p.position.iter().zip(&p.kind).all(|(q, &k)| k != ParticleKind::Fluid || (q[0] - 0.1).abs() > 0.01 || q[1] > 0.04));
+    }
+
+    #[test]
+    fn a_wave_moves_the_interface_and_keeps_the_layers_in_contact() {
+        // Two layers in a 0.2 m tank, their interface at 0.05 m displaced by 0.02 cos(pi x / 0.2).
+        let s = 0.01;
+        let tank = Tank { length: 0.2, height: 0.1, baffles: vec![] };
+        let wave = Wave { amplitude: 0.02, wavenumber: std::f64::consts::PI / 0.2 };
+        let lower = FluidRegion { top_wave: wave, ..FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0) };
+        let upper = FluidRegion { bottom_wave: wave, ..FluidRegion::rectangle([0.0, 0.2], [0.05, 0.1], 1) };
+        let p = tank.particles(s, 3, &[lower, upper]);
+        let fluid: Vec<usize> = (0..p.kind.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).collect();
+        assert_eq!(fluid.len(), 200, "the lattice is filled without gaps or overlaps");
+        for &i in &fluid {
+            let [x, y] = p.position[i];
+            let expected = if y < 0.05 + wave.at(x) { 0 } else { 1 };
+            assert_eq!(p.phase[i], expected, "particle at ({x}, {y})");
+        }
+        let lower_count = fluid.iter().filter(|&&i| p.phase[i] == 0).count();
+        assert_eq!(lower_count, 100, "an odd mode moves as much fluid up as down");
     }
 }

@@ -18,7 +18,7 @@ fn collapsing_column(spacing: f64) -> Simulation {
     let tank = Tank { length: 4.0 * A, height: 3.0 * A, baffles: vec![] };
     let params = SimulationParams::default();
     let layers = params.radii.max().ceil() as usize;
-    let built = tank.particles(spacing, layers, &[FluidRegion { x: [0.0, A], y: [0.0, 2.0 * A], phase: 0 }]);
+    let built = tank.particles(spacing, layers, &[FluidRegion::rectangle([0.0, A], [0.0, 2.0 * A], 0)]);
     let n = built.position.len();
     let phases = vec![Phase { density: 1000.0, viscosity: 1.0e-3 }];
     let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);

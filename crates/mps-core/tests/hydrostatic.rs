@@ -12,7 +12,7 @@ fn still_tank(spacing: f64, depth: f64) -> Simulation {
     let tank = Tank { length: 0.4, height: 0.5, baffles: vec![] };
     let params = SimulationParams::default();
     let layers = params.radii.max().ceil() as usize;
-    let built = tank.particles(spacing, layers, &[FluidRegion { x: [0.0, 0.4], y: [0.0, depth], phase: 0 }]);
+    let built = tank.particles(spacing, layers, &[FluidRegion::rectangle([0.0, 0.4], [0.0, depth], 0)]);
     let n = built.position.len();
     let phases = vec![Phase { density: RHO, viscosity: 1.0e-3 }];
     let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);

@@ -2,7 +2,7 @@
 //! and GIL handling only; all physics lives in the core.
 
 use mps_core::collision::CollisionParams;
-use mps_core::geometry::{Baffle, FluidRegion, Tank};
+use mps_core::geometry::{Baffle, FluidRegion, Tank, Wave};
 use mps_core::step::StepPhase;
 use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
@@ -202,7 +202,7 @@ fn build_tank<'py>(
     height_m: f64,
     spacing_m: f64,
     wall_layers: usize,
-    regions: Vec<(f64, f64, f64, f64, u32)>,
+    regions: Vec<(f64, f64, f64, f64, u32, (f64, f64), (f64, f64))>,
     baffles: Vec<(f64, f64, f64)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     if !(length_m > 0.0 && height_m > 0.0 && spacing_m > 0.0) {
@@ -216,8 +216,17 @@ fn build_tank<'py>(
         height: height_m,
         baffles: baffles.into_iter().map(|(x, height, thickness)| Baffle { x, height, thickness }).collect(),
     };
-    let regions: Vec<FluidRegion> =
-        regions.into_iter().map(|(x0, x1, y0, y1, phase)| FluidRegion { x: [x0, x1], y: [y0, y1], phase }).collect();
+    let wave = |(amplitude, wavenumber): (f64, f64)| Wave { amplitude, wavenumber };
+    let regions: Vec<FluidRegion> = regions
+        .into_iter()
+        .map(|(x0, x1, y0, y1, phase, bottom, top)| FluidRegion {
+            x: [x0, x1],
+            y: [y0, y1],
+            phase,
+            bottom_wave: wave(bottom),
+            top_wave: wave(top),
+        })
+        .collect();
     let built = py.detach(|| tank.particles(spacing_m, wall_layers, &regions));
     let n = built.position.len();
     let d = PyDict::new(py);
