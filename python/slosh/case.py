@@ -17,7 +17,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-import numpy as np
 import yaml
 from pydantic import (
     BaseModel,
@@ -121,10 +120,6 @@ class Wave(StrictModel):
     def wavenumber(self, length_m: float) -> float:
         """k = n pi / L, rad/m."""
         return self.mode * math.pi / length_m
-
-    def displacement(self, x_m: Any, length_m: float) -> Any:
-        """a cos(k x), m, at `x_m` (a number or an array)."""
-        return self.amplitude_m * np.cos(self.wavenumber(length_m) * np.asarray(x_m))
 
 
 class Layer(StrictModel):
