@@ -22,10 +22,12 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 from conftest import CASES, run_slosh
+from slosh import load_case
 
 CASE = CASES / "rayleigh_taylor.yaml"
 EXACT_VISCOUS = 1.1446
-"""Growth rate, 1/s: A = 0.2857, k = 2 pi, g = 1, nu = 1/420, Chandrasekhar's viscous relation (physics.md 3.4)."""
+"""Growth rate, 1/s: A = 0.2857, k = 2 pi, g = 1, nu = 1/420, Chandrasekhar's viscous relation (physics.md 3.4);
+`viscous_growth_rate` gives it from the case's own numbers."""
 INVISCID = 1.3398
 """sqrt(A g k), 1/s, the same set-up without viscosity (physics.md 3.4)."""
 TOLERANCE = 0.15
@@ -34,6 +36,59 @@ KA_END = 0.5
 """End of the linear window, k a. It cannot be 0.1: a wave the lattice holds is at least one spacing,
 k a0 = 0.16 at 40 particles per wavelength. The fundamental's third-order correction is of relative
 order (k a)^2 / 8, 3% at the end of the window and less in the fitted rate."""
+
+
+def viscous_growth_rate(k: float, g: float, rho: tuple[float, float], nu: tuple[float, float]) -> float:
+    """Growth rate n, 1/s, of Rayleigh-Taylor between viscous semi-infinite fluids, lower then upper in each pair.
+
+    Chandrasekhar (1961, ch. X) without surface tension, as a 4 x 4 determinant: below the interface
+    w = A1 e^(k z) + B1 e^(q1 z), above w = A2 e^(-k z) + B2 e^(-q2 z), q = sqrt(k^2 + n / nu); w and
+    dw/dz continuous, the shear stress mu (d^2/dz^2 + k^2) w continuous, and the normal stress
+    -p' + 2 mu dw/dz jumping by (rho_lower - rho_upper) g w / n, with p' = (mu (d^2/dz^2 - k^2) - rho n)
+    (dw/dz) / k^2. The growing root lies below the inviscid sqrt(A g k); it is bracketed on a grid,
+    then bisected.
+    """
+    (r1, r2), (nu1, nu2) = rho, nu
+    m1, m2 = r1 * nu1, r2 * nu2
+
+    def determinant(n: float) -> float:
+        q1, q2 = math.sqrt(k * k + n / nu1), math.sqrt(k * k + n / nu2)
+        buoyancy = (r1 - r2) * g / n
+        return float(np.linalg.det([
+            [1.0, 1.0, -1.0, -1.0],
+            [k, q1, k, q2],
+            [2 * m1 * k * k, m1 * (q1 * q1 + k * k), -2 * m2 * k * k, -m2 * (q2 * q2 + k * k)],
+            [-r1 * n / k - 2 * m1 * k - buoyancy, -2 * m1 * q1 - buoyancy, -r2 * n / k - 2 * m2 * k, -2 * m2 * q2],
+        ]))  # fmt: skip
+
+    inviscid = math.sqrt((r2 - r1) / (r2 + r1) * g * k)
+    grid = np.linspace(1e-3 * inviscid, inviscid, 1001)
+    signs = np.sign([determinant(n) for n in grid])
+    low, high = grid[np.flatnonzero(signs[:-1] != signs[1:])[-1] + np.array([0, 1])]
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if np.sign(determinant(mid)) == np.sign(determinant(low)) else (low, mid)
+    return 0.5 * (low + high)
+
+
+@pytest.mark.parametrize(("reynolds", "expected"), [(420, 1.1446), (1000, 1.2198), (5000, 1.2895)])
+def test_viscous_relation_gives_the_table_of_physics_md(reynolds, expected):
+    assert viscous_growth_rate(2 * math.pi, 1.0, (1.0, 1.8), (1 / reynolds, 1 / reynolds)) == pytest.approx(
+        expected, abs=1e-4
+    )
+
+
+def test_the_case_is_the_tabulated_set_up():
+    case = load_case(CASE)
+    fluids = case.fluid_table()
+    lower, upper = (fluids[layer.fluid] for layer in case.layers)
+    k = case.layers[0].wave.wavenumber(case.tank.length_m)
+    rho = (lower.density_kg_m3, upper.density_kg_m3)
+    nu = (lower.viscosity_pa_s / rho[0], upper.viscosity_pa_s / rho[1])
+    assert viscous_growth_rate(k, case.physics.gravity_m_s2, rho, nu) == pytest.approx(EXACT_VISCOUS, abs=1e-4)
+    assert math.sqrt((rho[1] - rho[0]) / (rho[1] + rho[0]) * case.physics.gravity_m_s2 * k) == pytest.approx(
+        INVISCID, abs=1e-4
+    )
 
 
 def fundamental(snapshot: dict, k: float, length: float, spacing: float, light: int) -> float:
