@@ -3,33 +3,19 @@
 //! `cargo bench -p mps-core`; figures go to docs/benchmarks.md.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use mps_core::geometry::{FluidRegion, Tank};
 use mps_core::neighbours::NeighbourList;
 use mps_core::ppe::{mixed_source, PpeParams, PressureSystem};
-use mps_core::{Advance, Particles, Phase, Simulation, SimulationParams};
+use mps_core::{Advance, SimulationParams};
 
-/// A tank twice as long as the water is deep, with about `n` particles in all.
-fn tank(n: usize) -> Simulation {
-    // Fluid L x L/2 plus walls: about L^2/2/s^2 + 4 * 4 * 2L/s particles.
-    let length = 1.0;
-    let spacing = (length * length / 2.0 / n as f64).sqrt() * 0.96;
-    let params = SimulationParams::default();
-    let layers = params.radii.max().ceil() as usize;
-    let t = Tank { length, height: 0.6 * length, baffles: vec![] };
-    let built = t.particles(spacing, layers, &[FluidRegion { x: [0.0, length], y: [0.0, 0.5 * length], phase: 0 }]);
-    let count = built.position.len();
-    let phases = vec![Phase { density: 1000.0, viscosity: 1.0e-3 }];
-    let particles = Particles::new(built.position, vec![[0.0; 2]; count], built.kind, built.phase, &phases);
-    let mut sim = Simulation::new(particles, phases, spacing, params, [0.0, length, 0.0, 0.6 * length]).expect("valid");
-    sim.advance(Advance::Steps(5)).expect("stable");
-    sim
-}
+#[path = "common/tank.rs"]
+mod common;
+use common::tank;
 
 fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("tank");
     group.sample_size(10);
     for n in [10_000usize, 40_000, 160_000] {
-        let mut sim = tank(n);
+        let mut sim = tank(n, SimulationParams::default());
         let count = sim.particles().len() as u64;
         group.throughput(Throughput::Elements(count));
         let radius = (sim.params().radii.max() + sim.params().neighbour_skin) * sim.reference_values().spacing;
@@ -43,9 +29,11 @@ fn benches(c: &mut Criterion) {
             .map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density))
             .collect();
         let mut system = PressureSystem::default();
+        // Each solve starts from the pressure of the last step, as in a step.
         let mut pressure = p.pressure.clone();
         group.bench_with_input(BenchmarkId::new("ppe_assembly_and_solve", count), &(), |b, _| {
             b.iter(|| {
+                pressure.copy_from_slice(&p.pressure);
                 system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, [0.0, -9.81], &refv);
                 system.solve(&mut pressure, &p.kind, &PpeParams::default()).expect("converges")
             })

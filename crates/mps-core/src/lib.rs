@@ -5,10 +5,12 @@
 //! numbers in the doc comments refer to that paper.
 
 pub mod collision;
+pub mod conjugate_gradient;
 pub mod error;
 pub mod free_surface;
 pub mod geometry;
 pub mod kernel;
+pub mod multigrid;
 pub mod neighbours;
 pub mod operators;
 pub mod params;
@@ -17,6 +19,7 @@ pub mod ppe;
 pub mod pressure_gradient;
 pub mod simulation;
 pub mod smoothing;
+pub mod sparse;
 pub mod step;
 pub mod surface_tension;
 pub mod timestep;

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 /// Neighbours of every particle within `radius`, in a fixed stride per
 /// particle (grown on demand). Each particle's neighbours are sorted by
 /// index: the list is the same whatever the thread count, gathers walk memory
-/// forwards, and PPE rows come out in the column order faer requires.
+/// forwards, and PPE rows come out with their columns sorted.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
     radius: f64,

@@ -1,24 +1,35 @@
 //! The pressure Poisson equation with the mixed source term, eq. (9) of Wen,
 //! Zhao & Wan (2021) after Tanaka & Masunaga (2010) and Lee et al. (2011):
-//! assembled from the Laplacian model eq. (6) as a faer sparse matrix and
-//! solved by Jacobi-preconditioned conjugate gradients, warm started from the
-//! previous pressure.
+//! assembled from the Laplacian model eq. (6) as a sparse matrix and solved
+//! by preconditioned conjugate gradients, warm started from the previous
+//! pressure.
 //!
 //! Unknowns are the fluid particles and the wall particles of the first type
 //! that are not on the free surface; free-surface particles carry the
 //! Dirichlet condition p = 0 and wall particles of the second type do not
 //! take part (their pressure is interpolated afterwards).
 
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::matrix_free::conjugate_gradient::{conjugate_gradient, conjugate_gradient_scratch, CgError, CgParams};
-use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
-use faer::sparse::{SparseRowMatRef, SymbolicSparseRowMatRef};
-use faer::{ColMut, ColRef, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
+use crate::conjugate_gradient::{self as cg, CgError, CgParams, CgWork, Jacobi};
 use crate::kernel::weight;
+use crate::multigrid::Hierarchy;
 use crate::operators::ReferenceValues;
 use crate::particles::ParticleKind;
+use crate::sparse::Csr;
+
+/// The preconditioner of the conjugate gradients.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PpePreconditioner {
+    /// Multiplication by the inverse diagonal. Cheapest per iteration, but
+    /// the iterations grow as the square root of the unknowns.
+    Jacobi,
+    /// A V-cycle of smoothed-aggregation algebraic multigrid (Vanek, Mandel
+    /// & Brezina 1996), rebuilt for every solve; see [`crate::multigrid`].
+    /// Iterations nearly independent of the number of unknowns.
+    #[default]
+    SmoothedAggregation,
+}
 
 /// Parameters of the pressure solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,11 +45,15 @@ pub struct PpeParams {
     /// Iteration cap; exceeding it fails the step rather than returning an
     /// unconverged pressure.
     pub max_iterations: usize,
+    /// Preconditioner. Multigrid by default: faster from about 10k particles
+    /// on, and its cost grows linearly with the particles (see
+    /// docs/benchmarks.md).
+    pub preconditioner: PpePreconditioner,
 }
 
 impl Default for PpeParams {
     fn default() -> Self {
-        Self { gamma: 0.01, rel_tolerance: 1e-7, max_iterations: 2000 }
+        Self { gamma: 0.01, rel_tolerance: 1e-7, max_iterations: 2000, preconditioner: PpePreconditioner::default() }
     }
 }
 
@@ -76,12 +91,12 @@ pub fn mixed_source(gamma: f64, density: f64, dt: f64, divergence: f64, number_d
 pub struct PressureSystem {
     row_of: Vec<u32>,
     particle_of_row: Vec<u32>,
-    row_ptr: Vec<u32>,
-    col: Vec<u32>,
-    val: Vec<f64>,
+    matrix: Csr,
     inv_diag: Vec<f64>,
     rhs: Vec<f64>,
     solution: Vec<f64>,
+    multigrid: Hierarchy,
+    work: CgWork,
 }
 
 const NOT_A_ROW: u32 = u32::MAX;
@@ -113,8 +128,8 @@ impl PressureSystem {
     /// Laplacian radius, A_ij = -W_ij for unknown j. It is -(n0 lambda / 2D)
     /// times the Laplacian of eq. (6) restricted to the unknowns, so it is
     /// symmetric with a positive diagonal.
-    pub fn matrix(&self) -> SparseRowMatRef<'_, u32, f64> {
-        matrix_view(&self.row_ptr, &self.col, &self.val)
+    pub fn matrix(&self) -> &Csr {
+        &self.matrix
     }
 
     /// Right-hand side of the last assembly.
@@ -178,20 +193,22 @@ impl PressureSystem {
                 .filter(|&&j| row_of[j as usize] != NOT_A_ROW && in_row(i, j as usize).is_some())
                 .count() as u32;
         });
-        self.row_ptr.clear();
-        self.row_ptr.push(0);
+        let m = &mut self.matrix;
+        m.ncols = rows;
+        m.row_ptr.clear();
+        m.row_ptr.push(0);
         let mut total = 0u32;
         for c in &counts {
             total += c;
-            self.row_ptr.push(total);
+            m.row_ptr.push(total);
         }
-        self.col.resize(total as usize, 0);
-        self.val.resize(total as usize, 0.0);
+        m.col.resize(total as usize, 0);
+        m.val.resize(total as usize, 0.0);
         self.inv_diag.resize(rows, 0.0);
         self.rhs.resize(rows, 0.0);
         let scale = -1.0 / refv.laplacian_coefficient();
-        let col_rows = split_rows(&mut self.col, &self.row_ptr);
-        let val_rows = split_rows(&mut self.val, &self.row_ptr);
+        let col_rows = split_rows(&mut m.col, &m.row_ptr);
+        let val_rows = split_rows(&mut m.val, &m.row_ptr);
         col_rows
             .into_par_iter()
             .zip(val_rows)
@@ -255,37 +272,27 @@ impl PressureSystem {
         }
         let mut info = PpeInfo { unknowns: rows, ..Default::default() };
         if rows > 0 {
-            let op = SpMV { mat: matrix_view(&self.row_ptr, &self.col, &self.val) };
-            let precond = Jacobi { inv_diag: &self.inv_diag };
-            let cg_params = CgParams {
-                initial_guess: InitialGuessStatus::MaybeNonZero,
-                abs_tolerance: 0.0,
-                rel_tolerance: params.rel_tolerance,
-                max_iters: params.max_iterations,
-                ..Default::default()
-            };
-            let mut buf = MemBuffer::new(conjugate_gradient_scratch(&precond, &op, 1, Par::Seq));
-            let rhs = ColRef::from_slice(&self.rhs);
-            let out = ColMut::from_slice_mut(&mut self.solution);
-            let result = conjugate_gradient(
-                out.as_mat_mut(),
-                &precond,
-                &op,
-                rhs.as_mat(),
-                cg_params,
-                |_| {},
-                Par::Seq,
-                MemStack::new(&mut buf),
-            );
-            match result {
-                Ok(cg) => {
-                    info.iterations = cg.iter_count;
-                    info.residual = cg.rel_residual;
+            let cg_params = CgParams { rel_tolerance: params.rel_tolerance, max_iterations: params.max_iterations };
+            let not_positive_definite = PpeFailure { iterations: 0, residual: f64::INFINITY };
+            let (a, b, x, work) = (&self.matrix, &self.rhs, &mut self.solution, &mut self.work);
+            let result = match params.preconditioner {
+                PpePreconditioner::Jacobi => cg::solve(a, b, x, &mut Jacobi { inv_diag: &self.inv_diag }, &cg_params, work),
+                PpePreconditioner::SmoothedAggregation => {
+                    self.multigrid.build(a).map_err(|_| not_positive_definite)?;
+                    cg::solve(a, b, x, &mut self.multigrid.preconditioner(a), &cg_params, work)
                 }
-                Err(CgError::NoConvergence { rel_residual, .. }) => {
+            };
+            match result {
+                Ok(out) => {
+                    info.iterations = out.iterations;
+                    info.residual = out.rel_residual;
+                }
+                Err(CgError::NoConvergence { rel_residual }) => {
                     return Err(PpeFailure { iterations: params.max_iterations, residual: rel_residual })
                 }
-                Err(_) => return Err(PpeFailure { iterations: 0, residual: f64::INFINITY }),
+                Err(CgError::NotPositiveDefinite { iterations }) => {
+                    return Err(PpeFailure { iterations, ..not_positive_definite })
+                }
             }
         }
         for i in 0..pressure.len() {
@@ -298,87 +305,14 @@ impl PressureSystem {
     }
 }
 
-/// A faer view of CSR arrays (square; column indices need not be sorted).
-fn matrix_view<'a>(row_ptr: &'a [u32], col: &'a [u32], val: &'a [f64]) -> SparseRowMatRef<'a, u32, f64> {
-    let n = row_ptr.len().saturating_sub(1);
-    SparseRowMatRef::new(SymbolicSparseRowMatRef::new_checked(n, n, row_ptr, None, col), val)
-}
-
-/// Row-parallel sparse matrix-vector product over the assembled matrix; each
-/// row is summed in a fixed order, so the result does not depend on threads.
-#[derive(Debug)]
-struct SpMV<'a> {
-    mat: SparseRowMatRef<'a, u32, f64>,
-}
-
-/// The contiguous slice of a single-column matrix (faer's CG allocates its
-/// vectors contiguously, so this always holds).
-fn column(m: MatRef<'_, f64>) -> &[f64] {
-    m.col(0).try_as_col_major().expect("CG vectors are contiguous").as_slice()
-}
-
-fn column_mut(m: MatMut<'_, f64>) -> &mut [f64] {
-    m.col_mut(0).try_as_col_major_mut().expect("CG vectors are contiguous").as_slice_mut()
-}
-
-impl LinOp<f64> for SpMV<'_> {
-    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> faer::dyn_stack::StackReq {
-        faer::dyn_stack::StackReq::EMPTY
-    }
-    fn nrows(&self) -> usize {
-        self.mat.nrows()
-    }
-    fn ncols(&self) -> usize {
-        self.mat.ncols()
-    }
-    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
-        let x = column(rhs);
-        let (row_ptr, col, val) = (self.mat.symbolic().row_ptr(), self.mat.symbolic().col_idx(), self.mat.val());
-        column_mut(out).par_iter_mut().with_min_len(512).enumerate().for_each(|(i, y)| {
-            let (a, b) = (row_ptr[i] as usize, row_ptr[i + 1] as usize);
-            *y = col[a..b].iter().zip(&val[a..b]).map(|(&j, &v)| v * x[j as usize]).sum();
-        });
-    }
-    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
-        self.apply(out, rhs, par, stack)
-    }
-}
-
-/// Jacobi preconditioner: multiplication by the inverse diagonal.
-#[derive(Debug)]
-struct Jacobi<'a> {
-    inv_diag: &'a [f64],
-}
-
-impl LinOp<f64> for Jacobi<'_> {
-    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> faer::dyn_stack::StackReq {
-        faer::dyn_stack::StackReq::EMPTY
-    }
-    fn nrows(&self) -> usize {
-        self.inv_diag.len()
-    }
-    fn ncols(&self) -> usize {
-        self.inv_diag.len()
-    }
-    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
-        let x = column(rhs);
-        column_mut(out).par_iter_mut().with_min_len(2048).enumerate().for_each(|(i, y)| *y = self.inv_diag[i] * x[i]);
-    }
-    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
-        self.apply(out, rhs, par, stack)
-    }
-}
-
-impl Precond<f64> for Jacobi<'_> {}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::neighbours::NeighbourList;
     use crate::operators::Radii;
 
-    /// An n x n lattice of fluid whose top row is free surface.
-    fn lattice_system(n: usize, source: f64) -> (PressureSystem, Vec<[f64; 2]>, Vec<ParticleKind>) {
+    /// An n x n lattice of fluid whose outer ring is free surface.
+    pub(crate) fn lattice_system(n: usize, source: f64) -> (PressureSystem, Vec<[f64; 2]>, Vec<ParticleKind>) {
         let l0 = 0.01;
         let pos: Vec<[f64; 2]> = (0..n * n).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect();
         let kind = vec![ParticleKind::Fluid; n * n];
@@ -395,34 +329,44 @@ mod tests {
     fn matrix_is_symmetric_with_positive_diagonal() {
         let (sys, _, _) = lattice_system(16, -1.0e4);
         let a = sys.matrix();
-        let dense = a.to_dense();
-        for i in 0..dense.nrows() {
-            assert!(dense[(i, i)] > 0.0);
-            for j in 0..dense.ncols() {
-                assert_eq!(dense[(i, j)], dense[(j, i)]);
+        let entry = |i: usize, j: usize| {
+            let (cols, vals) = a.row(i);
+            cols.binary_search(&(j as u32)).map_or(0.0, |k| vals[k])
+        };
+        for i in 0..a.nrows() {
+            assert!(entry(i, i) > 0.0);
+            let (cols, vals) = a.row(i);
+            for (&j, &v) in cols.iter().zip(vals) {
+                assert_eq!(v, entry(j as usize, i));
             }
         }
     }
 
     #[test]
     fn conjugate_gradients_reach_the_requested_tolerance() {
+        for preconditioner in [PpePreconditioner::Jacobi, PpePreconditioner::SmoothedAggregation] {
+            reaches_tolerance(preconditioner);
+        }
+    }
+
+    fn reaches_tolerance(preconditioner: PpePreconditioner) {
         let (mut sys, _, kind) = lattice_system(24, -1.0e4);
-        let params = PpeParams { rel_tolerance: 1e-10, ..Default::default() };
+        let params = PpeParams { rel_tolerance: 1e-10, preconditioner, ..Default::default() };
         let mut p = vec![0.0; kind.len()];
         let info = sys.solve(&mut p, &kind, &params).expect("converges");
         assert!(info.residual <= 1e-10 && info.iterations > 0);
         // Check the true residual |b - A x| / |b| independently.
         let a = sys.matrix();
         let x: Vec<f64> = sys.particle_of_row.iter().map(|&i| p[i as usize]).collect();
-        let (rp, ci, v) = (a.symbolic().row_ptr(), a.symbolic().col_idx(), a.val());
         let mut r2 = 0.0;
         let mut b2 = 0.0;
         for i in 0..x.len() {
-            let ax: f64 = (rp[i] as usize..rp[i + 1] as usize).map(|k| v[k] * x[ci[k] as usize]).sum();
+            let (cols, vals) = a.row(i);
+            let ax: f64 = cols.iter().zip(vals).map(|(&j, &v)| v * x[j as usize]).sum();
             r2 += (sys.rhs[i] - ax).powi(2);
             b2 += sys.rhs[i].powi(2);
         }
-        assert!((r2 / b2).sqrt() < 1e-9, "true residual {}", (r2 / b2).sqrt());
+        assert!((r2 / b2).sqrt() < 1e-9, "{preconditioner:?}: true residual {}", (r2 / b2).sqrt());
         // The Poisson solution with a negative source is a positive bump.
         assert!(p.iter().all(|&v| v >= 0.0));
     }

@@ -1,0 +1,484 @@
+//! Smoothed-aggregation algebraic multigrid (Vanek, Mandel & Brezina,
+//! "Algebraic multigrid by smoothed aggregation for second and fourth order
+//! elliptic problems", Computing 56, 1996) as a preconditioner for
+//! conjugate gradients on the pressure Poisson matrix.
+//!
+//! Setup, level by level until the operator is small:
+//! 1. strength of connection: j is strongly coupled to i if
+//!    |a_ij| >= theta sqrt(a_ii a_jj) (Vanek et al. eq. 3.2), theta halved on
+//!    each coarser level;
+//! 2. aggregation: greedy strong neighbourhoods, then every leftover node
+//!    joins the aggregate it is most strongly coupled to (their section 5);
+//!    nodes without strong couplings stay out and are left to the smoother;
+//! 3. prolongator: the piecewise-constant tentative P_0 (the constant is the
+//!    near null space of a Laplacian) smoothed by one damped Jacobi step on
+//!    the filtered matrix, P = (I - omega D_F^-1 A_F) P_0, omega =
+//!    (4/3) / rho(D_F^-1 A_F) (their eq. 4.1 and section 4);
+//! 4. Galerkin coarse operator A_c = P^T A P.
+//!
+//! The cycle is a V(1,1)-cycle with a block-hybrid l1 Gauss-Seidel smoother
+//! (Baker, Falgout, Kolev & Yang, "Multigrid smoothers for ultraparallel
+//! computing", SIAM J. Sci. Comput. 33, 2011): Gauss-Seidel inside each of
+//! one block of rows per thread, the couplings between blocks taken from the
+//! previous iterate and added in absolute value to the diagonal, which keeps
+//! the sweep convergent for any SPD matrix. A forward sweep before the coarse
+//! correction and a backward sweep after it, with an exact (dense Cholesky)
+//! solve on the coarsest level, make the cycle a symmetric positive definite
+//! operator, as conjugate gradients need.
+
+use faer::linalg::solvers::Solve;
+use faer::{ColMut, Mat, Side};
+use rayon::prelude::*;
+
+use crate::conjugate_gradient::Preconditioner;
+use crate::sparse::Csr;
+
+/// theta on the finest level. On the MPS Laplacian (radius 3.1 l0, weight
+/// r_e / r - 1) the diagonal is about 19 times the nearest-neighbour weight
+/// 2.1, so 0.05 makes the eight nearest neighbours strong and the rest weak:
+/// aggregates of about 3 x 3 particles, a coarsening by about 9 per level.
+const STRENGTH: f64 = 0.05;
+
+/// Unknowns at or below which a level is solved directly: a dense Cholesky
+/// factor of 256 unknowns costs less than one fine-level sweep.
+const COARSEST_SIZE: usize = 256;
+
+/// Coarsening stops when a level keeps more than this fraction of the
+/// unknowns of the one above, where aggregation no longer pays.
+const MIN_COARSENING: f64 = 0.8;
+
+/// Marks a node outside every aggregate during aggregation.
+const UNAGGREGATED: u32 = u32::MAX;
+/// Marks a node without strong couplings: no aggregate, zero row in P.
+const ISOLATED: u32 = u32::MAX - 1;
+
+/// The setup failed: the coarsest operator is not positive definite, so
+/// neither is the matrix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NotPositiveDefinite;
+
+/// The multigrid hierarchy of one matrix. Buffers are kept between builds.
+#[derive(Debug, Default)]
+pub struct Hierarchy {
+    /// Smoother of level l (finest first), every level but the coarsest.
+    smoothers: Vec<Smoother>,
+    /// P_l from level l + 1 to level l.
+    prolongators: Vec<Csr>,
+    /// R_l = P_l^T.
+    restrictors: Vec<Csr>,
+    /// Galerkin operators of levels 1..=L (level 0 is the caller's matrix).
+    operators: Vec<Csr>,
+    /// Cholesky factor of the coarsest operator.
+    coarsest: Option<faer::linalg::solvers::Llt<f64>>,
+    /// Right-hand side, iterate and residual of every level.
+    work: Vec<LevelWork>,
+}
+
+#[derive(Debug, Default)]
+struct LevelWork {
+    b: Vec<f64>,
+    x: Vec<f64>,
+    t: Vec<f64>,
+}
+
+impl Hierarchy {
+    /// Number of levels, the finest included.
+    pub fn levels(&self) -> usize {
+        self.prolongators.len() + 1
+    }
+
+    /// Unknowns per level, finest first.
+    pub fn sizes(&self) -> Vec<usize> {
+        self.smoothers.iter().map(|s| s.inv_m.len()).chain(self.coarsest.as_ref().map(|c| c.L().nrows())).collect()
+    }
+
+    /// Operator complexity: stored entries of all levels over those of the
+    /// finest.
+    pub fn operator_complexity(&self, a: &Csr) -> f64 {
+        (a.nnz() + self.operators.iter().map(Csr::nnz).sum::<usize>()) as f64 / a.nnz() as f64
+    }
+
+    /// Builds the hierarchy of the symmetric positive definite matrix `a`.
+    pub fn build(&mut self, a: &Csr) -> Result<(), NotPositiveDefinite> {
+        self.smoothers.clear();
+        self.prolongators.clear();
+        self.restrictors.clear();
+        self.operators.clear();
+        let mut theta = STRENGTH;
+        loop {
+            let level = self.operators.last().unwrap_or(a);
+            let n = level.nrows();
+            if n <= COARSEST_SIZE {
+                break;
+            }
+            let diag = level.diagonal();
+            let (aggregate_of, aggregates) = aggregate(level, &diag, theta);
+            if aggregates == 0 || aggregates as f64 > MIN_COARSENING * n as f64 {
+                break;
+            }
+            let p = smoothed_prolongator(level, &diag, theta, &aggregate_of, aggregates);
+            let r = p.transpose();
+            let coarse = r.mul(&level.mul(&p));
+            self.smoothers.push(Smoother::new(level, &diag));
+            self.prolongators.push(p);
+            self.restrictors.push(r);
+            self.operators.push(coarse);
+            theta *= 0.5;
+        }
+        let last = self.operators.last().unwrap_or(a);
+        self.coarsest = Some(dense(last).llt(Side::Lower).map_err(|_| NotPositiveDefinite)?);
+        let sizes = self.sizes();
+        self.work.resize_with(sizes.len(), LevelWork::default);
+        for (w, &n) in self.work.iter_mut().zip(&sizes) {
+            for v in [&mut w.b, &mut w.x, &mut w.t] {
+                v.resize(n, 0.0);
+            }
+        }
+        Ok(())
+    }
+
+    /// One V(1,1)-cycle on `a` (the matrix the hierarchy was built from)
+    /// from a zero initial guess: z = B r.
+    fn cycle(&mut self, a: &Csr, r: &[f64], z: &mut [f64]) {
+        let coarse_levels = self.prolongators.len();
+        self.work[0].b.copy_from_slice(r);
+        for l in 0..coarse_levels {
+            let (upper, lower) = self.work.split_at_mut(l + 1);
+            let w = &mut upper[l];
+            let level = if l == 0 { a } else { &self.operators[l - 1] };
+            w.x.fill(0.0);
+            self.smoothers[l].sweep(level, &w.b, &mut w.x, None, Sweep::Forward);
+            level.residual(&w.b, &w.x, &mut w.t);
+            self.restrictors[l].mul_vec(&w.t, &mut lower[0].b);
+        }
+        let w = &mut self.work[coarse_levels];
+        w.x.copy_from_slice(&w.b);
+        self.coarsest.as_ref().expect("built").solve_in_place(ColMut::from_slice_mut(&mut w.x).as_mat_mut());
+        for l in (0..coarse_levels).rev() {
+            let (upper, lower) = self.work.split_at_mut(l + 1);
+            let w = &mut upper[l];
+            let level = if l == 0 { a } else { &self.operators[l - 1] };
+            self.prolongators[l].mul_vec_add(&lower[0].x, &mut w.x);
+            w.t.copy_from_slice(&w.x);
+            self.smoothers[l].sweep(level, &w.b, &mut w.x, Some(&w.t), Sweep::Backward);
+        }
+        z.copy_from_slice(&self.work[0].x);
+    }
+
+    /// The V-cycle as a preconditioner for `a`, the matrix of the last build.
+    pub fn preconditioner<'a>(&'a mut self, a: &'a Csr) -> VCycle<'a> {
+        VCycle { hierarchy: self, matrix: a }
+    }
+}
+
+/// The V-cycle of a built hierarchy, applied as z = B r.
+#[derive(Debug)]
+pub struct VCycle<'a> {
+    hierarchy: &'a mut Hierarchy,
+    matrix: &'a Csr,
+}
+
+impl Preconditioner for VCycle<'_> {
+    fn apply(&mut self, r: &[f64], z: &mut [f64]) {
+        self.hierarchy.cycle(self.matrix, r, z);
+    }
+}
+
+/// Whether j != i is strongly coupled to i (Vanek et al. eq. 3.2).
+#[inline]
+fn strong(i: usize, j: usize, a_ij: f64, diag: &[f64], theta: f64) -> bool {
+    j != i && a_ij.abs() >= theta * (diag[i] * diag[j]).abs().sqrt()
+}
+
+/// Aggregates of the strong-coupling graph: the aggregate of every node
+/// (`ISOLATED` for nodes without strong couplings) and their number.
+///
+/// First pass: a node whose strong neighbourhood is wholly unaggregated
+/// founds an aggregate of that neighbourhood. Every node left over has an
+/// aggregated strong neighbour (else it would have founded one), and the
+/// second pass adds it to the aggregate of its strongest first-pass
+/// neighbour, so that aggregates grow by one ring at most.
+fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
+    let n = a.nrows();
+    let mut aggregate_of = vec![UNAGGREGATED; n];
+    let mut count = 0u32;
+    for i in 0..n {
+        if aggregate_of[i] != UNAGGREGATED {
+            continue;
+        }
+        let (cols, vals) = a.row(i);
+        let mut neighbours = cols.iter().zip(vals).filter(|&(&j, &v)| strong(i, j as usize, v, diag, theta)).map(|(&j, _)| j as usize);
+        let Some(first) = neighbours.next() else {
+            aggregate_of[i] = ISOLATED;
+            continue;
+        };
+        if std::iter::once(first).chain(neighbours).all(|j| aggregate_of[j] == UNAGGREGATED) {
+            aggregate_of[i] = count;
+            for (&j, &v) in cols.iter().zip(vals) {
+                if strong(i, j as usize, v, diag, theta) {
+                    aggregate_of[j as usize] = count;
+                }
+            }
+            count += 1;
+        }
+    }
+    let founded = aggregate_of.clone();
+    for i in 0..n {
+        if aggregate_of[i] != UNAGGREGATED {
+            continue;
+        }
+        let (cols, vals) = a.row(i);
+        let strongest = cols
+            .iter()
+            .zip(vals)
+            .filter(|&(&j, &v)| founded[j as usize] < ISOLATED && strong(i, j as usize, v, diag, theta))
+            .fold(None, |best: Option<(u32, f64)>, (&j, &v)| match best {
+                Some((_, b)) if b >= v.abs() => best,
+                _ => Some((founded[j as usize], v.abs())),
+            });
+        aggregate_of[i] = strongest.expect("a leftover node has an aggregated strong neighbour").0;
+    }
+    (aggregate_of, count as usize)
+}
+
+/// The smoothed prolongator P = (I - omega D_F^-1 A_F) P_0 of Vanek et al.
+/// eq. (4.1). A_F keeps the strong couplings of A and moves the weak ones
+/// onto the diagonal, d_F,i = a_ii + sum of weak a_ij, so that it has the
+/// row sums of A while P spreads no wider than the aggregates' strong
+/// neighbourhoods. omega = (4/3) / rho, with rho bounded by Gershgorin's
+/// theorem.
+fn smoothed_prolongator(a: &Csr, diag: &[f64], theta: f64, aggregate_of: &[u32], aggregates: usize) -> Csr {
+    let n = a.nrows();
+    // d_F per row, and the row's Gershgorin radius over d_F.
+    let filtered: Vec<(f64, f64)> = (0..n)
+        .into_par_iter()
+        .with_min_len(512)
+        .map(|i| {
+            let (cols, vals) = a.row(i);
+            let (mut d, mut radius) = (diag[i], 0.0);
+            for (&j, &v) in cols.iter().zip(vals) {
+                if strong(i, j as usize, v, diag, theta) {
+                    radius += v.abs();
+                } else if j as usize != i {
+                    d += v;
+                }
+            }
+            // A coarse row whose weak couplings outweigh its diagonal keeps
+            // its own diagonal: lumping would make D_F singular there.
+            let d = if d > 0.0 { d } else { diag[i] };
+            (d, if d > 0.0 { 1.0 + radius / d } else { 0.0 })
+        })
+        .collect();
+    let rho = filtered.iter().map(|f| f.1).fold(1.0, f64::max);
+    let omega = 4.0 / 3.0 / rho;
+    let rows: Vec<Vec<(u32, f64)>> = (0..n)
+        .into_par_iter()
+        .with_min_len(512)
+        .map(|i| {
+            let mut row: Vec<(u32, f64)> = Vec::new();
+            let mut add = |aggregate: u32, v: f64| {
+                if aggregate < ISOLATED {
+                    match row.iter_mut().find(|e| e.0 == aggregate) {
+                        Some(e) => e.1 += v,
+                        None => row.push((aggregate, v)),
+                    }
+                }
+            };
+            let d = filtered[i].0;
+            if aggregate_of[i] >= ISOLATED || d <= 0.0 {
+                return row;
+            }
+            add(aggregate_of[i], 1.0 - omega);
+            let (cols, vals) = a.row(i);
+            for (&j, &v) in cols.iter().zip(vals) {
+                if strong(i, j as usize, v, diag, theta) {
+                    add(aggregate_of[j as usize], -omega * v / d);
+                }
+            }
+            row.sort_unstable_by_key(|e| e.0);
+            row
+        })
+        .collect();
+    let mut p = Csr { ncols: aggregates, row_ptr: Vec::with_capacity(n + 1), ..Default::default() };
+    p.row_ptr.push(0);
+    for row in rows {
+        p.col.extend(row.iter().map(|e| e.0));
+        p.val.extend(row.iter().map(|e| e.1));
+        p.row_ptr.push(p.col.len() as u32);
+    }
+    p
+}
+
+/// The dense form of a small sparse matrix.
+fn dense(a: &Csr) -> Mat<f64> {
+    let mut m = Mat::zeros(a.nrows(), a.ncols());
+    for i in 0..a.nrows() {
+        let (cols, vals) = a.row(i);
+        for (&j, &v) in cols.iter().zip(vals) {
+            m[(i, j as usize)] = v;
+        }
+    }
+    m
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Sweep {
+    Forward,
+    Backward,
+}
+
+/// Block-hybrid l1 Gauss-Seidel of Baker et al. (2011), section 6.2: rows
+/// split into one contiguous block per thread; inside a block plain
+/// Gauss-Seidel, across blocks the previous iterate, with
+/// m_ii = a_ii + sum over other blocks of |a_ij|.
+#[derive(Debug)]
+struct Smoother {
+    /// 1 / m_ii.
+    inv_m: Vec<f64>,
+    /// Block boundaries: block k holds rows bounds[k]..bounds[k + 1].
+    bounds: Vec<usize>,
+}
+
+impl Smoother {
+    fn new(a: &Csr, diag: &[f64]) -> Self {
+        let n = a.nrows();
+        let blocks = rayon::current_num_threads().clamp(1, n.max(1));
+        let bounds: Vec<usize> = (0..=blocks).map(|k| k * n / blocks).collect();
+        let inv_m = (0..blocks)
+            .into_par_iter()
+            .flat_map_iter(|k| {
+                let block = bounds[k]..bounds[k + 1];
+                block.clone().map(move |i| {
+                    let (cols, vals) = a.row(i);
+                    let l1: f64 =
+                        cols.iter().zip(vals).filter(|(&j, _)| !block.contains(&(j as usize))).map(|(_, v)| v.abs()).sum();
+                    let m = diag[i] + l1;
+                    if m > 0.0 {
+                        1.0 / m
+                    } else {
+                        0.0
+                    }
+                })
+            })
+            .collect();
+        Self { inv_m, bounds }
+    }
+
+    /// One sweep x <- x + M^-1 (b - A x) with M the block lower (forward) or
+    /// upper (backward) triangle. `outside` holds x before the sweep, for
+    /// the couplings between blocks; `None` when x is zero.
+    fn sweep(&self, a: &Csr, b: &[f64], x: &mut [f64], outside: Option<&[f64]>, direction: Sweep) {
+        let mut blocks = Vec::with_capacity(self.bounds.len() - 1);
+        let mut rest = x;
+        for w in self.bounds.windows(2) {
+            let (head, tail) = rest.split_at_mut(w[1] - w[0]);
+            blocks.push((w[0], head));
+            rest = tail;
+        }
+        blocks.into_par_iter().for_each(|(start, xs)| {
+            let end = start + xs.len();
+            let mut relax = |i: usize| {
+                let (cols, vals) = a.row(i);
+                let mut s = b[i];
+                for (&j, &v) in cols.iter().zip(vals) {
+                    let j = j as usize;
+                    let xj = if (start..end).contains(&j) { xs[j - start] } else { outside.map_or(0.0, |o| o[j]) };
+                    s -= v * xj;
+                }
+                xs[i - start] += s * self.inv_m[i];
+            };
+            match direction {
+                Sweep::Forward => (start..end).for_each(&mut relax),
+                Sweep::Backward => (start..end).rev().for_each(&mut relax),
+            }
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::conjugate_gradient::{self as cg, CgParams, CgWork, Jacobi};
+    use crate::ppe::tests::lattice_system;
+    use crate::sparse::dot;
+
+    /// Reproducible vectors with entries in [-1, 1) (a linear congruential
+    /// generator; the tests need variety, not statistical quality).
+    fn pseudo_random(n: usize, seed: u64) -> Vec<f64> {
+        let mut state = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (0..n)
+            .map(|_| {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            })
+            .collect()
+    }
+
+    fn lattice_hierarchy(n: usize) -> (Csr, Hierarchy) {
+        let (sys, _, _) = lattice_system(n, -1.0e4);
+        let a = sys.matrix().clone();
+        let mut h = Hierarchy::default();
+        h.build(&a).expect("SPD");
+        (a, h)
+    }
+
+    #[test]
+    fn aggregates_coarsen_the_lattice_by_about_nine() {
+        // 3 x 3 aggregates (STRENGTH) would give 9; the greedy pass leaves
+        // gaps that the second pass fills unevenly, so accept 5 to 12.
+        let (_, h) = lattice_hierarchy(64);
+        let sizes = h.sizes();
+        assert!(sizes.len() >= 3, "{sizes:?}");
+        let ratio = sizes[0] as f64 / sizes[1] as f64;
+        assert!((5.0..12.0).contains(&ratio), "coarsening {ratio} in {sizes:?}");
+        assert!(*sizes.last().expect("levels") <= COARSEST_SIZE);
+    }
+
+    #[test]
+    fn v_cycle_is_symmetric_and_positive() {
+        let (a, mut h) = lattice_hierarchy(48);
+        let n = a.nrows();
+        let mut b = h.preconditioner(&a);
+        let (mut mx, mut my) = (vec![0.0; n], vec![0.0; n]);
+        for seed in 0..4 {
+            let (x, y) = (pseudo_random(n, 2 * seed), pseudo_random(n, 2 * seed + 1));
+            b.apply(&x, &mut mx);
+            b.apply(&y, &mut my);
+            let (ymx, xmy) = (dot(&y, &mx), dot(&x, &my));
+            // Round-off of a few hundred operations per entry, well below
+            // 1e-12 relative.
+            assert!((ymx - xmy).abs() <= 1e-12 * ymx.abs().max(xmy.abs()), "y.Bx {ymx} x.By {xmy}");
+            assert!(dot(&x, &mx) > 0.0 && dot(&y, &my) > 0.0);
+        }
+    }
+
+    /// Iterations of a cold-started solve to 1e-7 on an n x n lattice.
+    fn iterations(n: usize, multigrid: bool) -> usize {
+        let (sys, _, _) = lattice_system(n, -1.0e4);
+        let a = sys.matrix();
+        let mut x = vec![0.0; a.nrows()];
+        let params = CgParams { rel_tolerance: 1e-7, max_iterations: 1000 };
+        let mut work = CgWork::default();
+        let info = if multigrid {
+            let mut h = Hierarchy::default();
+            h.build(a).expect("SPD");
+            cg::solve(a, sys.rhs(), &mut x, &mut h.preconditioner(a), &params, &mut work)
+        } else {
+            let inv_diag: Vec<f64> = a.diagonal().iter().map(|d| 1.0 / d).collect();
+            cg::solve(a, sys.rhs(), &mut x, &mut Jacobi { inv_diag: &inv_diag }, &params, &mut work)
+        };
+        info.expect("converges").iterations
+    }
+
+    #[test]
+    fn multigrid_iterations_stay_bounded_as_the_lattice_grows() {
+        let (small, large) = (iterations(40, true), iterations(80, true));
+        let (jacobi_small, jacobi_large) = (iterations(40, false), iterations(80, false));
+        // 4x the unknowns: Jacobi's iterations grow with the condition
+        // number's square root, about 2x; the multigrid's must grow by less
+        // than 30%, and stay a fraction of Jacobi's.
+        assert!(jacobi_large as f64 > 1.6 * jacobi_small as f64, "Jacobi {jacobi_small} -> {jacobi_large}");
+        assert!((large as f64) < 1.3 * small as f64, "multigrid {small} -> {large}");
+        assert!(4 * large < jacobi_large, "multigrid {large}, Jacobi {jacobi_large}");
+    }
+}
