@@ -1,10 +1,11 @@
 //! Benchmarks of the hot phases on still-water tanks of about 10k, 40k and
-//! 160k particles: neighbour search, PPE assembly plus solve, a whole step.
+//! 160k particles: neighbour search, PPE assembly plus solve and a whole step
+//! with each preconditioner.
 //! `cargo bench -p mps-core`; figures go to docs/benchmarks.md.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mps_core::neighbours::NeighbourList;
-use mps_core::ppe::{mixed_source, PpeParams, PressureSystem};
+use mps_core::ppe::{mixed_source, PpeParams, PpePreconditioner, PressureSystem};
 use mps_core::{Advance, SimulationParams};
 
 #[path = "common/tank.rs"]
@@ -15,7 +16,7 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("tank");
     group.sample_size(10);
     for n in [10_000usize, 40_000, 160_000] {
-        let mut sim = tank(n, SimulationParams::default());
+        let sim = tank(n, SimulationParams::default());
         let count = sim.particles().len() as u64;
         group.throughput(Throughput::Elements(count));
         let radius = (sim.params().radii.max() + sim.params().neighbour_skin) * sim.reference_values().spacing;
@@ -23,22 +24,30 @@ fn benches(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("neighbours", count), &(), |b, _| {
             b.iter(|| list.build(&sim.particles().position, radius))
         });
-        let p = sim.particles();
-        let refv = *sim.reference_values();
-        let source: Vec<f64> = (0..p.len())
-            .map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density))
-            .collect();
-        let mut system = PressureSystem::default();
-        // Each solve starts from the pressure of the last step, as in a step.
-        let mut pressure = p.pressure.clone();
-        group.bench_with_input(BenchmarkId::new("ppe_assembly_and_solve", count), &(), |b, _| {
-            b.iter(|| {
-                pressure.copy_from_slice(&p.pressure);
-                system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, [0.0, -9.81], &refv);
-                system.solve(&mut pressure, &p.kind, &PpeParams::default()).expect("converges")
-            })
-        });
-        group.bench_with_input(BenchmarkId::new("step", count), &(), |b, _| b.iter(|| sim.advance(Advance::Steps(1)).expect("stable")));
+        for (name, preconditioner) in [("jacobi", PpePreconditioner::Jacobi), ("multigrid", PpePreconditioner::SmoothedAggregation)] {
+            let p = sim.particles();
+            let refv = *sim.reference_values();
+            let source: Vec<f64> = (0..p.len())
+                .map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density))
+                .collect();
+            let mut system = PressureSystem::default();
+            let params = PpeParams { preconditioner, ..Default::default() };
+            // Each solve starts from the pressure of the last step, as in a step.
+            let mut pressure = p.pressure.clone();
+            group.bench_with_input(BenchmarkId::new(format!("ppe_assembly_and_solve_{name}"), count), &(), |b, _| {
+                b.iter(|| {
+                    pressure.copy_from_slice(&p.pressure);
+                    system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, [0.0, -9.81], &refv);
+                    system.solve(&mut pressure, &p.kind, &params).expect("converges")
+                })
+            });
+            let mut params = SimulationParams::default();
+            params.ppe.preconditioner = preconditioner;
+            let mut stepping = tank(n, params);
+            group.bench_with_input(BenchmarkId::new(format!("step_{name}"), count), &(), |b, _| {
+                b.iter(|| stepping.advance(Advance::Steps(1)).expect("stable"))
+            });
+        }
     }
     group.finish();
 }

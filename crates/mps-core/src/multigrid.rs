@@ -31,7 +31,7 @@ use faer::{ColMut, Mat, Side};
 use rayon::prelude::*;
 
 use crate::conjugate_gradient::Preconditioner;
-use crate::sparse::Csr;
+use crate::sparse::{row_dot, Csr};
 
 /// theta on the finest level. On the MPS Laplacian (radius 3.1 l0, weight
 /// r_e / r - 1) the diagonal is about 19 times the nearest-neighbour weight
@@ -112,11 +112,12 @@ impl Hierarchy {
                 break;
             }
             let diag = level.diagonal();
-            let (aggregate_of, aggregates) = aggregate(level, &diag, theta);
+            let strength = Strength::new(&diag, theta);
+            let (aggregate_of, aggregates) = aggregate(level, &strength);
             if aggregates == 0 || aggregates as f64 > MIN_COARSENING * n as f64 {
                 break;
             }
-            let p = smoothed_prolongator(level, &diag, theta, &aggregate_of, aggregates);
+            let p = smoothed_prolongator(level, &diag, &strength, &aggregate_of, aggregates);
             let r = p.transpose();
             let coarse = r.mul(&level.mul(&p));
             self.smoothers.push(Smoother::new(level, &diag));
@@ -146,8 +147,7 @@ impl Hierarchy {
             let (upper, lower) = self.work.split_at_mut(l + 1);
             let w = &mut upper[l];
             let level = if l == 0 { a } else { &self.operators[l - 1] };
-            w.x.fill(0.0);
-            self.smoothers[l].sweep(level, &w.b, &mut w.x, None, Sweep::Forward);
+            self.smoothers[l].forward_from_zero(level, &w.b, &mut w.x);
             level.residual(&w.b, &w.x, &mut w.t);
             self.restrictors[l].mul_vec(&w.t, &mut lower[0].b);
         }
@@ -160,7 +160,7 @@ impl Hierarchy {
             let level = if l == 0 { a } else { &self.operators[l - 1] };
             self.prolongators[l].mul_vec_add(&lower[0].x, &mut w.x);
             w.t.copy_from_slice(&w.x);
-            self.smoothers[l].sweep(level, &w.b, &mut w.x, Some(&w.t), Sweep::Backward);
+            self.smoothers[l].backward(level, &w.b, &mut w.x, &w.t);
         }
         z.copy_from_slice(&self.work[0].x);
     }
@@ -184,10 +184,22 @@ impl Preconditioner for VCycle<'_> {
     }
 }
 
-/// Whether j != i is strongly coupled to i (Vanek et al. eq. 3.2).
-#[inline]
-fn strong(i: usize, j: usize, a_ij: f64, diag: &[f64], theta: f64) -> bool {
-    j != i && a_ij.abs() >= theta * (diag[i] * diag[j]).abs().sqrt()
+/// Strength of connection, Vanek et al. eq. (3.2).
+struct Strength {
+    /// theta sqrt(|a_ii|) per row.
+    scaled_root_diag: Vec<f64>,
+}
+
+impl Strength {
+    fn new(diag: &[f64], theta: f64) -> Self {
+        Self { scaled_root_diag: diag.iter().map(|d| theta.sqrt() * d.abs().sqrt()).collect() }
+    }
+
+    /// Whether j != i is strongly coupled to i: |a_ij| >= theta sqrt(a_ii a_jj).
+    #[inline]
+    fn strong(&self, i: usize, j: usize, a_ij: f64) -> bool {
+        j != i && a_ij.abs() >= self.scaled_root_diag[i] * self.scaled_root_diag[j]
+    }
 }
 
 /// Aggregates of the strong-coupling graph: the aggregate of every node
@@ -198,7 +210,7 @@ fn strong(i: usize, j: usize, a_ij: f64, diag: &[f64], theta: f64) -> bool {
 /// aggregated strong neighbour (else it would have founded one), and the
 /// second pass adds it to the aggregate of its strongest first-pass
 /// neighbour, so that aggregates grow by one ring at most.
-fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
+fn aggregate(a: &Csr, strength: &Strength) -> (Vec<u32>, usize) {
     let n = a.nrows();
     let mut aggregate_of = vec![UNAGGREGATED; n];
     let mut count = 0u32;
@@ -207,7 +219,7 @@ fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
             continue;
         }
         let (cols, vals) = a.row(i);
-        let mut neighbours = cols.iter().zip(vals).filter(|&(&j, &v)| strong(i, j as usize, v, diag, theta)).map(|(&j, _)| j as usize);
+        let mut neighbours = cols.iter().zip(vals).filter(|&(&j, &v)| strength.strong(i, j as usize, v)).map(|(&j, _)| j as usize);
         let Some(first) = neighbours.next() else {
             aggregate_of[i] = ISOLATED;
             continue;
@@ -215,7 +227,7 @@ fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
         if std::iter::once(first).chain(neighbours).all(|j| aggregate_of[j] == UNAGGREGATED) {
             aggregate_of[i] = count;
             for (&j, &v) in cols.iter().zip(vals) {
-                if strong(i, j as usize, v, diag, theta) {
+                if strength.strong(i, j as usize, v) {
                     aggregate_of[j as usize] = count;
                 }
             }
@@ -231,7 +243,7 @@ fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
         let strongest = cols
             .iter()
             .zip(vals)
-            .filter(|&(&j, &v)| founded[j as usize] < ISOLATED && strong(i, j as usize, v, diag, theta))
+            .filter(|&(&j, &v)| founded[j as usize] < ISOLATED && strength.strong(i, j as usize, v))
             .fold(None, |best: Option<(u32, f64)>, (&j, &v)| match best {
                 Some((_, b)) if b >= v.abs() => best,
                 _ => Some((founded[j as usize], v.abs())),
@@ -247,7 +259,7 @@ fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
 /// row sums of A while P spreads no wider than the aggregates' strong
 /// neighbourhoods. omega = (4/3) / rho, with rho bounded by Gershgorin's
 /// theorem.
-fn smoothed_prolongator(a: &Csr, diag: &[f64], theta: f64, aggregate_of: &[u32], aggregates: usize) -> Csr {
+fn smoothed_prolongator(a: &Csr, diag: &[f64], strength: &Strength, aggregate_of: &[u32], aggregates: usize) -> Csr {
     let n = a.nrows();
     // d_F per row, and the row's Gershgorin radius over d_F.
     let filtered: Vec<(f64, f64)> = (0..n)
@@ -257,7 +269,7 @@ fn smoothed_prolongator(a: &Csr, diag: &[f64], theta: f64, aggregate_of: &[u32],
             let (cols, vals) = a.row(i);
             let (mut d, mut radius) = (diag[i], 0.0);
             for (&j, &v) in cols.iter().zip(vals) {
-                if strong(i, j as usize, v, diag, theta) {
+                if strength.strong(i, j as usize, v) {
                     radius += v.abs();
                 } else if j as usize != i {
                     d += v;
@@ -271,42 +283,36 @@ fn smoothed_prolongator(a: &Csr, diag: &[f64], theta: f64, aggregate_of: &[u32],
         .collect();
     let rho = filtered.iter().map(|f| f.1).fold(1.0, f64::max);
     let omega = 4.0 / 3.0 / rho;
-    let rows: Vec<Vec<(u32, f64)>> = (0..n)
-        .into_par_iter()
-        .with_min_len(512)
-        .map(|i| {
-            let mut row: Vec<(u32, f64)> = Vec::new();
+    Csr::from_rows(
+        n,
+        aggregates,
+        || (),
+        |i, (), col, val| {
+            let d = filtered[i].0;
+            if aggregate_of[i] >= ISOLATED || d <= 0.0 {
+                return;
+            }
+            let start = col.len();
             let mut add = |aggregate: u32, v: f64| {
                 if aggregate < ISOLATED {
-                    match row.iter_mut().find(|e| e.0 == aggregate) {
-                        Some(e) => e.1 += v,
-                        None => row.push((aggregate, v)),
+                    match col[start..].iter().position(|&c| c == aggregate) {
+                        Some(k) => val[start + k] += v,
+                        None => {
+                            col.push(aggregate);
+                            val.push(v);
+                        }
                     }
                 }
             };
-            let d = filtered[i].0;
-            if aggregate_of[i] >= ISOLATED || d <= 0.0 {
-                return row;
-            }
             add(aggregate_of[i], 1.0 - omega);
             let (cols, vals) = a.row(i);
             for (&j, &v) in cols.iter().zip(vals) {
-                if strong(i, j as usize, v, diag, theta) {
+                if strength.strong(i, j as usize, v) {
                     add(aggregate_of[j as usize], -omega * v / d);
                 }
             }
-            row.sort_unstable_by_key(|e| e.0);
-            row
-        })
-        .collect();
-    let mut p = Csr { ncols: aggregates, row_ptr: Vec::with_capacity(n + 1), ..Default::default() };
-    p.row_ptr.push(0);
-    for row in rows {
-        p.col.extend(row.iter().map(|e| e.0));
-        p.val.extend(row.iter().map(|e| e.1));
-        p.row_ptr.push(p.col.len() as u32);
-    }
-    p
+        },
+    )
 }
 
 /// The dense form of a small sparse matrix.
@@ -321,22 +327,22 @@ fn dense(a: &Csr) -> Mat<f64> {
     m
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Sweep {
-    Forward,
-    Backward,
-}
-
 /// Block-hybrid l1 Gauss-Seidel of Baker et al. (2011), section 6.2: rows
 /// split into one contiguous block per thread; inside a block plain
 /// Gauss-Seidel, across blocks the previous iterate, with
-/// m_ii = a_ii + sum over other blocks of |a_ij|.
+/// m_ii = a_ii + sum over other blocks of |a_ij|. The forward sweep is
+/// x <- x + M^-1 (b - A x) with M the block lower triangle of A plus the l1
+/// terms, the backward sweep the same with its transpose.
 #[derive(Debug)]
 struct Smoother {
     /// 1 / m_ii.
     inv_m: Vec<f64>,
     /// Block boundaries: block k holds rows bounds[k]..bounds[k + 1].
     bounds: Vec<usize>,
+    /// Per row, positions in the column array (columns are sorted) where
+    /// the row's own block starts, where its diagonal is and where its
+    /// block ends.
+    segments: Vec<[u32; 3]>,
 }
 
 impl Smoother {
@@ -344,52 +350,61 @@ impl Smoother {
         let n = a.nrows();
         let blocks = rayon::current_num_threads().clamp(1, n.max(1));
         let bounds: Vec<usize> = (0..=blocks).map(|k| k * n / blocks).collect();
-        let inv_m = (0..blocks)
+        let (inv_m, segments) = (0..blocks)
             .into_par_iter()
             .flat_map_iter(|k| {
-                let block = bounds[k]..bounds[k + 1];
-                block.clone().map(move |i| {
+                let (start, end) = (bounds[k], bounds[k + 1]);
+                (start..end).map(move |i| {
                     let (cols, vals) = a.row(i);
-                    let l1: f64 =
-                        cols.iter().zip(vals).filter(|(&j, _)| !block.contains(&(j as usize))).map(|(_, v)| v.abs()).sum();
+                    let position = |column: usize| cols.partition_point(|&j| (j as usize) < column);
+                    let (first, centre, last) = (position(start), position(i), position(end));
+                    let l1: f64 = vals[..first].iter().chain(&vals[last..]).map(|v| v.abs()).sum();
                     let m = diag[i] + l1;
-                    if m > 0.0 {
-                        1.0 / m
-                    } else {
-                        0.0
-                    }
+                    let offset = a.row_ptr[i];
+                    let segment = [first, centre, last].map(|k| offset + k as u32);
+                    (if m > 0.0 { 1.0 / m } else { 0.0 }, segment)
                 })
             })
-            .collect();
-        Self { inv_m, bounds }
+            .unzip();
+        Self { inv_m, bounds, segments }
     }
 
-    /// One sweep x <- x + M^-1 (b - A x) with M the block lower (forward) or
-    /// upper (backward) triangle. `outside` holds x before the sweep, for
-    /// the couplings between blocks; `None` when x is zero.
-    fn sweep(&self, a: &Csr, b: &[f64], x: &mut [f64], outside: Option<&[f64]>, direction: Sweep) {
+    /// The blocks of `x` with their first rows, for one parallel sweep.
+    fn blocks<'x>(&self, mut x: &'x mut [f64]) -> Vec<(usize, &'x mut [f64])> {
         let mut blocks = Vec::with_capacity(self.bounds.len() - 1);
-        let mut rest = x;
         for w in self.bounds.windows(2) {
-            let (head, tail) = rest.split_at_mut(w[1] - w[0]);
+            let (head, tail) = std::mem::take(&mut x).split_at_mut(w[1] - w[0]);
             blocks.push((w[0], head));
-            rest = tail;
+            x = tail;
         }
-        blocks.into_par_iter().for_each(|(start, xs)| {
-            let end = start + xs.len();
-            let mut relax = |i: usize| {
-                let (cols, vals) = a.row(i);
-                let mut s = b[i];
-                for (&j, &v) in cols.iter().zip(vals) {
-                    let j = j as usize;
-                    let xj = if (start..end).contains(&j) { xs[j - start] } else { outside.map_or(0.0, |o| o[j]) };
-                    s -= v * xj;
-                }
+        blocks
+    }
+
+    /// The forward sweep from x = 0, where only the entries left of the
+    /// diagonal inside the block meet non-zero values.
+    fn forward_from_zero(&self, a: &Csr, b: &[f64], x: &mut [f64]) {
+        x.fill(0.0);
+        self.blocks(x).into_par_iter().for_each(|(start, xs)| {
+            for i in start..start + xs.len() {
+                let [first, centre, _] = self.segments[i].map(|k| k as usize);
+                let s = b[i] - row_dot(&a.col[first..centre], &a.val[first..centre], xs, start);
+                xs[i - start] = s * self.inv_m[i];
+            }
+        });
+    }
+
+    /// The backward sweep; `before` holds x as it was, for the couplings
+    /// between blocks.
+    fn backward(&self, a: &Csr, b: &[f64], x: &mut [f64], before: &[f64]) {
+        self.blocks(x).into_par_iter().for_each(|(start, xs)| {
+            for i in (start..start + xs.len()).rev() {
+                let (row_start, row_end) = (a.row_ptr[i] as usize, a.row_ptr[i + 1] as usize);
+                let [first, _, last] = self.segments[i].map(|k| k as usize);
+                let s = b[i]
+                    - row_dot(&a.col[first..last], &a.val[first..last], xs, start)
+                    - row_dot(&a.col[row_start..first], &a.val[row_start..first], before, 0)
+                    - row_dot(&a.col[last..row_end], &a.val[last..row_end], before, 0);
                 xs[i - start] += s * self.inv_m[i];
-            };
-            match direction {
-                Sweep::Forward => (start..end).for_each(&mut relax),
-                Sweep::Backward => (start..end).rev().for_each(&mut relax),
             }
         });
     }

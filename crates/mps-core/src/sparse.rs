@@ -61,7 +61,7 @@ impl Csr {
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         y.par_iter_mut().with_min_len(ROWS_PER_TASK).enumerate().for_each(|(i, y)| {
             let (cols, vals) = self.row(i);
-            *y = cols.iter().zip(vals).map(|(&j, &v)| v * x[j as usize]).sum();
+            *y = row_dot(cols, vals, x, 0);
         });
     }
 
@@ -69,7 +69,7 @@ impl Csr {
     pub fn residual(&self, b: &[f64], x: &[f64], r: &mut [f64]) {
         r.par_iter_mut().with_min_len(ROWS_PER_TASK).zip(b).enumerate().for_each(|(i, (r, &b))| {
             let (cols, vals) = self.row(i);
-            *r = b - cols.iter().zip(vals).map(|(&j, &v)| v * x[j as usize]).sum::<f64>();
+            *r = b - row_dot(cols, vals, x, 0);
         });
     }
 
@@ -77,7 +77,7 @@ impl Csr {
     pub fn mul_vec_add(&self, x: &[f64], y: &mut [f64]) {
         y.par_iter_mut().with_min_len(ROWS_PER_TASK).enumerate().for_each(|(i, y)| {
             let (cols, vals) = self.row(i);
-            *y += cols.iter().zip(vals).map(|(&j, &v)| v * x[j as usize]).sum::<f64>();
+            *y += row_dot(cols, vals, x, 0);
         });
     }
 
@@ -111,39 +111,60 @@ impl Csr {
     /// accumulator per task.
     pub fn mul(&self, b: &Csr) -> Csr {
         assert_eq!(self.ncols, b.nrows(), "inner dimensions of a sparse product");
-        let n = self.nrows();
-        let chunks: Vec<(Vec<u32>, Vec<u32>, Vec<f64>)> = (0..n.div_ceil(ROWS_PER_TASK))
+        Csr::from_rows(
+            self.nrows(),
+            b.ncols,
+            || vec![u32::MAX; b.ncols],
+            |i, slot_of, col, val| {
+                let start = col.len();
+                let (a_cols, a_vals) = self.row(i);
+                for (&k, &a) in a_cols.iter().zip(a_vals) {
+                    let (b_cols, b_vals) = b.row(k as usize);
+                    for (&j, &v) in b_cols.iter().zip(b_vals) {
+                        let slot = &mut slot_of[j as usize];
+                        if *slot == u32::MAX {
+                            *slot = col.len() as u32;
+                            col.push(j);
+                            val.push(a * v);
+                        } else {
+                            val[*slot as usize] += a * v;
+                        }
+                    }
+                }
+                for &j in &col[start..] {
+                    slot_of[j as usize] = u32::MAX;
+                }
+            },
+        )
+    }
+
+    /// A matrix built row by row in parallel: `row(i, scratch, col, val)`
+    /// appends the entries of row i, in any column order and without
+    /// repeats, with `scratch` made once per task by `scratch`. Rows are
+    /// sorted afterwards.
+    pub fn from_rows<S>(
+        nrows: usize,
+        ncols: usize,
+        scratch: impl Fn() -> S + Sync,
+        row: impl Fn(usize, &mut S, &mut Vec<u32>, &mut Vec<f64>) + Sync,
+    ) -> Csr {
+        let chunks: Vec<(Vec<u32>, Vec<u32>, Vec<f64>)> = (0..nrows.div_ceil(ROWS_PER_TASK))
             .into_par_iter()
             .map(|task| {
-                let rows = task * ROWS_PER_TASK..n.min((task + 1) * ROWS_PER_TASK);
-                let mut slot_of = vec![u32::MAX; b.ncols];
+                let rows = task * ROWS_PER_TASK..nrows.min((task + 1) * ROWS_PER_TASK);
+                let mut state = scratch();
                 let (mut len, mut col, mut val) = (Vec::with_capacity(rows.len()), Vec::new(), Vec::new());
                 for i in rows {
                     let start = col.len();
-                    let (a_cols, a_vals) = self.row(i);
-                    for (&k, &a) in a_cols.iter().zip(a_vals) {
-                        let (b_cols, b_vals) = b.row(k as usize);
-                        for (&j, &v) in b_cols.iter().zip(b_vals) {
-                            let slot = &mut slot_of[j as usize];
-                            if *slot == u32::MAX {
-                                *slot = col.len() as u32;
-                                col.push(j);
-                                val.push(a * v);
-                            } else {
-                                val[*slot as usize] += a * v;
-                            }
-                        }
-                    }
-                    for &j in &col[start..] {
-                        slot_of[j as usize] = u32::MAX;
-                    }
+                    row(i, &mut state, &mut col, &mut val);
                     sort_row(&mut col[start..], &mut val[start..]);
                     len.push((col.len() - start) as u32);
                 }
                 (len, col, val)
             })
             .collect();
-        let mut out = Csr { ncols: b.ncols, row_ptr: Vec::with_capacity(self.nrows() + 1), ..Default::default() };
+        let nnz = chunks.iter().map(|c| c.1.len()).sum();
+        let mut out = Csr { ncols, row_ptr: Vec::with_capacity(nrows + 1), col: Vec::with_capacity(nnz), val: Vec::with_capacity(nnz) };
         out.row_ptr.push(0);
         for (len, col, val) in chunks {
             for l in len {
@@ -156,14 +177,39 @@ impl Csr {
     }
 }
 
-/// Sorts one row's entries by column.
+/// Sorts one row's entries by column, by insertion: rows hold tens of
+/// entries.
 fn sort_row(col: &mut [u32], val: &mut [f64]) {
-    let mut pairs: Vec<(u32, f64)> = col.iter().copied().zip(val.iter().copied()).collect();
-    pairs.sort_unstable_by_key(|p| p.0);
-    for ((c, v), (pc, pv)) in col.iter_mut().zip(val.iter_mut()).zip(pairs) {
-        *c = pc;
-        *v = pv;
+    for k in 1..col.len() {
+        let (c, v) = (col[k], val[k]);
+        let mut m = k;
+        while m > 0 && col[m - 1] > c {
+            col[m] = col[m - 1];
+            val[m] = val[m - 1];
+            m -= 1;
+        }
+        col[m] = c;
+        val[m] = v;
     }
+}
+
+/// sum_k vals[k] x[cols[k] - offset]: one row of a product with a vector
+/// whose first entry is column `offset`. Four partial sums, so that the
+/// additions of one row do not wait on each other; their order is fixed.
+#[inline]
+pub fn row_dot(cols: &[u32], vals: &[f64], x: &[f64], offset: usize) -> f64 {
+    let mut acc = [0.0; 4];
+    let (c4, v4) = (cols.chunks_exact(4), vals.chunks_exact(4));
+    let (c_rest, v_rest) = (c4.remainder(), v4.remainder());
+    for (c, v) in c4.zip(v4) {
+        for k in 0..4 {
+            acc[k] += v[k] * x[c[k] as usize - offset];
+        }
+    }
+    for (k, (&c, &v)) in c_rest.iter().zip(v_rest).enumerate() {
+        acc[k] += v * x[c as usize - offset];
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// x . y, summed over fixed chunks in order.
