@@ -33,10 +33,11 @@ use rayon::prelude::*;
 use crate::conjugate_gradient::Preconditioner;
 use crate::sparse::{row_dot, Csr};
 
-/// theta on the finest level. On the MPS Laplacian (radius 3.1 l0, weight
-/// r_e / r - 1) the diagonal is about 19 times the nearest-neighbour weight
-/// 2.1, so 0.05 makes the eight nearest neighbours strong and the rest weak:
-/// aggregates of about 3 x 3 particles, a coarsening by about 9 per level.
+/// theta on the finest level. On the MPS Laplacian of a lattice (radius
+/// 3.1 l0, weight r_e / r - 1) the diagonal is about 19, the weights at
+/// distances 1, sqrt 2 and 2 l0 are 2.1, 1.19 and 0.55, and 0.05 x 19 = 0.95
+/// makes the eight nearest neighbours strong and the rest weak: aggregates
+/// of about 3 x 3 particles, a coarsening by 9 per level.
 const STRENGTH: f64 = 0.05;
 
 /// Unknowns at or below which a level is solved directly: a dense Cholesky
@@ -82,11 +83,6 @@ struct LevelWork {
 }
 
 impl Hierarchy {
-    /// Number of levels, the finest included.
-    pub fn levels(&self) -> usize {
-        self.prolongators.len() + 1
-    }
-
     /// Unknowns per level, finest first.
     pub fn sizes(&self) -> Vec<usize> {
         self.smoothers.iter().map(|s| s.inv_m.len()).chain(self.coarsest.as_ref().map(|c| c.L().nrows())).collect()

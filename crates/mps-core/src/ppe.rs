@@ -26,7 +26,10 @@ pub enum PpePreconditioner {
     Jacobi,
     /// A V-cycle of smoothed-aggregation algebraic multigrid (Vanek, Mandel
     /// & Brezina 1996), rebuilt for every solve; see [`crate::multigrid`].
-    /// Iterations nearly independent of the number of unknowns.
+    /// Iterations grow only with the number of levels, about one more per
+    /// doubling of the particles per side. Its smoother works on one block
+    /// of rows per thread, so the pressure is reproducible for a given
+    /// thread count, not across thread counts.
     #[default]
     SmoothedAggregation,
 }
@@ -45,9 +48,9 @@ pub struct PpeParams {
     /// Iteration cap; exceeding it fails the step rather than returning an
     /// unconverged pressure.
     pub max_iterations: usize,
-    /// Preconditioner. Multigrid by default: faster from about 10k particles
-    /// on, and its cost grows linearly with the particles (see
-    /// docs/benchmarks.md).
+    /// Preconditioner. Multigrid by default: it solves faster on every
+    /// benchmark tank (13k to 181k particles) and its cost grows about
+    /// linearly with the particles, Jacobi's as N^1.5 (docs/benchmarks.md).
     pub preconditioner: PpePreconditioner,
 }
 
