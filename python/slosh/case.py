@@ -327,6 +327,8 @@ class TimeStep(StrictModel):
 class Solver(StrictModel):
     ppe_tolerance: Annotated[Real, Field(gt=0, lt=1)] | None = None  # relative residual of the pressure solve
     ppe_max_iterations: Count | None = None
+    # multigrid (smoothed aggregation, iterations nearly independent of size) or jacobi
+    ppe_preconditioner: Literal["multigrid", "jacobi"] | None = None
     neighbour_skin: NonNegative | None = None  # neighbour-list margin, ratio of spacing
     time_step: TimeStep = TimeStep()
     threads: Annotated[int, BeforeValidator(_reject_bool), Field(ge=0)] | None = None  # 0: all cores

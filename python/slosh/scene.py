@@ -184,6 +184,7 @@ def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], d
     put("gravity_m_s2", None if physics.gravity_m_s2 is None else [0.0, -physics.gravity_m_s2])
     put("ppe_rel_tolerance", solver.ppe_tolerance)
     put("ppe_max_iterations", solver.ppe_max_iterations)
+    put("ppe_preconditioner", solver.ppe_preconditioner)
     put("neighbour_skin", solver.neighbour_skin)
     put("threads", solver.threads)
     put("dt_s", step.dt_s if step.rule == "fixed" else 0.0)

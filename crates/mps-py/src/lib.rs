@@ -4,6 +4,7 @@
 use mps_core::collision::CollisionParams;
 use mps_core::geometry::{Baffle, FluidRegion, Tank, Wave};
 use mps_core::motion::{Dof, Harmonic, MotionTable, TankMotion};
+use mps_core::ppe::PpePreconditioner;
 use mps_core::step::StepPhase;
 use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
@@ -93,6 +94,13 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("free_surface_tension_n_m", Vec::<f64>::new())?;
     d.set_item("ppe_rel_tolerance", p.ppe.rel_tolerance)?;
     d.set_item("ppe_max_iterations", p.ppe.max_iterations)?;
+    d.set_item(
+        "ppe_preconditioner",
+        match p.ppe.preconditioner {
+            PpePreconditioner::SmoothedAggregation => "multigrid",
+            PpePreconditioner::Jacobi => "jacobi",
+        },
+    )?;
     let (dt, courant, viscous_number, dt_max) = match p.time_step {
         TimeStepRule::Fixed(dt) => (dt, default_courant, default_viscous_number, dt),
         TimeStepRule::Adaptive { courant, viscous_number, dt_max } => (0.0, courant, viscous_number, dt_max),
@@ -173,6 +181,13 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             }
             "ppe_rel_tolerance" => p.ppe.rel_tolerance = value.extract().map_err(bad)?,
             "ppe_max_iterations" => p.ppe.max_iterations = value.extract().map_err(bad)?,
+            "ppe_preconditioner" => {
+                p.ppe.preconditioner = match value.extract::<String>().map_err(bad)?.as_str() {
+                    "multigrid" => PpePreconditioner::SmoothedAggregation,
+                    "jacobi" => PpePreconditioner::Jacobi,
+                    other => return Err(input_error(format!("params.ppe_preconditioner: '{other}' is not multigrid or jacobi"))),
+                }
+            }
             "dt_s" => dt = value.extract().map_err(bad)?,
             "courant" => courant = value.extract().map_err(bad)?,
             "viscous_number" => viscous_number = value.extract().map_err(bad)?,
