@@ -16,7 +16,7 @@ from conftest import CASES, MINIMAL_CASE, run_slosh
 RUN_KEYS = {
     "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame",
     "pressure", "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
-    "phase_seconds", "reference", "snapshots", "wrong_side", "motion",
+    "phase_seconds", "reference", "snapshots", "wrong_side", "motion", "resumed_from_s",
 }  # fmt: skip
 TANK_UNITS = {"tank_x_m": "m", "tank_y_m": "m", "tank_theta_rad": "rad"}
 SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind"]
@@ -27,7 +27,7 @@ def test_run_writes_the_output_layout(write_case, tmp_path):
     result = run_slosh("run", str(case), "--out", "out", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     out = tmp_path / "out"
-    assert sorted(p.name for p in out.iterdir()) == ["probes.parquet", "run.json", "snapshots"]
+    assert sorted(p.name for p in out.iterdir()) == ["checkpoint.npz", "probes.parquet", "run.json", "snapshots"]
     assert sorted(p.name for p in (out / "snapshots").iterdir()) == [f"{k:06d}.parquet" for k in range(4)]
 
     probes = pq.read_table(out / "probes.parquet")

@@ -116,6 +116,17 @@ class Simulation:
         harmonics through natural cubic splines (held at the end values outside the table).
         No harmonics and no table: the tank is at rest.
         """
+    def restore_state(
+        self,
+        position: npt.NDArray[np.float64],
+        velocity: npt.NDArray[np.float64],
+        pressure: npt.NDArray[np.float64],
+        time_s: float,
+        steps: int,
+    ) -> None:
+        """Put back a checkpoint of the same scene: (N, 2) positions (m) and velocities (m/s),
+        (N,) pressures (Pa, the warm start of the next solve), the time (s) and step count.
+        The continued run is bitwise identical to an uninterrupted one on the same threads."""
     def tank_kinematics(self, t_s: float) -> dict[str, float]:
         """The tank's motion at t_s: x_m, y_m (displacement of the roll centre), theta_rad,
         their rates vx_m_s, vy_m_s, omega_rad_s and accelerations ax_m_s2, ay_m_s2, alpha_rad_s2."""

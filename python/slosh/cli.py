@@ -7,6 +7,7 @@ diverged (outputs kept); 130 interrupted with Ctrl-C (outputs kept).
 from __future__ import annotations
 
 import argparse
+import json
 import re
 import sys
 from importlib import resources
@@ -15,7 +16,7 @@ from pathlib import Path
 import yaml
 
 from ._version import __version__
-from .case import Case, load_case
+from .case import Case, load_case, parse_case
 from .errors import CaseError
 
 EXIT_OK, EXIT_BROKEN, EXIT_INPUT, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
@@ -49,11 +50,20 @@ def _parser() -> argparse.ArgumentParser:
         metavar="DIR",
         help="output directory (default runs/<case name>); an earlier run's outputs there are replaced",
     )
+    run.add_argument(
+        "--resume",
+        type=Path,
+        metavar="DIR",
+        help="continue the stopped or killed run in DIR from its last checkpoint, with the case it ran "
+        "(bitwise identical to an uninterrupted run on the same threads); --end-time may extend it",
+    )
     case_command("check", "validate a case and print it with every default filled in")
     return parser
 
 
 def _load(args: argparse.Namespace) -> Case:
+    if getattr(args, "resume", None) is not None:
+        return _load_resumed(args)
     overrides = list(args.overrides)
     for value, key in (
         (args.end_time, "time.end_s"),
@@ -68,6 +78,25 @@ def _load(args: argparse.Namespace) -> Case:
         return load_case(default, overrides)
 
 
+def _load_resumed(args: argparse.Namespace) -> Case:
+    """The case a run in args.resume ran, as its run.json resolved it (only --end-time may change)."""
+    run_dir = args.resume
+    clashing = [flag for flag, value in (
+        ("CASE", args.case), ("--out", args.out), ("--set", args.overrides),
+        ("--spacing", args.spacing), ("--threads", args.threads),
+    ) if value]  # fmt: skip
+    if clashing:
+        raise CaseError(str(run_dir), [("--resume", f"continues the run's own case: drop {', '.join(clashing)}")])
+    try:
+        record = json.loads((run_dir / "run.json").read_text())
+        resolved, case_file = record["case"], record["case_file"]
+    except (OSError, ValueError, KeyError) as e:
+        raise CaseError(str(run_dir), [("--resume", f"not a slosh run directory with a readable run.json ({e})")]) from None
+    overrides = [] if args.end_time is None else [f"time.end_s={args.end_time}"]
+    text = yaml.safe_dump(resolved, sort_keys=False)
+    return parse_case(text, case_file, Path(case_file).parent, overrides)
+
+
 def _slug(name: str) -> str:
     return re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-") or "case"
 
@@ -80,9 +109,10 @@ def _run(args: argparse.Namespace, case: Case) -> int:
         return EXIT_BROKEN
     from .runner import run
 
-    out_dir = args.out if args.out is not None else Path("runs") / _slug(case.name)
+    resume = args.resume is not None
+    out_dir = args.resume if resume else args.out if args.out is not None else Path("runs") / _slug(case.name)
     try:
-        result = run(case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr))
+        result = run(case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr), resume=resume)
     except _core.InputError as e:
         print(f"error: {case.source}: {e}", file=sys.stderr)
         return EXIT_INPUT

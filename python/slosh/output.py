@@ -17,6 +17,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from .checkpoint import CHECKPOINT_FILE
 from .probes import ProbeColumn
 
 PROBES_FILE = "probes.parquet"
@@ -31,9 +32,16 @@ def prepare_output(out_dir: Path) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
     for name in (PARTS_DIR, SNAPSHOTS_DIR):
         shutil.rmtree(out_dir / name, ignore_errors=True)
-    for name in (PROBES_FILE, RUN_FILE):
+    for name in (PROBES_FILE, RUN_FILE, CHECKPOINT_FILE):
         (out_dir / name).unlink(missing_ok=True)
     (out_dir / SNAPSHOTS_DIR).mkdir()
+
+
+def drop_snapshots_from(out_dir: Path, frame: int) -> None:
+    """Remove snapshots numbered `frame` and later (written after the checkpoint a run resumes from)."""
+    for path in (out_dir / SNAPSHOTS_DIR).glob("*.parquet"):
+        if int(path.stem) >= frame:
+            path.unlink()
 
 
 class ProbeLog:
@@ -65,6 +73,20 @@ class ProbeLog:
         self._parts = 0
         self._flush_every_s = flush_every_s
         self._last_flush = time.monotonic()
+
+    def keep_until(self, t_s: float) -> None:
+        """Continue an earlier log of this run: its samples up to `t_s` (from probes.parquet or
+        from the parts a killed run left) become the first part, later ones are dropped."""
+        merged = self._out_dir / PROBES_FILE
+        sources = sorted(self._parts_dir.glob("part-*.parquet")) + ([merged] if merged.exists() else [])
+        tables = [pq.read_table(p) for p in sources]
+        table = pa.concat_tables(tables) if tables else self._schema.empty_table()
+        times = table.column("t_s").to_numpy()
+        table = table.filter(pa.array(times <= t_s + 1e-12 * max(1.0, t_s)))
+        for path in sources:
+            path.unlink()
+        self._rows = [list(row) for row in zip(*(c.to_pylist() for c in table.columns), strict=True)]
+        self.flush()
 
     def add(self, t_s: float, values: list[float]) -> None:
         """Buffer one sample at simulated time `t_s`; write a part if one is due."""

@@ -17,10 +17,12 @@ import yaml
 
 from ._version import __version__
 from .case import Case
+from .checkpoint import CHECKPOINT_FILE, Checkpoint, read_checkpoint, write_checkpoint
+from .errors import CaseError
 from .diagnostics import layer_bands, wrong_side
 from .kinds import FLUID, KIND_NAMES
 from .motion import TANK_COLUMNS, motion_plan
-from .output import FRAME, ProbeLog, prepare_output, write_run_json, write_snapshot
+from .output import FRAME, ProbeLog, drop_snapshots_from, prepare_output, write_run_json, write_snapshot
 from .probes import ProbeColumn, ProbeSet
 from .progress import Progress
 from .scene import Scene, build_scene
@@ -35,12 +37,19 @@ class RunResult:
     record: dict[str, Any]
 
 
-def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[str], None] | None = None) -> RunResult:
-    """Run `case` from rest to `case.time.end_s`, writing into `out_dir`.
+def run(
+    case: Case,
+    out_dir: str | Path,
+    progress: bool = True,
+    echo: Callable[[str], None] | None = None,
+    resume: bool = False,
+) -> RunResult:
+    """Run `case` from rest to `case.time.end_s`, writing into `out_dir`; with `resume`,
+    continue the run in `out_dir` from its last checkpoint instead.
 
-    Raises CaseError for a model the installed core lacks and `slosh._core.InputError`
-    for input the core refuses; divergence and Ctrl-C end the run with everything written
-    so far kept, and are reported in the result's status.
+    Raises CaseError for a model the installed core lacks or a run with nothing to resume,
+    and `slosh._core.InputError` for input the core refuses; divergence and Ctrl-C end the
+    run with everything written so far kept, and are reported in the result's status.
     """
     from . import _core
 
@@ -56,9 +65,15 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
     motion = motion_plan(case)
     if motion is not None:
         motion.apply(sim)
-    prepare_output(out_dir)
+    checkpoint = _resume_point(out_dir) if resume else None
+    if checkpoint is None:
+        prepare_output(out_dir)
+    else:
+        checkpoint.apply(sim)
+        drop_snapshots_from(out_dir, checkpoint.frames)
     record = _initial_record(case, scene, tank) | {"core_version": _core.__version__}
     record["motion"] = None if motion is None else motion.formula
+    record["resumed_from_s"] = None if checkpoint is None else checkpoint.time_s
     write_run_json(out_dir, record)
     if echo:
         echo(_header(case, record, out_dir))
@@ -70,13 +85,17 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
     tank_columns = [ProbeColumn(name, unit, {"meaning": meaning}) for name, (unit, meaning) in TANK_COLUMNS.items()]
     motion_text = record["motion"] or "none: the tank is at rest"
     log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=motion_text)
+    if checkpoint is not None:
+        log.keep_until(checkpoint.time_s)
     started = time.monotonic()
-    frames = 0
+    earlier_wall_s = 0.0 if checkpoint is None else checkpoint.wall_s
+    frames = 0 if checkpoint is None else checkpoint.frames
 
     def snapshot() -> None:
         nonlocal frames
         write_snapshot(out_dir, frames, sim.time_s, _copy_fields(sim))
         frames += 1
+        write_checkpoint(out_dir, sim, frames, earlier_wall_s + time.monotonic() - started)
 
     def sample() -> None:
         tank = sim.tank_kinematics(sim.time_s)
@@ -85,8 +104,9 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
 
     record["status"] = "failed"  # replaced below unless an unexpected error escapes
     try:
-        snapshot()
-        sample()
+        if checkpoint is None:
+            snapshot()
+            sample()
         _advance_all(case, sim, snapshot, sample, progress)
         record["status"] = "completed"
     except _core.DivergedError as e:
@@ -100,10 +120,17 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
         record["status"] = "interrupted"
     finally:
         log.merge()
-        record.update(_totals(sim, time.monotonic() - started, frames))
+        record.update(_totals(sim, earlier_wall_s + time.monotonic() - started, frames))
         record["wrong_side"] = _wrong_side(case, scene, sim)
         write_run_json(out_dir, record)
     return RunResult(record["status"], out_dir, record)
+
+
+def _resume_point(out_dir: Path) -> Checkpoint:
+    checkpoint = read_checkpoint(out_dir)
+    if checkpoint is None:
+        raise CaseError(str(out_dir), [("--resume", f"no {CHECKPOINT_FILE} here: the run wrote no snapshot to resume from")])
+    return checkpoint
 
 
 def _build_tank(core: Any, case: Case, scene: Scene, regions: list[Any]) -> dict[str, np.ndarray]:
@@ -118,8 +145,9 @@ def _advance_all(
     """Advance to the end time, stopping on every probe and snapshot time (counted from 0, not accumulated)."""
     end = case.time.end_s
     intervals = {sample: case.time.probe_interval_s, snapshot: case.time.snapshot_interval_s}
-    count = {action: 1 for action in intervals}
     tolerance = 1e-9 * min(intervals.values())
+    # The next time of each action after the current one (1 from rest; later on a resume).
+    count = {action: math.floor((sim.time_s + tolerance) / dt) + 1 for action, dt in intervals.items()}
     with Progress(end, enabled=progress) as bar:
         while sim.time_s < end - tolerance:
             target = min(end, *(count[a] * dt for a, dt in intervals.items()))

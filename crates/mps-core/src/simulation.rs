@@ -321,6 +321,29 @@ impl Simulation {
         Ok(())
     }
 
+    /// Puts back a state saved from a simulation of the same scene: the
+    /// positions, velocities and pressures (the warm start of the next solve)
+    /// of every particle in store order, the time and the step count.
+    /// Everything else a step needs is recomputed from these, so the
+    /// continued run is bitwise identical to one never stopped (same thread
+    /// count).
+    pub fn restore_state(&mut self, position: &[[f64; 2]], velocity: &[[f64; 2]], pressure: &[f64], time: f64, steps: u64) -> Result<(), MpsError> {
+        let n = self.particles.len();
+        if position.len() != n || velocity.len() != n || pressure.len() != n {
+            return Err(MpsError::InvalidInput(format!("checkpoint: holds {} particles, the scene {n}", position.len())));
+        }
+        let finite = position.iter().chain(velocity).flatten().chain(pressure).all(|v| v.is_finite());
+        if !(finite && time.is_finite() && time >= 0.0) {
+            return Err(MpsError::InvalidInput("checkpoint: non-finite state or negative time".into()));
+        }
+        self.particles.position.copy_from_slice(position);
+        self.particles.velocity.copy_from_slice(velocity);
+        self.particles.pressure.copy_from_slice(pressure);
+        self.time = time;
+        self.steps = steps;
+        Ok(())
+    }
+
     /// The tank's displacement and angle at time `t`, s (zero at rest).
     pub fn tank_kinematics(&self, t: f64) -> Kinematics {
         self.motion.as_ref().map_or_else(Kinematics::default, |m| m.at(t))

@@ -420,6 +420,26 @@ impl Simulation {
         self.inner.set_motion(motion).map_err(|e| CoreError(e).into())
     }
 
+    /// Put back a checkpointed state of the same scene (see `_core.pyi`).
+    fn restore_state(
+        &mut self,
+        position: PyReadonlyArray2<'_, f64>,
+        velocity: PyReadonlyArray2<'_, f64>,
+        pressure: PyReadonlyArray1<'_, f64>,
+        time_s: f64,
+        steps: u64,
+    ) -> PyResult<()> {
+        let pairs = |a: &PyReadonlyArray2<'_, f64>| -> PyResult<Vec<[f64; 2]>> {
+            if a.shape()[1] != 2 {
+                return Err(input_error("restore_state: position and velocity must be (N, 2)"));
+            }
+            Ok(a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect())
+        };
+        let (x, u) = (pairs(&position)?, pairs(&velocity)?);
+        let p = pressure.as_array().to_vec();
+        self.inner.restore_state(&x, &u, &p, time_s, steps).map_err(|e| CoreError(e).into())
+    }
+
     /// Displacement, angle and their rates at `t_s` (see `_core.pyi`).
     fn tank_kinematics<'py>(&self, py: Python<'py>, t_s: f64) -> PyResult<Bound<'py, PyDict>> {
         let k = self.inner.tank_kinematics(t_s);

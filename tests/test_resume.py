@@ -1,0 +1,66 @@
+"""Nothing a run wrote is lost: a killed run's probe log stays readable, and `--resume`
+continues it bitwise identically to a run never stopped (same threads)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+from conftest import MINIMAL_CASE, run_slosh
+
+LONG_CASE = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 4.0, snapshot_interval_s: 0.2}") + (
+    "motion:\n  - {dof: sway, amplitude_m: 0.005, omega_rad_s: 6.0}\nramp: {periods: 1}\n"
+)
+
+
+def kill_when(out: Path, case: Path, cwd: Path, ready) -> None:
+    """Start `slosh run`, kill -9 it once `ready(out)` holds, and check it was still running."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "slosh", "run", str(case), "--out", str(out), "--threads", "2"],
+        cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    deadline = time.monotonic() + 300
+    while not ready(out) and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run ended before it could be killed"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+
+
+def test_killed_run_keeps_its_probe_log_and_resumes_bitwise(write_case, tmp_path):
+    case = write_case(LONG_CASE)
+    reference = tmp_path / "reference"
+    assert run_slosh("run", str(case), "--out", str(reference), "--threads", "2", cwd=tmp_path).returncode == 0
+
+    killed = tmp_path / "killed"
+    snapshots = lambda out: len(list((out / "snapshots").glob("*.parquet"))) >= 6  # noqa: E731
+    parts = lambda out: len(list((out / "probes.parts").glob("part-*.parquet"))) >= 1  # noqa: E731
+    kill_when(killed, case, tmp_path, lambda out: snapshots(out) and parts(out))
+
+    # Every closed part reads back, in time order, up to the last flush.
+    logged = [pq.read_table(p).to_pydict() for p in sorted((killed / "probes.parts").glob("part-*.parquet"))]
+    times = np.concatenate([part["t_s"] for part in logged])
+    assert times.size > 0 and np.all(np.diff(times) > 0)
+    assert not (killed / "probes.parquet").exists()
+
+    result = run_slosh("run", "--resume", str(killed), cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    for name in ("probes.parquet", *(f"snapshots/{p.name}" for p in sorted((reference / "snapshots").glob("*")))):
+        expected, got = pq.read_table(reference / name), pq.read_table(killed / name)
+        assert got.column_names == expected.column_names, name
+        for column in expected.column_names:
+            assert np.array_equal(got.column(column).to_numpy(), expected.column(column).to_numpy()), (name, column)
+
+
+def test_resume_refuses_a_directory_without_a_checkpoint(write_case, tmp_path):
+    result = run_slosh("run", "--resume", str(tmp_path / "nowhere"), cwd=tmp_path)
+    assert result.returncode == 2 and "--resume" in result.stderr and "Traceback" not in result.stderr
+    case = write_case(MINIMAL_CASE)
+    result = run_slosh("run", str(case), "--resume", str(tmp_path), cwd=tmp_path)
+    assert result.returncode == 2 and "drop CASE" in result.stderr
