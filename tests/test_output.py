@@ -47,12 +47,17 @@ def test_snapshot_columns_and_types(tmp_path):
         "particle_id": np.arange(n, dtype=np.uint64), "position": np.random.rand(n, 2),
         "velocity": np.random.rand(n, 2), "pressure": np.random.rand(n),
         "phase": np.zeros(n, dtype=np.uint32), "kind": np.array([0, 0, 0, 1, 2], dtype=np.uint8),
+        "free_surface": np.array([0, 1, 0, 0, 0], dtype=np.uint8),
     }  # fmt: skip
     path = write_snapshot(tmp_path, 12, 0.25, fields)
     assert path == tmp_path / "snapshots" / "000012.parquet"
     table = pq.read_table(path)
-    assert table.column_names == ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind"]
-    assert str(table.schema.field("kind").type) == "uint8"
+    assert table.column_names == [
+        "t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind", "free_surface",
+    ]  # fmt: skip
+    assert str(table.schema.field("kind").type) == "uint8" and str(table.schema.field("free_surface").type) == "uint8"
+    assert table.column("free_surface").to_pylist() == [0, 1, 0, 0, 0]
+    assert list((tmp_path / "snapshots").iterdir()) == [path]  # no partial file left behind
     assert table.column("y_m").to_pylist() == fields["position"][:, 1].tolist()
 
 

@@ -19,7 +19,7 @@ RUN_KEYS = {
     "phase_seconds", "reference", "snapshots", "wrong_side", "motion",
 }  # fmt: skip
 TANK_UNITS = {"tank_x_m": "m", "tank_y_m": "m", "tank_theta_rad": "rad"}
-SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind"]
+SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind", "free_surface"]
 
 
 def test_run_writes_the_output_layout(write_case, tmp_path):

@@ -97,10 +97,12 @@ class ProbeLog:
 
 
 def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.ndarray]) -> Path:
-    """Write frame `frame` at time `t_s`: columns t_s, particle_id, x_m, y_m, u_m_s, v_m_s, p_pa, phase, kind.
+    """Write frame `frame` at time `t_s`: columns t_s, particle_id, x_m, y_m, u_m_s, v_m_s, p_pa, phase, kind,
+    free_surface (1 where eqs. 11-12 flag the particle).
 
     `fields` holds copies of the particle arrays under the names `particle_id`, `position`,
-    `velocity`, `pressure`, `phase`, `kind`.
+    `velocity`, `pressure`, `phase`, `kind`, `free_surface`. The file appears complete or
+    not at all, so a killed run leaves only readable frames.
     """
     n = fields["particle_id"].shape[0]
     table = pa.table(
@@ -114,10 +116,12 @@ def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.n
             "p_pa": pa.array(fields["pressure"]),
             "phase": pa.array(fields["phase"].astype(np.uint32)),
             "kind": pa.array(fields["kind"].astype(np.uint8)),
+            "free_surface": pa.array(fields["free_surface"].astype(np.uint8)),
         }
     )
     path = out_dir / SNAPSHOTS_DIR / f"{frame:06d}.parquet"
-    pq.write_table(table, path)
+    pq.write_table(table, path.with_suffix(".partial"))
+    os.replace(path.with_suffix(".partial"), path)
     return path
 
 

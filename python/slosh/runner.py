@@ -133,7 +133,7 @@ def _advance_all(
 
 def _copy_fields(sim: Any) -> dict[str, np.ndarray]:
     """Copies of the core's live views (they are only valid until the next advance)."""
-    names = ("particle_id", "position", "velocity", "pressure", "phase", "kind")
+    names = ("particle_id", "position", "velocity", "pressure", "phase", "kind", "free_surface")
     return {name: np.array(getattr(sim, name), copy=True) for name in names}
 
 
