@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -42,3 +43,30 @@ def write_case(tmp_path: Path):
         return path
 
     return write
+
+
+def slow_case(tmp_path: Path) -> Path:
+    """MINIMAL_CASE run for a long time: to be stopped before it ends."""
+    path = tmp_path / "slow.yaml"
+    path.write_text(MINIMAL_CASE.replace("end_s: 0.05", "end_s: 100.0, snapshot_interval_s: 0.01"))
+    return path
+
+
+@pytest.fixture(scope="session")
+def killed_run(tmp_path_factory) -> Path:
+    """The output directory of `slosh run --vtk` killed (SIGKILL) once it had written probe parts and
+    a few snapshots: no probes.parquet, run.json still says running."""
+    tmp_path = tmp_path_factory.mktemp("killed")
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "slosh", "run", str(slow_case(tmp_path)), "--out", "out", "--vtk"],
+        cwd=tmp_path, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (
+        any((out / "probes.parts").glob("part-*.parquet")) and len(list((out / "snapshots").glob("*.parquet"))) >= 3
+    ):
+        time.sleep(0.1)
+    proc.kill()
+    proc.wait(timeout=60)
+    return out

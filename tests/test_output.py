@@ -69,6 +69,9 @@ def test_run_json_is_strict_json(tmp_path):
 def test_prepare_output_replaces_only_earlier_outputs(tmp_path):
     (tmp_path / "snapshots").mkdir()
     (tmp_path / "snapshots" / "000099.parquet").write_text("old")
+    for derived in ("vtk", "plots"):
+        (tmp_path / derived).mkdir()
     (tmp_path / "notes.txt").write_text("mine")
     prepare_output(tmp_path)
     assert list((tmp_path / "snapshots").iterdir()) == [] and (tmp_path / "notes.txt").exists()
+    assert not (tmp_path / "vtk").exists() and not (tmp_path / "plots").exists()

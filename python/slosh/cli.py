@@ -16,7 +16,7 @@ import yaml
 
 from ._version import __version__
 from .case import Case, load_case
-from .errors import CaseError
+from .errors import CaseError, OutputError
 
 EXIT_OK, EXIT_BROKEN, EXIT_INPUT, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -49,8 +49,21 @@ def _parser() -> argparse.ArgumentParser:
         metavar="DIR",
         help="output directory (default runs/<case name>); an earlier run's outputs there are replaced",
     )
+    run.add_argument("--vtk", action="store_true", help="also write ParaView files into DIR/vtk as the run goes")
     case_command("check", "validate a case and print it with every default filled in")
+    _output_commands(commands)
     return parser
+
+
+def _output_commands(commands: argparse._SubParsersAction) -> None:
+    """`slosh vtk`: ParaView files of a run directory, finished or not."""
+
+    def output_command(name: str, help: str) -> argparse.ArgumentParser:
+        sub = commands.add_parser(name, help=help, description=help)
+        sub.add_argument("run_dir", type=Path, metavar="DIR", help="a run's output directory")
+        return sub
+
+    output_command("vtk", "write a run's snapshots as ParaView files (.vtu and a .pvd series) into DIR/vtk")
 
 
 def _load(args: argparse.Namespace) -> Case:
@@ -82,7 +95,7 @@ def _run(args: argparse.Namespace, case: Case) -> int:
 
     out_dir = args.out if args.out is not None else Path("runs") / _slug(case.name)
     try:
-        result = run(case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr))
+        result = run(case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr), vtk=args.vtk)
     except _core.InputError as e:
         print(f"error: {case.source}: {e}", file=sys.stderr)
         return EXIT_INPUT
@@ -100,10 +113,23 @@ def _run(args: argparse.Namespace, case: Case) -> int:
     return EXIT_OK
 
 
+def _output(args: argparse.Namespace) -> int:
+    """`slosh vtk`; the VTK library is imported only here."""
+    from .paraview import convert_run
+    from .rundir import open_run
+
+    run = open_run(args.run_dir)
+    series = convert_run(run)
+    print(f"wrote {len(run.snapshots)} frames into {series.path}", file=sys.stderr)
+    return EXIT_OK
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the `slosh` console script; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
+        if args.command == "vtk":
+            return _output(args)
         case = _load(args)
         if args.command == "check":
             print(yaml.safe_dump(case.resolved(), sort_keys=False), end="")
@@ -111,6 +137,9 @@ def main(argv: list[str] | None = None) -> int:
         return _run(args, case)
     except CaseError as e:
         print(e, file=sys.stderr)
+        return EXIT_INPUT
+    except OutputError as e:
+        print(f"error: {e}", file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

@@ -1,4 +1,4 @@
-"""The error raised for a case the front-end cannot run: bad input or an unsupported feature."""
+"""The errors of bad input: a case the front-end cannot run, a run directory the output commands cannot use."""
 
 from __future__ import annotations
 
@@ -17,3 +17,7 @@ class CaseError(ValueError):
 
     def __str__(self) -> str:
         return "\n".join(f"error: {self.file}: {path}: {reason}" for path, reason in self.issues)
+
+
+class OutputError(ValueError):
+    """A directory that is not a run directory, or output that cannot be made here (`slosh plot`, `slosh vtk`)."""

@@ -23,13 +23,15 @@ PROBES_FILE = "probes.parquet"
 PARTS_DIR = "probes.parts"
 SNAPSHOTS_DIR = "snapshots"
 RUN_FILE = "run.json"
+VTK_DIR = "vtk"
+PLOTS_DIR = "plots"
 FRAME = "tank-fixed: origin at the bottom-left inner corner, x along the bottom, y up the tank's vertical"
 
 
 def prepare_output(out_dir: Path) -> None:
-    """Create `out_dir`, removing only the outputs of an earlier run there."""
+    """Create `out_dir`, removing only the outputs of an earlier run there (its VTK files and plots too)."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    for name in (PARTS_DIR, SNAPSHOTS_DIR):
+    for name in (PARTS_DIR, SNAPSHOTS_DIR, VTK_DIR, PLOTS_DIR):
         shutil.rmtree(out_dir / name, ignore_errors=True)
     for name in (PROBES_FILE, RUN_FILE):
         (out_dir / name).unlink(missing_ok=True)

@@ -20,7 +20,8 @@ from .case import Case
 from .diagnostics import layer_bands, wrong_side
 from .kinds import FLUID, KIND_NAMES
 from .motion import TANK_COLUMNS, motion_plan
-from .output import FRAME, ProbeLog, prepare_output, write_run_json, write_snapshot
+from .output import FRAME, VTK_DIR, ProbeLog, prepare_output, write_run_json, write_snapshot
+from .paraview import ParticleSeries
 from .probes import ProbeColumn, ProbeSet
 from .progress import Progress
 from .scene import Scene, build_scene
@@ -35,8 +36,11 @@ class RunResult:
     record: dict[str, Any]
 
 
-def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[str], None] | None = None) -> RunResult:
-    """Run `case` from rest to `case.time.end_s`, writing into `out_dir`.
+def run(
+    case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[str], None] | None = None, vtk: bool = False
+) -> RunResult:
+    """Run `case` from rest to `case.time.end_s`, writing into `out_dir` (with `vtk`, ParaView files of
+    each snapshot into `out_dir/vtk` too, as they are written).
 
     Raises CaseError for a model the installed core lacks and `slosh._core.InputError`
     for input the core refuses; divergence and Ctrl-C end the run with everything written
@@ -70,12 +74,15 @@ def run(case: Case, out_dir: str | Path, progress: bool = True, echo: Callable[[
     tank_columns = [ProbeColumn(name, unit, {"meaning": meaning}) for name, (unit, meaning) in TANK_COLUMNS.items()]
     motion_text = record["motion"] or "none: the tank is at rest"
     log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=motion_text)
+    series = ParticleSeries(out_dir / VTK_DIR) if vtk else None
     started = time.monotonic()
     frames = 0
 
     def snapshot() -> None:
         nonlocal frames
-        write_snapshot(out_dir, frames, sim.time_s, _copy_fields(sim))
+        path = write_snapshot(out_dir, frames, sim.time_s, _copy_fields(sim))
+        if series is not None:
+            series.add(path)
         frames += 1
 
     def sample() -> None:

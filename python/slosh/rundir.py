@@ -1,0 +1,59 @@
+"""Reading a run's output directory back, whether the run completed, diverged, was interrupted or killed.
+
+run.json is written before anything else, so it is what marks a directory as a run. A killed
+run has no probes.parquet: its probe samples are in the closed parts of probes.parts/.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from .errors import OutputError
+from .output import PARTS_DIR, PROBES_FILE, RUN_FILE, SNAPSHOTS_DIR
+
+
+@dataclass(frozen=True)
+class RunDir:
+    """A run's outputs: `record` is run.json, `probes` the probe log (None before its first part
+    was written), `snapshots` the snapshot files in frame order."""
+
+    path: Path
+    record: dict[str, Any]
+    probes: pa.Table | None
+    snapshots: list[Path]
+
+    @property
+    def title(self) -> str:
+        """The case name, and the run's status unless it completed."""
+        name = self.record.get("case", {}).get("name", self.path.name)
+        status = self.record.get("status")
+        if status == "running":  # run.json is final only once the run ends
+            status = "running, or killed"
+        return name if status == "completed" else f"{name} ({status})"
+
+
+def open_run(path: Path) -> RunDir:
+    """Read the run in `path`; raises OutputError if it is not one."""
+    run_file = path / RUN_FILE
+    if not run_file.is_file():
+        raise OutputError(f"{path} is not a slosh run directory: it has no {RUN_FILE}")
+    try:
+        record = json.loads(run_file.read_text())
+    except (OSError, ValueError) as e:
+        raise OutputError(f"{run_file}: cannot be read ({e})") from e
+    snapshots = sorted((path / SNAPSHOTS_DIR).glob("[0-9]*.parquet"))
+    return RunDir(path, record, _read_probes(path), snapshots)
+
+
+def _read_probes(path: Path) -> pa.Table | None:
+    if (path / PROBES_FILE).is_file():
+        return pq.read_table(path / PROBES_FILE)
+    # Each part is a closed file with the full schema and its metadata; a `.partial` one is skipped.
+    parts = sorted((path / PARTS_DIR).glob("part-*.parquet"))
+    return pa.concat_tables([pq.read_table(p) for p in parts]) if parts else None
