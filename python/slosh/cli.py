@@ -56,14 +56,23 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _output_commands(commands: argparse._SubParsersAction) -> None:
-    """`slosh vtk`: ParaView files of a run directory, finished or not."""
+    """`slosh plot` and `slosh vtk`: figures and ParaView files of a run directory, finished or not."""
 
     def output_command(name: str, help: str) -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help, description=help)
         sub.add_argument("run_dir", type=Path, metavar="DIR", help="a run's output directory")
         return sub
 
+    plot = output_command("plot", "plot a run's probes, motion and snapshots into DIR/plots")
+    plot.add_argument("--every", type=_positive_int, default=1, metavar="N", help="draw every N-th snapshot only")
+    plot.add_argument("--movie", choices=("gif", "mp4"), help="also make a movie of the snapshot images")
     output_command("vtk", "write a run's snapshots as ParaView files (.vtu and a .pvd series) into DIR/vtk")
+
+
+def _positive_int(text: str) -> int:
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return int(text)
 
 
 def _load(args: argparse.Namespace) -> Case:
@@ -114,13 +123,21 @@ def _run(args: argparse.Namespace, case: Case) -> int:
 
 
 def _output(args: argparse.Namespace) -> int:
-    """`slosh vtk`; the VTK library is imported only here."""
-    from .paraview import convert_run
+    """`slosh plot` and `slosh vtk`; the plotting and VTK libraries are imported only here."""
+    from .output import PLOTS_DIR
     from .rundir import open_run
 
     run = open_run(args.run_dir)
-    series = convert_run(run)
-    print(f"wrote {len(run.snapshots)} frames into {series.path}", file=sys.stderr)
+    if args.command == "vtk":
+        from .paraview import convert_run
+
+        series = convert_run(run)
+        print(f"wrote {len(run.snapshots)} frames into {series.path}", file=sys.stderr)
+        return EXIT_OK
+    from .plot import plot_run
+
+    written = plot_run(run, every=args.every, movie=args.movie)
+    print(f"wrote {len(written)} files into {args.run_dir / PLOTS_DIR}", file=sys.stderr)
     return EXIT_OK
 
 
@@ -128,7 +145,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the `slosh` console script; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
-        if args.command == "vtk":
+        if args.command in ("plot", "vtk"):
             return _output(args)
         case = _load(args)
         if args.command == "check":
