@@ -34,13 +34,14 @@ older snapshot lacks (free_surface) is left out."""
 
 
 class ParticleSeries:
-    """The ParaView series in `vtk_dir`, started empty (an earlier series there is removed)."""
+    """The ParaView series in `vtk_dir`, started as an empty `.pvd` (an earlier series there is removed)."""
 
     def __init__(self, vtk_dir: Path):
         self._dir = vtk_dir
         shutil.rmtree(vtk_dir, ignore_errors=True)
         vtk_dir.mkdir(parents=True)
         self._frames: list[tuple[Path, float]] = []
+        self._write_series()
 
     @property
     def path(self) -> Path:
@@ -60,7 +61,7 @@ class ParticleSeries:
         return vtu
 
     def _write_series(self) -> None:
-        partial = self._dir / ".particles"  # VtkGroup adds the .pvd suffix
+        partial = self._dir / f".{self.path.stem}"  # VtkGroup adds the .pvd suffix
         group = VtkGroup(str(partial))
         for vtu, t_s in self._frames:
             group.addFile(filepath=str(vtu), sim_time=t_s)
