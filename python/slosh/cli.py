@@ -17,7 +17,7 @@ import yaml
 
 from ._version import __version__
 from .case import Case, load_case, parse_case
-from .errors import CaseError
+from .errors import CaseError, OutputError
 
 EXIT_OK, EXIT_BROKEN, EXIT_INPUT, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -57,8 +57,30 @@ def _parser() -> argparse.ArgumentParser:
         help="continue the stopped or killed run in DIR from its last checkpoint, with the case it ran "
         "(bitwise identical to an uninterrupted run on the same threads); --end-time may extend it",
     )
+    run.add_argument("--vtk", action="store_true", help="also write ParaView files into DIR/vtk as the run goes")
     case_command("check", "validate a case and print it with every default filled in")
+    _output_commands(commands)
     return parser
+
+
+def _output_commands(commands: argparse._SubParsersAction) -> None:
+    """`slosh plot` and `slosh vtk`: figures and ParaView files of a run directory, finished or not."""
+
+    def output_command(name: str, help: str) -> argparse.ArgumentParser:
+        sub = commands.add_parser(name, help=help, description=help)
+        sub.add_argument("run_dir", type=Path, metavar="DIR", help="a run's output directory")
+        return sub
+
+    plot = output_command("plot", "plot a run's probes, motion and snapshots into DIR/plots")
+    plot.add_argument("--every", type=_positive_int, default=1, metavar="N", help="draw every N-th snapshot only")
+    plot.add_argument("--movie", choices=("gif", "mp4"), help="also make a movie of the snapshot images")
+    output_command("vtk", "write a run's snapshots as ParaView files (.vtu and a .pvd series) into DIR/vtk")
+
+
+def _positive_int(text: str) -> int:
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return int(text)
 
 
 def _load(args: argparse.Namespace) -> Case:
@@ -112,7 +134,9 @@ def _run(args: argparse.Namespace, case: Case) -> int:
     resume = args.resume is not None
     out_dir = args.resume if resume else args.out if args.out is not None else Path("runs") / _slug(case.name)
     try:
-        result = run(case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr), resume=resume)
+        result = run(
+            case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr), resume=resume, vtk=args.vtk
+        )
     except _core.InputError as e:
         print(f"error: {case.source}: {e}", file=sys.stderr)
         return EXIT_INPUT
@@ -130,10 +154,31 @@ def _run(args: argparse.Namespace, case: Case) -> int:
     return EXIT_OK
 
 
+def _output(args: argparse.Namespace) -> int:
+    """`slosh plot` and `slosh vtk`; the plotting and VTK libraries are imported only here."""
+    from .output import PLOTS_DIR
+    from .rundir import open_run
+
+    run = open_run(args.run_dir)
+    if args.command == "vtk":
+        from .paraview import convert_run
+
+        series = convert_run(run)
+        print(f"wrote {len(run.snapshots)} frames into {series.path}", file=sys.stderr)
+        return EXIT_OK
+    from .plot import plot_run
+
+    written = plot_run(run, every=args.every, movie=args.movie)
+    print(f"wrote {len(written)} files into {args.run_dir / PLOTS_DIR}", file=sys.stderr)
+    return EXIT_OK
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the `slosh` console script; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
+        if args.command in ("plot", "vtk"):
+            return _output(args)
         case = _load(args)
         if args.command == "check":
             print(yaml.safe_dump(case.resolved(), sort_keys=False), end="")
@@ -141,6 +186,9 @@ def main(argv: list[str] | None = None) -> int:
         return _run(args, case)
     except CaseError as e:
         print(e, file=sys.stderr)
+        return EXIT_INPUT
+    except OutputError as e:
+        print(f"error: {e}", file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

@@ -24,13 +24,15 @@ PROBES_FILE = "probes.parquet"
 PARTS_DIR = "probes.parts"
 SNAPSHOTS_DIR = "snapshots"
 RUN_FILE = "run.json"
+VTK_DIR = "vtk"
+PLOTS_DIR = "plots"
 FRAME = "tank-fixed: origin at the bottom-left inner corner, x along the bottom, y up the tank's vertical"
 
 
 def prepare_output(out_dir: Path) -> None:
-    """Create `out_dir`, removing only the outputs of an earlier run there."""
+    """Create `out_dir`, removing only the outputs of an earlier run there (its VTK files and plots too)."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    for name in (PARTS_DIR, SNAPSHOTS_DIR):
+    for name in (PARTS_DIR, SNAPSHOTS_DIR, VTK_DIR, PLOTS_DIR):
         shutil.rmtree(out_dir / name, ignore_errors=True)
     for name in (PROBES_FILE, RUN_FILE, CHECKPOINT_FILE):
         (out_dir / name).unlink(missing_ok=True)
@@ -119,10 +121,12 @@ class ProbeLog:
 
 
 def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.ndarray]) -> Path:
-    """Write frame `frame` at time `t_s`: columns t_s, particle_id, x_m, y_m, u_m_s, v_m_s, p_pa, phase, kind.
+    """Write frame `frame` at time `t_s`: columns t_s, particle_id, x_m, y_m, u_m_s, v_m_s, p_pa, phase, kind,
+    free_surface (1 where eqs. 11-12 flag the particle).
 
     `fields` holds copies of the particle arrays under the names `particle_id`, `position`,
-    `velocity`, `pressure`, `phase`, `kind`.
+    `velocity`, `pressure`, `phase`, `kind`, `free_surface`. The file appears complete or
+    not at all, so a killed run leaves only readable frames.
     """
     n = fields["particle_id"].shape[0]
     table = pa.table(
@@ -136,10 +140,12 @@ def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.n
             "p_pa": pa.array(fields["pressure"]),
             "phase": pa.array(fields["phase"].astype(np.uint32)),
             "kind": pa.array(fields["kind"].astype(np.uint8)),
+            "free_surface": pa.array(fields["free_surface"].astype(np.uint8)),
         }
     )
     path = out_dir / SNAPSHOTS_DIR / f"{frame:06d}.parquet"
-    pq.write_table(table, path)
+    pq.write_table(table, path.with_suffix(".partial"))
+    os.replace(path.with_suffix(".partial"), path)
     return path
 
 

@@ -22,7 +22,8 @@ from .errors import CaseError
 from .diagnostics import layer_bands, wrong_side
 from .kinds import FLUID, KIND_NAMES
 from .motion import TANK_COLUMNS, motion_plan
-from .output import FRAME, ProbeLog, drop_snapshots_from, prepare_output, write_run_json, write_snapshot
+from .output import FRAME, VTK_DIR, ProbeLog, drop_snapshots_from, prepare_output, write_run_json, write_snapshot
+from .paraview import ParticleSeries
 from .probes import ProbeColumn, ProbeSet
 from .progress import Progress
 from .scene import Scene, build_scene
@@ -43,9 +44,11 @@ def run(
     progress: bool = True,
     echo: Callable[[str], None] | None = None,
     resume: bool = False,
+    vtk: bool = False,
 ) -> RunResult:
     """Run `case` from rest to `case.time.end_s`, writing into `out_dir`; with `resume`,
-    continue the run in `out_dir` from its last checkpoint instead.
+    continue the run in `out_dir` from its last checkpoint instead. With `vtk`, ParaView
+    files of each snapshot go into `out_dir/vtk` too, as they are written.
 
     Raises CaseError for a model the installed core lacks or a run with nothing to resume,
     and `slosh._core.InputError` for input the core refuses; divergence and Ctrl-C end the
@@ -87,13 +90,16 @@ def run(
     log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=motion_text)
     if checkpoint is not None:
         log.keep_until(checkpoint.time_s)
+    series = ParticleSeries(out_dir / VTK_DIR) if vtk else None
     started = time.monotonic()
     earlier_wall_s = 0.0 if checkpoint is None else checkpoint.wall_s
     frames = 0 if checkpoint is None else checkpoint.frames
 
     def snapshot() -> None:
         nonlocal frames
-        write_snapshot(out_dir, frames, sim.time_s, _copy_fields(sim))
+        path = write_snapshot(out_dir, frames, sim.time_s, _copy_fields(sim))
+        if series is not None:
+            series.add(path)
         frames += 1
         write_checkpoint(out_dir, sim, frames, earlier_wall_s + time.monotonic() - started)
 
@@ -161,7 +167,7 @@ def _advance_all(
 
 def _copy_fields(sim: Any) -> dict[str, np.ndarray]:
     """Copies of the core's live views (they are only valid until the next advance)."""
-    names = ("particle_id", "position", "velocity", "pressure", "phase", "kind")
+    names = ("particle_id", "position", "velocity", "pressure", "phase", "kind", "free_surface")
     return {name: np.array(getattr(sim, name), copy=True) for name in names}
 
 
