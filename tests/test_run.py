@@ -27,7 +27,9 @@ def test_run_writes_the_output_layout(write_case, tmp_path):
     result = run_slosh("run", str(case), "--out", "out", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     out = tmp_path / "out"
-    assert sorted(p.name for p in out.iterdir()) == ["checkpoint.npz", "probes.parquet", "run.json", "snapshots"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        "checkpoint.npz", "diagnostics.parquet", "probes.parquet", "run.json", "snapshots",
+    ]  # fmt: skip
     assert sorted(p.name for p in (out / "snapshots").iterdir()) == [f"{k:06d}.parquet" for k in range(4)]
 
     probes = pq.read_table(out / "probes.parquet")
@@ -35,6 +37,16 @@ def test_run_writes_the_output_layout(write_case, tmp_path):
     assert probes.column("t_s").to_pylist() == pytest.approx([0.01 * k for k in range(7)], abs=1e-12)
     assert json.loads(probes.schema.metadata[b"units"]) == {"t_s": "s", "P": "Pa", "FS": "m"} | TANK_UNITS
     assert b"small tank" in probes.schema.metadata[b"case"]
+
+    health = pq.read_table(out / "diagnostics.parquet").to_pydict()
+    assert list(health) == [
+        "t_s", "cg_iterations_mean", "cg_iterations_max", "outside_tank", "number_density_drift", "wrong_side_water",
+    ]  # fmt: skip
+    assert health["t_s"] == probes.column("t_s").to_pylist()
+    assert all(n == 0 for n in health["outside_tank"]) and all(n == 0 for n in health["wrong_side_water"])
+    assert all(m >= 1 for m in health["cg_iterations_max"][1:])
+    # Water settling from the lattice compresses by well under 1% (the mixed source's gamma term).
+    assert max(abs(d) for d in health["number_density_drift"]) < 0.01, health["number_density_drift"]
 
     record = json.loads((out / "run.json").read_text())
     assert set(record) == RUN_KEYS

@@ -66,3 +66,44 @@ def wrong_side(
             inside |= (y >= low) & (y <= high)
         counts.append(int(np.sum(mine & ~inside)))
     return counts
+
+
+HEALTH_UNITS = {
+    "cg_iterations_mean": "1",
+    "cg_iterations_max": "1",
+    "outside_tank": "particles",
+    "number_density_drift": "1",
+}
+HEALTH_MEANING = {
+    "cg_iterations_mean": "mean pressure-solve iterations over the steps since the last sample",
+    "cg_iterations_max": "largest pressure-solve iteration count over those steps",
+    "outside_tank": "fluid particles past the tank's inner walls (tank frame)",
+    "number_density_drift": "mean number density of the fluid over its mean at rest, minus 1: the volume error",
+    "wrong_side": WRONG_SIDE_METHOD,
+}
+
+
+def health_names(phases: list[str], layered: bool) -> list[str]:
+    """Column names of the diagnostics log: the solver figures, then `wrong_side_<phase>` if layered."""
+    return [*HEALTH_UNITS, *([f"wrong_side_{p}" for p in phases] if layered else [])]
+
+
+def health(
+    position: np.ndarray,
+    kind: np.ndarray,
+    phase: np.ndarray,
+    number_density: np.ndarray,
+    n_rest: float,
+    tank_m: tuple[float, float],
+    bands: list[list[tuple[float, float]]] | None,
+    solves: dict[str, float],
+) -> list[float]:
+    """One diagnostics sample in the order of `health_names`; `solves` holds the last advance's CG figures."""
+    fluid = kind == FLUID
+    x, y = position[fluid, 0], position[fluid, 1]
+    outside = np.sum((x < 0) | (x > tank_m[0]) | (y < 0) | (y > tank_m[1]))
+    drift = float(np.mean(number_density[fluid]) / n_rest - 1.0) if np.any(fluid) else 0.0
+    values = [float(solves.get("cg_iterations_mean", 0.0)), float(solves.get("cg_iterations_max", 0)), float(outside), drift]
+    if bands is not None:
+        values += [float(c) for c in wrong_side(position, kind, phase, bands)]
+    return values

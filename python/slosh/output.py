@@ -22,6 +22,8 @@ from .probes import ProbeColumn
 
 PROBES_FILE = "probes.parquet"
 PARTS_DIR = "probes.parts"
+DIAGNOSTICS_STEM = "diagnostics"
+"""diagnostics.parquet (diagnostics.parts while running): the solver's health at every probe sample."""
 SNAPSHOTS_DIR = "snapshots"
 RUN_FILE = "run.json"
 VTK_DIR = "vtk"
@@ -32,9 +34,9 @@ FRAME = "tank-fixed: origin at the bottom-left inner corner, x along the bottom,
 def prepare_output(out_dir: Path) -> None:
     """Create `out_dir`, removing only the outputs of an earlier run there (its VTK files and plots too)."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    for name in (PARTS_DIR, SNAPSHOTS_DIR, VTK_DIR, PLOTS_DIR):
+    for name in (PARTS_DIR, f"{DIAGNOSTICS_STEM}.parts", SNAPSHOTS_DIR, VTK_DIR, PLOTS_DIR):
         shutil.rmtree(out_dir / name, ignore_errors=True)
-    for name in (PROBES_FILE, RUN_FILE, CHECKPOINT_FILE):
+    for name in (PROBES_FILE, f"{DIAGNOSTICS_STEM}.parquet", RUN_FILE, CHECKPOINT_FILE):
         (out_dir / name).unlink(missing_ok=True)
     (out_dir / SNAPSHOTS_DIR).mkdir()
 
@@ -50,14 +52,22 @@ class ProbeLog:
     """Probe samples of a run: `t_s`, one float64 column per probe, then the tank's motion; SI units.
 
     `add` buffers a sample and writes a closed part when `flush_every_s` of wall time
-    have passed; `merge` joins the parts into probes.parquet and removes them.
+    have passed; `merge` joins the parts into probes.parquet and removes them. With another
+    `stem` the same log holds other per-sample columns (the diagnostics).
     """
 
     def __init__(
-        self, out_dir: Path, columns: list[ProbeColumn], case_text: str, motion: str = "", flush_every_s: float = 2.0
+        self,
+        out_dir: Path,
+        columns: list[ProbeColumn],
+        case_text: str,
+        motion: str = "",
+        flush_every_s: float = 2.0,
+        stem: str = "probes",
     ):
         self._out_dir = out_dir
-        self._parts_dir = out_dir / PARTS_DIR
+        self._merged = out_dir / f"{stem}.parquet"
+        self._parts_dir = out_dir / f"{stem}.parts"
         self._parts_dir.mkdir(exist_ok=True)
         units = {"t_s": "s"} | {c.name: c.unit for c in columns}
         self._schema = pa.schema(
@@ -79,7 +89,7 @@ class ProbeLog:
     def keep_until(self, t_s: float) -> None:
         """Continue an earlier log of this run: its samples up to `t_s` (from probes.parquet or
         from the parts a killed run left) become the first part, later ones are dropped."""
-        merged = self._out_dir / PROBES_FILE
+        merged = self._merged
         sources = sorted(self._parts_dir.glob("part-*.parquet")) + ([merged] if merged.exists() else [])
         tables = [pq.read_table(p) for p in sources]
         table = pa.concat_tables(tables) if tables else self._schema.empty_table()
@@ -110,11 +120,11 @@ class ProbeLog:
         self._rows.clear()
 
     def merge(self) -> Path:
-        """Flush, join every part into probes.parquet (schema metadata kept), remove the parts."""
+        """Flush, join every part into the merged file (schema metadata kept), remove the parts."""
         self.flush()
         parts = sorted(self._parts_dir.glob("part-*.parquet"))
         table = pa.concat_tables([pq.read_table(p) for p in parts]) if parts else self._schema.empty_table()
-        path = self._out_dir / PROBES_FILE
+        path = self._merged
         pq.write_table(table.cast(self._schema), path)
         shutil.rmtree(self._parts_dir)
         return path

@@ -19,10 +19,10 @@ from ._version import __version__
 from .case import Case
 from .checkpoint import CHECKPOINT_FILE, Checkpoint, read_checkpoint, write_checkpoint
 from .errors import CaseError
-from .diagnostics import layer_bands, wrong_side
+from .diagnostics import HEALTH_MEANING, HEALTH_UNITS, health, health_names, layer_bands, wrong_side
 from .kinds import FLUID, KIND_NAMES
 from .motion import TANK_COLUMNS, motion_plan
-from .output import FRAME, VTK_DIR, ProbeLog, drop_snapshots_from, prepare_output, write_run_json, write_snapshot
+from .output import DIAGNOSTICS_STEM, FRAME, VTK_DIR, ProbeLog, drop_snapshots_from, prepare_output, write_run_json, write_snapshot
 from .paraview import ParticleSeries
 from .probes import ProbeColumn, ProbeSet
 from .progress import Progress
@@ -68,6 +68,8 @@ def run(
     motion = motion_plan(case)
     if motion is not None:
         motion.apply(sim)
+    # The fluid's mean number density at rest: the reference of the volume drift.
+    n_rest = float(np.mean(np.asarray(sim.number_density)[tank["kind"] == FLUID]))
     checkpoint = _resume_point(out_dir) if resume else None
     if checkpoint is None:
         prepare_output(out_dir)
@@ -88,8 +90,12 @@ def run(
     tank_columns = [ProbeColumn(name, unit, {"meaning": meaning}) for name, (unit, meaning) in TANK_COLUMNS.items()]
     motion_text = record["motion"] or "none: the tank is at rest"
     log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=motion_text)
+    bands = layer_bands(case, scene.phases)
+    health_log = ProbeLog(out_dir, _health_columns(scene.phases, bands is not None), case_text, stem=DIAGNOSTICS_STEM)
     if checkpoint is not None:
         log.keep_until(checkpoint.time_s)
+        health_log.keep_until(checkpoint.time_s)
+    solves: dict[str, float] = {}
     series = ParticleSeries(out_dir / VTK_DIR) if vtk else None
     started = time.monotonic()
     earlier_wall_s = 0.0 if checkpoint is None else checkpoint.wall_s
@@ -107,13 +113,16 @@ def run(
         tank = sim.tank_kinematics(sim.time_s)
         readings = probes.sample(sim.position, sim.kind, sim.pressure, sim.phase)
         log.add(sim.time_s, [*readings, tank["x_m"], tank["y_m"], tank["theta_rad"]])
+        tank_m = (case.tank.length_m, case.tank.height_m)
+        state = (sim.position, sim.kind, sim.phase, sim.number_density)
+        health_log.add(sim.time_s, health(*state, n_rest, tank_m, bands, solves))
 
     record["status"] = "failed"  # replaced below unless an unexpected error escapes
     try:
         if checkpoint is None:
             snapshot()
             sample()
-        _advance_all(case, sim, snapshot, sample, progress)
+        _advance_all(case, sim, snapshot, sample, progress, solves)
         record["status"] = "completed"
     except _core.DivergedError as e:
         record["status"] = "diverged"
@@ -126,6 +135,7 @@ def run(
         record["status"] = "interrupted"
     finally:
         log.merge()
+        health_log.merge()
         record.update(_totals(sim, earlier_wall_s + time.monotonic() - started, frames))
         record["wrong_side"] = _wrong_side(case, scene, sim)
         write_run_json(out_dir, record)
@@ -145,10 +155,25 @@ def _build_tank(core: Any, case: Case, scene: Scene, regions: list[Any]) -> dict
     )
 
 
+def _health_columns(phases: list[str], layered: bool) -> list[ProbeColumn]:
+    def column(name: str) -> ProbeColumn:
+        if name.startswith("wrong_side_"):
+            return ProbeColumn(name, "particles", {"meaning": HEALTH_MEANING["wrong_side"]})
+        return ProbeColumn(name, HEALTH_UNITS[name], {"meaning": HEALTH_MEANING[name]})
+
+    return [column(name) for name in health_names(phases, layered)]
+
+
 def _advance_all(
-    case: Case, sim: Any, snapshot: Callable[[], None], sample: Callable[[], None], progress: bool
+    case: Case,
+    sim: Any,
+    snapshot: Callable[[], None],
+    sample: Callable[[], None],
+    progress: bool,
+    solves: dict[str, float],
 ) -> None:
-    """Advance to the end time, stopping on every probe and snapshot time (counted from 0, not accumulated)."""
+    """Advance to the end time, stopping on every probe and snapshot time (counted from 0, not
+    accumulated); `solves` always holds the pressure-solve figures of the last advance."""
     end = case.time.end_s
     intervals = {sample: case.time.probe_interval_s, snapshot: case.time.snapshot_interval_s}
     tolerance = 1e-9 * min(intervals.values())
@@ -157,7 +182,7 @@ def _advance_all(
     with Progress(end, enabled=progress) as bar:
         while sim.time_s < end - tolerance:
             target = min(end, *(count[a] * dt for a, dt in intervals.items()))
-            sim.advance(until_s=target)
+            solves.update(sim.advance(until_s=target))
             for action, dt in intervals.items():
                 if sim.time_s >= count[action] * dt - tolerance:
                     action()
