@@ -59,6 +59,15 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--vtk", action="store_true", help="also write ParaView files into DIR/vtk as the run goes")
     case_command("check", "validate a case and print it with every default filled in")
+    modes = case_command("modes", "linear natural modes of the layers and the steady response at the elevation probes")
+    modes.add_argument("--modes", type=_positive_int, default=5, metavar="N", help="wave numbers n = 1..N (default 5)")
+    modes.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    modes.add_argument(
+        "--damping",
+        type=float,
+        metavar="Z",
+        help="modal damping ratio of the forced response (default 0.01; 0 is infinite at resonance)",
+    )
     _output_commands(commands)
     return parser
 
@@ -182,6 +191,11 @@ def main(argv: list[str] | None = None) -> int:
         case = _load(args)
         if args.command == "check":
             print(yaml.safe_dump(case.resolved(), sort_keys=False), end="")
+            return EXIT_OK
+        if args.command == "modes":
+            from .modes_report import print_modes
+
+            print_modes(case, args.modes, args.damping, args.json)
             return EXIT_OK
         return _run(args, case)
     except CaseError as e:

@@ -1,0 +1,190 @@
+"""Linear sloshing modes of N stacked inviscid layers and their steady response to sway and roll.
+
+Linear potential theory of shared/physics.md section 2: for each standing mode cos(k x),
+k = n pi / L, the interface elevations zeta (top to bottom, free surface first) obey the
+tridiagonal system M zeta'' + K zeta = F of section 2.2,
+
+    M_ii = (rho_i coth(k h_i) + rho_{i-1} coth(k h_{i-1})) / k,   M_{i,i+1} = -rho_i csch(k h_i) / k,
+    K_ii = (rho_i - rho_{i-1}) g,                                   rho_{-1} = 0 (air),
+
+whose generalised eigenvalues K v = omega^2 M v are the natural frequencies: branch 0 the
+free-surface (barotropic) mode, the highest, then one internal branch per interface in
+decreasing frequency. Surface tension is left out (it adds sigma k^2 to K_ii and matters only
+for millimetre waves). Baffles are not modelled.
+
+The forcing of odd mode n is that of section 2.4, with x - L/2 = sum e_n cos(k_n x),
+e_n = -4 L / (n pi)^2. The tilt-like part of the response, proportional to K^-1 F, is summed
+in closed form (it is (x - L/2) times a constant), so the series that remains converges like
+n^-3 and `SERIES_MODES` terms give 1e-5 to 5e-5 relative accuracy at the walls.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .case import Case, ElevationProbe, Roll, Sway
+from .errors import CaseError
+
+GRAVITY_M_S2 = 9.81
+"""The solver's default gravity, used when the case does not set physics.gravity_m_s2."""
+
+SERIES_MODES = 101
+"""Highest odd mode summed for the forced response (physics.md 2.4: about 1e-5 relative)."""
+
+DEFAULT_DAMPING = 0.01
+"""Modal damping ratio of the forced response when none is given: an undamped response is infinite
+at resonance, and 0.01 is a few times the 2-D laminar estimate (physics.md 2.7), below what
+experiments and MPS runs show."""
+
+
+@dataclass(frozen=True)
+class Stack:
+    """The layers top to bottom (adjacent layers of one fluid merged), SI units."""
+
+    length_m: float
+    density_kg_m3: np.ndarray  # rho_j, top layer first
+    depth_m: np.ndarray  # h_j
+    names: list[str]  # interface i: "free_surface", then "upper/lower"
+    gravity_m_s2: float = GRAVITY_M_S2
+
+    @property
+    def heights_m(self) -> np.ndarray:
+        """Rest height z_i of interface i above the bottom."""
+        return self.depth_m[::-1].cumsum()[::-1]
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One natural mode: wave number n (k = n pi / L), branch b (0: free surface) and shape."""
+
+    n: int
+    branch: int
+    omega_rad_s: float
+    shape: dict[str, float]  # interface amplitudes, largest |component| = +1
+
+    @property
+    def period_s(self) -> float:
+        return 2 * math.pi / self.omega_rad_s
+
+
+@dataclass(frozen=True)
+class Response:
+    """Steady elevation a sin(omega t + phase + phi) at a probe, for a component A sin(omega t + phase)."""
+
+    probe: str
+    interface: str
+    x_m: float
+    dof: str
+    omega_rad_s: float
+    amplitude_m: float
+    phase_deg: float  # phi, relative to the component's displacement
+
+
+def stack(case: Case) -> Stack:
+    """The case's layers as a stack for linear theory; a CaseError where the theory does not apply."""
+    if not case.layers or case.blocks:
+        raise CaseError(case.source, [("layers", "linear modes need a layered case without blocks")])
+    fluids = case.fluid_table()
+    merged: list[list] = []  # [fluid, depth], top first
+    for layer in reversed(case.layers):
+        if merged and merged[-1][0] == layer.fluid:
+            merged[-1][1] += layer.depth_m
+        else:
+            merged.append([layer.fluid, layer.depth_m])
+    rho = np.array([fluids[f].density_kg_m3 for f, _ in merged])
+    if np.any(np.diff(rho) <= 0):
+        raise CaseError(case.source, [("layers", "linear modes need densities increasing downward")])
+    names = ["free_surface"] + [f"{a}/{b}" for (a, _), (b, _) in zip(merged, merged[1:], strict=False)]
+    g = case.physics.gravity_m_s2 or GRAVITY_M_S2
+    return Stack(case.tank.length_m, rho, np.array([d for _, d in merged]), names, g)
+
+
+def matrices(s: Stack, k: float) -> tuple[np.ndarray, np.ndarray]:
+    """Added-mass M and stiffness K of section 2.2 for wave number k, rad/m."""
+    rho, kh = s.density_kg_m3, k * s.depth_m
+    coth, csch = 1 / np.tanh(kh), 1 / np.sinh(kh)
+    diag = rho * coth
+    diag[1:] += rho[:-1] * coth[:-1]
+    mass = np.diag(diag / k)
+    off = -rho[:-1] * csch[:-1] / k
+    mass += np.diag(off, 1) + np.diag(off, -1)
+    stiffness = np.diag(np.diff(rho, prepend=0.0) * s.gravity_m_s2)
+    return mass, stiffness
+
+
+def eigen(s: Stack, k: float) -> tuple[np.ndarray, np.ndarray]:
+    """omega^2 in decreasing order and M-orthonormal eigenvectors (columns) of K v = omega^2 M v."""
+    mass, stiffness = matrices(s, k)
+    chol = np.linalg.cholesky(mass)
+    inv = np.linalg.inv(chol)
+    omega2, y = np.linalg.eigh(inv @ stiffness @ inv.T)
+    order = np.argsort(omega2)[::-1]
+    return omega2[order], inv.T @ y[:, order]
+
+
+def natural_modes(s: Stack, modes: int) -> list[Mode]:
+    """Every branch of n = 1..modes, branch 0 first within each n."""
+    out = []
+    for n in range(1, modes + 1):
+        omega2, vectors = eigen(s, n * math.pi / s.length_m)
+        for branch, (w2, v) in enumerate(zip(omega2, vectors.T, strict=True)):
+            v = v / v[np.argmax(np.abs(v))]
+            out.append(Mode(n, branch, math.sqrt(w2), dict(zip(s.names, map(float, v), strict=True))))
+    return out
+
+
+def wall_series(n: int, length_m: float) -> float:
+    """e_n of x - L/2 = sum e_n cos(n pi x / L): -4 L / (n pi)^2 for odd n, 0 for even n."""
+    return -4 * length_m / (n * math.pi) ** 2 if n % 2 else 0.0
+
+
+def steady_elevation(
+    s: Stack, x_m: float, omega: float, sway_m: float = 0.0, roll_rad: float = 0.0,
+    center_z_m: float = 0.0, damping: float = 0.0,
+) -> np.ndarray:
+    """Complex steady amplitude of every interface at x for x_T = sway_m sin(omega t) plus
+    theta = roll_rad sin(omega t) about an axis at height center_z_m; zeta = Im(Z e^{i omega t})."""
+    rho, z = s.density_kg_m3, s.heights_m
+    delta_rho, g = np.diff(rho, prepend=0.0), s.gravity_m_s2
+    # F_i = e_n [delta_rho_i a_i + b_i]: a_i from the horizontal acceleration and the tilt, b_i the
+    # roll's pumping of the interfaces through 2 theta' (x - x_R).
+    accel = omega**2 * sway_m - roll_rad * (omega**2 * (z - center_z_m) + g)
+    total = accel / g * (x_m - s.length_m / 2) + 0j  # sum over all n of e_n K^-1 (delta_rho a)
+    for n in range(1, SERIES_MODES + 1, 2):
+        k = n * math.pi / s.length_m
+        half = np.tanh(k * s.depth_m / 2) * rho
+        pumping = half + np.concatenate(([0.0], half[:-1]))
+        force = delta_rho * accel + 2 * omega**2 * roll_rad / k * pumping
+        omega2, v = eigen(s, k)
+        modal = v.T @ force
+        dynamic = v @ (modal / (omega2 - omega**2 + 2j * damping * np.sqrt(omega2) * omega))
+        total += wall_series(n, s.length_m) * (dynamic - accel / g) * math.cos(k * x_m)
+    return total
+
+
+def probe_responses(case: Case, damping: float = DEFAULT_DAMPING) -> list[Response]:
+    """Steady response of every layer-interface elevation probe to each sway and roll component."""
+    s = stack(case)
+    index = {name: i for i, name in enumerate(s.names)}
+    index |= {"/".join(name.split("/")[::-1]): i for i, name in enumerate(s.names[1:], 1)}
+    out = []
+    for component in case.motion:
+        if not isinstance(component, (Sway, Roll)):
+            continue  # heave forces no linear wave; tables have no single frequency
+        if isinstance(component, Sway):
+            kwargs = {"sway_m": component.amplitude_m}
+        else:
+            angle = component.amplitude_rad or math.radians(component.amplitude_deg)
+            kwargs = {"roll_rad": angle, "center_z_m": component.center_m[1]}
+        for probe in case.probes:
+            if isinstance(probe, ElevationProbe) and probe.interface in index:
+                z = steady_elevation(s, probe.x_m, component.omega, damping=damping, **kwargs)[index[probe.interface]]
+                out.append(Response(
+                    probe.name, probe.interface, probe.x_m, component.dof, component.omega,
+                    float(abs(z)), math.degrees(cmath.phase(z)),
+                ))  # fmt: skip
+    return out

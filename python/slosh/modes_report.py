@@ -1,0 +1,39 @@
+"""`slosh modes`: the linear modes and forced response of `slosh.modes`, as tables or JSON."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict
+
+from .case import Case
+from .modes import DEFAULT_DAMPING, natural_modes, probe_responses, stack
+
+
+def modes_report(case: Case, modes: int, damping: float | None) -> dict:
+    """{"modes": [...], "response": [...]}, every value SI (phase in degrees)."""
+    rows = [
+        {"n": m.n, "branch": m.branch, "omega_rad_s": m.omega_rad_s, "period_s": m.period_s, "shape": m.shape}
+        for m in natural_modes(stack(case), modes)
+    ]
+    zeta = DEFAULT_DAMPING if damping is None else damping
+    return {"modes": rows, "response": [asdict(r) | {"damping": zeta} for r in probe_responses(case, zeta)]}
+
+
+def print_modes(case: Case, modes: int, damping: float | None, as_json: bool) -> None:
+    report = modes_report(case, modes, damping)
+    if as_json:
+        print(json.dumps(report, indent=2))
+        return
+    names = list(report["modes"][0]["shape"])
+    print(f"{'n':>3} {'branch':>6} {'omega rad/s':>12} {'T s':>9}  shape ({', '.join(names)})")
+    for m in report["modes"]:
+        shape = ", ".join(f"{v:+.3f}" for v in m["shape"].values())
+        print(f"{m['n']:>3} {m['branch']:>6} {m['omega_rad_s']:>12.4f} {m['period_s']:>9.4f}  {shape}")
+    if report["response"]:
+        print(f"\nsteady response, damping ratio {report['response'][0]['damping']:g} (a sin(omega t + phase + phi)):")
+        print(f"{'probe':<16} {'dof':<5} {'omega rad/s':>12} {'a mm':>10} {'phi deg':>9}")
+        for r in report["response"]:
+            print(
+                f"{r['probe']:<16} {r['dof']:<5} {r['omega_rad_s']:>12.4f} {1e3 * r['amplitude_m']:>10.3f} "
+                f"{r['phase_deg']:>9.1f}"
+            )

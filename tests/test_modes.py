@@ -1,0 +1,93 @@
+"""Linear modes of stacked layers (slosh.modes) against closed forms and shared/physics.md 2.9."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from conftest import CASES, run_slosh
+
+from slosh.modes import Stack, natural_modes, steady_elevation
+
+G = 9.81
+
+
+def layers(length: float, rho: list[float], h: list[float]) -> Stack:
+    names = ["free_surface"] + [f"l{i}/l{i + 1}" for i in range(len(rho) - 1)]
+    return Stack(length, np.array(rho, float), np.array(h, float), names, G)
+
+
+def omegas(s: Stack, n: int) -> list[float]:
+    return [m.omega_rad_s for m in natural_modes(s, n) if m.n == n]
+
+
+@pytest.mark.parametrize(("length", "h"), [(0.57, 0.15), (1.0, 0.6), (0.2, 0.01)])
+def test_one_layer_is_the_deep_water_relation(length: float, h: float) -> None:
+    s = layers(length, [1000.0], [h])
+    for n in (1, 2, 7):
+        k = n * math.pi / length
+        assert omegas(s, n)[0] == pytest.approx(math.sqrt(G * k * math.tanh(k * h)), rel=1e-9)
+
+
+@pytest.mark.parametrize(("rho", "h"), [([846.2, 1000.0], [0.05, 0.10]), ([780.0, 1300.0], [0.3, 0.1])])
+def test_two_layers_are_both_roots_of_lambs_relation(rho: list[float], h: list[float]) -> None:
+    """omega^4 (rho2 C1 C2 + rho1) - omega^2 rho2 g k (C1 + C2) + (rho2 - rho1) g^2 k^2 = 0 (Lamb, Art. 231)."""
+    s = layers(0.57, rho, h)
+    for n in (1, 3):
+        k = n * math.pi / 0.57
+        c1, c2 = (1 / math.tanh(k * d) for d in h)
+        a, b, c = rho[1] * c1 * c2 + rho[0], -rho[1] * G * k * (c1 + c2), (rho[1] - rho[0]) * G**2 * k**2
+        roots = sorted(np.sqrt(np.roots([a, b, c])), reverse=True)
+        assert omegas(s, n) == pytest.approx(roots, rel=1e-10)
+
+
+def test_equal_densities_leave_no_internal_frequency() -> None:
+    h, k = 0.2, math.pi
+    for delta in (1e-2, 1e-4, 1e-6):
+        barotropic, internal = omegas(layers(1.0, [1000.0, 1000.0 * (1 + delta)], [h, h]), 1)
+        rigid_lid = G * k * math.tanh(k * h) * delta / (2 + delta)  # physics.md 2.3, equal depths
+        assert internal**2 == pytest.approx(rigid_lid, rel=2 * delta)
+    assert barotropic == pytest.approx(math.sqrt(G * k * math.tanh(2 * k * h)), rel=1e-5)
+
+
+def test_molin_tank_matches_the_tabulated_modes() -> None:
+    """physics.md 2.9: L = 1 m, 3 x 0.20 m, 780/1000/1300 kg/m^3."""
+    s = layers(1.0, [780.0, 1000.0, 1300.0], [0.2, 0.2, 0.2])
+    assert [round(w, 3) for w in omegas(s, 1)] == [5.377, 1.869, 1.235]
+    assert [round(w, 3) for w in omegas(s, 3)] == [9.615, 3.623, 3.119]
+    shapes = [m.shape for m in natural_modes(s, 1)]
+    assert [round(v, 3) for v in shapes[1].values()] == [-0.211, 0.994, 1.0]
+    assert all(max(shape.values(), key=abs) == 1.0 for shape in shapes)
+
+
+@pytest.mark.parametrize("omega", [2.0, 4.3, 9.0])
+def test_one_layer_sway_response_is_the_modal_sum(omega: float) -> None:
+    """Undamped; 101 odd terms with the static part in closed form: a few 1e-5 relative (physics.md 2.4)."""
+    length, h, amplitude = 0.5, 0.2, 0.01
+    s = layers(length, [1000.0], [h])
+    n = np.arange(1, 4_000_001, 2)  # the plain series converges like 1/n: its tail is below 1e-7
+    k = n * math.pi / length
+    wn2 = G * k * np.tanh(np.minimum(k * h, 50.0))
+    expected = np.sum(-4 * length / (n * math.pi) ** 2 * wn2 * omega**2 * amplitude / (G * (wn2 - omega**2)))
+    assert steady_elevation(s, 0.0, omega, sway_m=amplitude)[0].real == pytest.approx(expected, rel=5e-5)
+
+
+def test_molin_wall_response_matches_the_table() -> None:
+    """physics.md 2.9, left wall, inviscid: roll 1 deg @ 1.83 about z_R = 0: 3.8/42.4/37.9 mm."""
+    s = layers(1.0, [780.0, 1000.0, 1300.0], [0.2, 0.2, 0.2])
+    z = steady_elevation(s, 0.0, 1.83, roll_rad=math.radians(1.0), center_z_m=0.0)
+    assert [round(1e3 * abs(v), 1) for v in z] == [3.8, 42.4, 37.9]
+
+
+def test_cli_json_has_the_schema(tmp_path) -> None:
+    done = run_slosh("modes", str(CASES / "three_layer_sway.yaml"), "--modes", "2", "--json", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    report = json.loads(done.stdout)
+    assert [(m["n"], m["branch"]) for m in report["modes"]] == [(n, b) for n in (1, 2) for b in range(3)]
+    for m in report["modes"]:
+        assert set(m) == {"n", "branch", "omega_rad_s", "period_s", "shape"}
+        assert list(m["shape"]) == ["free_surface", "cyclohexane/water", "water/dichloromethane"]
+    assert {r["probe"] for r in report["response"]} >= {"FS_left", "CW_left", "WD_left"}
+    assert all(r["dof"] == "sway" and r["amplitude_m"] > 0 for r in report["response"])
