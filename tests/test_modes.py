@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import CASES, run_slosh
+from conftest import CASES, REPO, run_slosh
 
 from slosh.modes import Stack, natural_modes, steady_elevation
 
@@ -81,8 +81,8 @@ def test_molin_wall_response_matches_the_table() -> None:
     assert [round(1e3 * abs(v), 1) for v in z] == [3.8, 42.4, 37.9]
 
 
-def test_cli_json_has_the_schema(tmp_path) -> None:
-    done = run_slosh("modes", str(CASES / "three_layer_sway.yaml"), "--modes", "2", "--json", cwd=tmp_path)
+def test_cli_json_has_the_schema() -> None:
+    done = run_slosh("modes", str(CASES / "three_layer_sway.yaml"), "--modes", "2", "--json", cwd=REPO)  # writes nothing
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
     assert [(m["n"], m["branch"]) for m in report["modes"]] == [(n, b) for n in (1, 2) for b in range(3)]
