@@ -30,12 +30,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--end-time", type=float, default=0.1, help="simulated seconds (default 0.1)")
     parser.add_argument("--threads", type=int, default=0, help="worker threads (0: all cores)")
+    parser.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+        help="a case override passed to slosh run, e.g. solver.ppe_preconditioner=jacobi",
+    )  # fmt: skip
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         case = Path(tmp) / "tank.yaml"
         case.write_text(CASE % {"end": args.end_time})
         out = Path(tmp) / "out"
         command = ["slosh", "run", str(case), "--out", str(out), "--threads", str(args.threads)]
+        command += [arg for override in args.overrides for arg in ("--set", override)]
         start = time.perf_counter()
         subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
         wall = time.perf_counter() - start
