@@ -96,6 +96,7 @@ def run(
         log.keep_until(checkpoint.time_s)
         health_log.keep_until(checkpoint.time_s)
     solves: dict[str, float] = {}
+    tank_m = (case.tank.length_m, case.tank.height_m)
     series = ParticleSeries(out_dir / VTK_DIR) if vtk else None
     started = time.monotonic()
     earlier_wall_s = 0.0 if checkpoint is None else checkpoint.wall_s
@@ -113,7 +114,6 @@ def run(
         tank = sim.tank_kinematics(sim.time_s)
         readings = probes.sample(sim.position, sim.kind, sim.pressure, sim.phase)
         log.add(sim.time_s, [*readings, tank["x_m"], tank["y_m"], tank["theta_rad"]])
-        tank_m = (case.tank.length_m, case.tank.height_m)
         state = (sim.position, sim.kind, sim.phase, sim.number_density)
         health_log.add(sim.time_s, health(*state, n_rest, tank_m, bands, solves))
 

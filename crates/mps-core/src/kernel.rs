@@ -1,5 +1,7 @@
 //! The improved kernel of Zhang & Wan (2012), eq. (3) of Wen, Zhao & Wan (2021).
 
+use crate::particles::ParticleKind;
+
 /// Kernel weight W(r, r_e), eq. (3):
 /// `r_e / (0.85 r + 0.15 r_e) - 1` for `0 <= r < r_e`, zero beyond.
 ///
@@ -18,6 +20,22 @@ pub fn weight(r: f64, re: f64) -> f64 {
 #[inline]
 pub fn weight_between(p: [f64; 2], q: [f64; 2], re: f64) -> f64 {
     weight(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(), re)
+}
+
+/// The fluid neighbours `j` of the particle at `p` that lie inside `re`,
+/// with their kernel weights W(r_ij, r_e) > 0.
+#[inline]
+pub fn weighted_fluid_neighbours<'a>(
+    p: [f64; 2],
+    nbr: &'a [u32],
+    position: &'a [[f64; 2]],
+    kind: &'a [ParticleKind],
+    re: f64,
+) -> impl Iterator<Item = (usize, f64)> + 'a {
+    nbr.iter().map(|&j| j as usize).filter(move |&j| kind[j] == ParticleKind::Fluid).filter_map(move |j| {
+        let w = weight_between(p, position[j], re);
+        (w > 0.0).then_some((j, w))
+    })
 }
 
 #[cfg(test)]

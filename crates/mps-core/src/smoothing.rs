@@ -2,7 +2,7 @@
 //! (2021) after Shakibaeinia & Jin (2012), and the density that wall
 //! particles take from the liquid beside them.
 
-use crate::kernel::{weight, weight_between};
+use crate::kernel::{weight, weighted_fluid_neighbours};
 use crate::particles::ParticleKind;
 
 /// Kernel-weighted sums over the fluid neighbours of `i` within `re`:
@@ -20,20 +20,11 @@ fn fluid_density_sums(
     re: f64,
     own: u32,
 ) -> (f64, f64, bool) {
-    let p = position[i];
     let (mut sum, mut wsum, mut mixed) = (0.0, 0.0, false);
-    for &j in nbr {
-        let j = j as usize;
-        if kind[j] != ParticleKind::Fluid {
-            continue;
-        }
-        let q = position[j];
-        let w = weight_between(p, q, re);
-        if w > 0.0 {
-            mixed |= phase[j] != own;
-            sum += w * phase_density[phase[j] as usize];
-            wsum += w;
-        }
+    for (j, w) in weighted_fluid_neighbours(position[i], nbr, position, kind, re) {
+        mixed |= phase[j] != own;
+        sum += w * phase_density[phase[j] as usize];
+        wsum += w;
     }
     (sum, wsum, mixed)
 }

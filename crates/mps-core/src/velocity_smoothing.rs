@@ -14,7 +14,7 @@
 //! mode that differs from particle to particle, and is cheap: one pass over
 //! the number-density neighbours.
 
-use crate::kernel::weight_between;
+use crate::kernel::weighted_fluid_neighbours;
 use crate::particles::ParticleKind;
 
 /// Parameters of the velocity smoothing.
@@ -59,20 +59,12 @@ pub fn velocity_change(
     n0: f64,
     epsilon: f64,
 ) -> [f64; 2] {
-    let (p, u, rho_i) = (position[i], velocity[i], density[i]);
+    let (u, rho_i) = (velocity[i], density[i]);
     let mut du = [0.0; 2];
-    for &j in nbr {
-        let j = j as usize;
-        if kind[j] != ParticleKind::Fluid {
-            continue;
-        }
-        let q = position[j];
-        let w = weight_between(p, q, re);
-        if w > 0.0 {
-            let c = 2.0 * density[j] / (rho_i + density[j]) * w;
-            du[0] += c * (velocity[j][0] - u[0]);
-            du[1] += c * (velocity[j][1] - u[1]);
-        }
+    for (j, w) in weighted_fluid_neighbours(position[i], nbr, position, kind, re) {
+        let c = 2.0 * density[j] / (rho_i + density[j]) * w;
+        du[0] += c * (velocity[j][0] - u[0]);
+        du[1] += c * (velocity[j][1] - u[1]);
     }
     let s = epsilon / n0;
     [du[0] * s, du[1] * s]
