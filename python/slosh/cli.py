@@ -1,7 +1,7 @@
 """The `slosh` command.
 
 Exit codes: 0 done; 1 the installation is broken; 2 bad input (a one-paragraph message, no traceback); 3 the run
-diverged (outputs kept); 130 interrupted with Ctrl-C (outputs kept).
+diverged (outputs kept), or a sweep's point diverged or failed; 130 interrupted with Ctrl-C (outputs kept).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import yaml
 
 from ._version import __version__
 from .case import Case, load_case, parse_case
-from .errors import CaseError, OutputError
+from .errors import CaseError, ClusterError, OutputError
 
 EXIT_OK, EXIT_BROKEN, EXIT_INPUT, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -68,19 +68,55 @@ def _parser() -> argparse.ArgumentParser:
         metavar="Z",
         help="modal damping ratio of the forced response (default 0.01; 0 is infinite at resonance)",
     )
+    _sweep_command(case_command("sweep", "run a case over a grid of values (RAOs) on a Dask cluster"))
     _output_commands(commands)
     return parser
+
+
+def _sweep_command(sweep: argparse.ArgumentParser) -> None:
+    """`slosh sweep`'s own options; CASE, --set, --end-time, --spacing and --threads apply to every point."""
+    sweep.add_argument(
+        "--vary",
+        action="append",
+        required=True,
+        metavar="KEY=SPEC",
+        help="a dotted case key and its values: a list 3.0,3.4,3.8 or a range start:stop:count "
+        "(both ends included); several --vary form a grid",
+    )
+    sweep.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on the Dask scheduler at ADDRESS (tcp://host:port), whose workers share DIR's file system; "
+        "default: a local cluster",
+    )
+    sweep.add_argument(
+        "--workers",
+        type=_positive_int,
+        metavar="N",
+        help="worker processes of the local cluster (default: one per core, at most one per point); "
+        "with --scheduler, wait until N workers have joined",
+    )
+    sweep.add_argument(
+        "--out",
+        type=Path,
+        metavar="DIR",
+        help="sweep directory (default sweeps/<case name>); an earlier sweep of the case there is resumed",
+    )
 
 
 def _output_commands(commands: argparse._SubParsersAction) -> None:
     """`slosh plot` and `slosh vtk`: figures and ParaView files of a run directory, finished or not."""
 
-    def output_command(name: str, help: str) -> argparse.ArgumentParser:
+    def output_command(name: str, help: str, what: str = "a run's output directory") -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help, description=help)
-        sub.add_argument("run_dir", type=Path, metavar="DIR", help="a run's output directory")
+        sub.add_argument("run_dir", type=Path, metavar="DIR", help=what)
         return sub
 
-    plot = output_command("plot", "plot a run's probes, motion and snapshots into DIR/plots")
+    plot = output_command(
+        "plot",
+        "plot a run's probes, motion and snapshots, or a sweep's RAO curves, into DIR/plots",
+        "a run's output directory or a sweep directory",
+    )
     plot.add_argument("--every", type=_positive_int, default=1, metavar="N", help="draw every N-th snapshot only")
     plot.add_argument("--movie", choices=("gif", "mp4"), help="also make a movie of the snapshot images")
     output_command("vtk", "write a run's snapshots as ParaView files (.vtu and a .pvd series) into DIR/vtk")
@@ -167,7 +203,10 @@ def _output(args: argparse.Namespace) -> int:
     """`slosh plot` and `slosh vtk`; the plotting and VTK libraries are imported only here."""
     from .output import PLOTS_DIR
     from .rundir import open_run
+    from .sweep.store import is_sweep
 
+    if args.command == "plot" and is_sweep(args.run_dir):
+        return _plot_sweep(args)
     run = open_run(args.run_dir)
     if args.command == "vtk":
         from .paraview import convert_run
@@ -180,6 +219,33 @@ def _output(args: argparse.Namespace) -> int:
     written = plot_run(run, every=args.every, movie=args.movie)
     print(f"wrote {len(written)} files into {args.run_dir / PLOTS_DIR}", file=sys.stderr)
     return EXIT_OK
+
+
+def _plot_sweep(args: argparse.Namespace) -> int:
+    from .output import PLOTS_DIR
+    from .plot import plot_sweep
+
+    if args.every != 1 or args.movie is not None:
+        raise OutputError(f"{args.run_dir} is a sweep: --every and --movie are for the snapshots of a run")
+    written = plot_sweep(args.run_dir)
+    print(f"wrote {len(written)} files into {args.run_dir / PLOTS_DIR}", file=sys.stderr)
+    return EXIT_OK
+
+
+def _sweep(args: argparse.Namespace, base: Case) -> int:
+    """`slosh sweep`: 0 when every point completed, 3 when one diverged or failed (rerun to resume)."""
+    from .sweep.execute import run_sweep
+    from .sweep.grid import parse_vary
+
+    axes = [parse_vary(text, base.source) for text in args.vary]
+    out_dir = args.out if args.out is not None else Path("sweeps") / _slug(base.name)
+    result = run_sweep(base, axes, out_dir, args.scheduler, args.workers)
+    counts = ", ".join(f"{n} {status}" for status, n in sorted(result.statuses.items()))
+    print(f"sweep: {counts} ({result.skipped} finished before); results in {result.results}", file=sys.stderr)
+    if set(result.statuses) == {"completed"}:
+        return EXIT_OK
+    print("error: not every point completed; run the same command again to rerun the failed ones", file=sys.stderr)
+    return EXIT_DIVERGED
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -197,11 +263,13 @@ def main(argv: list[str] | None = None) -> int:
 
             print_modes(case, args.modes, args.damping, args.json)
             return EXIT_OK
+        if args.command == "sweep":
+            return _sweep(args, case)
         return _run(args, case)
     except CaseError as e:
         print(e, file=sys.stderr)
         return EXIT_INPUT
-    except OutputError as e:
+    except (OutputError, ClusterError) as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt:

@@ -21,3 +21,7 @@ class CaseError(ValueError):
 
 class OutputError(ValueError):
     """A directory that is not a run directory, or output that cannot be made here (`slosh plot`, `slosh vtk`)."""
+
+
+class ClusterError(RuntimeError):
+    """A sweep's Dask cluster cannot be reached, has no workers, or cannot be started (`slosh sweep`)."""

@@ -1,5 +1,6 @@
 """`slosh plot`: PNG figures of a run into `<run>/plots/`: probe and motion time histories,
-particle images of the snapshots, optionally a movie of them.
+particle images of the snapshots, optionally a movie of them; of a sweep into `<sweep>/plots/`:
+its RAO curves.
 
 matplotlib is imported here, not at `slosh` import time: running a case does not need it.
 """
@@ -11,17 +12,32 @@ from pathlib import Path
 
 from ..output import PLOTS_DIR
 from ..rundir import RunDir
+from ..sweep.dataset import read_results
+from ..sweep.store import read_sweep
 from .histories import plot_histories
+from .rao import plot_rao
 from .snapshots import check_movie, plot_snapshots
 
 
 def plot_run(run: RunDir, every: int = 1, movie: str | None = None) -> list[Path]:
     """Replace `<run>/plots/` by the figures of `run` (every `every`-th snapshot); returns the files written."""
     check_movie(movie)
-    out_dir = run.path / PLOTS_DIR
-    shutil.rmtree(out_dir, ignore_errors=True)
-    out_dir.mkdir()
+    out_dir = _empty(run.path / PLOTS_DIR)
     written = []
     if run.probes is not None and run.probes.num_rows:
         written += plot_histories(run.probes, run.title, out_dir)
     return written + plot_snapshots(run, out_dir, every, movie)
+
+
+def plot_sweep(sweep_dir: Path) -> list[Path]:
+    """Replace `<sweep>/plots/` by the RAO figure of the sweep in `sweep_dir`; returns the files written."""
+    record = read_sweep(sweep_dir)
+    results = read_results(sweep_dir)
+    return plot_rao(results, record, f"{record['case']['name']}: RAO", _empty(sweep_dir / PLOTS_DIR))
+
+
+def _empty(out_dir: Path) -> Path:
+    """`out_dir`, emptied of earlier figures."""
+    shutil.rmtree(out_dir, ignore_errors=True)
+    out_dir.mkdir()
+    return out_dir

@@ -1,0 +1,107 @@
+"""`slosh plot SWEEP_DIR`: the RAO curves of a sweep, amplitude per unit excitation against omega.
+
+One panel per probe; in each, one family per combination of the varied keys other than the
+excitation frequency (for example one per excitation amplitude, the response being nonlinear):
+the simulated points over the linear-theory line of `slosh.modes`, the natural frequencies of
+the odd modes (the ones sway and roll excite) marked where they fall in the plotted range.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+
+from ..case import Case, ElevationProbe, PressureProbe
+from ..errors import OutputError
+from ..sweep.dataset import PROBE_UNITS, natural_column, probe_columns
+from ..sweep.store import point_case
+from ..sweep.theory import THEORY_MODES, excitation, rao_curves, unit_amplitude
+from .canvas import new_figure, save
+
+FREQUENCY_KEYS = ("omega_rad_s", "frequency_hz")
+"""Last parts of the dotted keys that vary the excitation frequency (the plot's abscissa)."""
+THEORY_SAMPLES = 150
+"""Frequencies at which the linear-theory line is evaluated."""
+MARGIN = 0.1
+"""The plotted frequency range extends this fraction of its width beyond the simulated points."""
+
+
+def plot_rao(results: pa.Table, record: dict[str, Any], title: str, out_dir: Path) -> list[Path]:
+    """Write `rao.png` into `out_dir` from a sweep's results table and sweep.json; returns the file."""
+    rows = results.to_pylist()
+    cases = [point_case(record, {a["key"]: row[a["key"]] for a in record["vary"]}) for row in rows]
+    probes = [p for p in cases[0].probes if isinstance(p, (ElevationProbe, PressureProbe))]
+    component = excitation(cases[0])
+    if component is None or not probes:
+        raise OutputError("the sweep's case has no sway or roll excitation and elevation or pressure probe: no RAO")
+    families = _families(record, rows, cases)
+    columns = 2 if len(probes) > 1 else 1
+    panel_rows = math.ceil(len(probes) / columns)
+    figure = new_figure(6.5 * columns, 0.6 + 3.6 * panel_rows)
+    excitation_unit = "m" if component.dof == "sway" else "deg"
+    for k, probe in enumerate(probes):
+        axes = figure.add_subplot(panel_rows, columns, k + 1)
+        for colour, (label, members) in zip(_colours(), families.items(), strict=False):
+            _draw_family(axes, probe, label, members, colour)
+        where = f"{probe.interface}, " if isinstance(probe, ElevationProbe) else ""
+        axes.set(
+            xlabel="omega (rad/s)",
+            ylabel=f"amplitude per unit excitation ({PROBE_UNITS[probe.kind]}/{excitation_unit})",
+            title=f"{probe.name} ({where}x = {probe.x_m:g} m)",
+            yscale="log",
+        )
+        axes.grid(True, alpha=0.3, which="both")
+        axes.legend(loc="best", fontsize="small")
+    figure.suptitle(title)
+    return [save(figure, out_dir / "rao.png")]
+
+
+Member = tuple[dict[str, Any], Case]
+"""A point of a family: its results row and its case."""
+
+
+def _families(record: dict[str, Any], rows: list[dict[str, Any]], cases: list[Case]) -> dict[str, list[Member]]:
+    """The points grouped by the varied keys other than the frequency, labelled by their values."""
+    others = [a["key"] for a in record["vary"] if a["key"].rsplit(".", 1)[-1] not in FREQUENCY_KEYS]
+    families: dict[str, list[Member]] = {}
+    for row, case in zip(rows, cases, strict=True):
+        label = ", ".join(f"{key} = {row[key]}" for key in others) or "sweep"
+        families.setdefault(label, []).append((row, case))
+    return families
+
+
+def _draw_family(axes: Any, probe: ElevationProbe | PressureProbe, label: str, members: list[Member], colour: str) -> None:
+    """The family's simulated points, its linear-theory line and its natural frequencies in range."""
+    omegas = np.array([excitation(case).omega for _, case in members])
+    width = max(omegas.max() - omegas.min(), 0.5 * omegas.mean())
+    low, high = max(omegas.min() - MARGIN * width, 1e-3), omegas.max() + MARGIN * width
+    case = members[0][1]
+    curve = rao_curves(case, np.linspace(low, high, THEORY_SAMPLES)).get(probe.name)
+    if curve is not None:
+        axes.plot(np.linspace(low, high, THEORY_SAMPLES), curve, color=colour, label=f"linear theory ({label})")
+    column = probe_columns(probe.name, PROBE_UNITS[probe.kind])["amplitude"]
+    simulated = [
+        (excitation(c).omega, row[column] / unit_amplitude(excitation(c)))
+        for row, c in members
+        if row["status"] == "completed" and row.get(column) is not None
+    ]
+    if simulated:
+        axes.plot(*zip(*simulated, strict=True), "o", color=colour, label=f"simulated ({label})")
+    row = members[0][0]
+    for n in range(1, THEORY_MODES + 1, 2):
+        b = 0
+        while row.get(natural_column(n, b)) is not None:
+            omega = row[natural_column(n, b)]
+            if low <= omega <= high:
+                axes.axvline(omega, color=colour, linestyle=":", alpha=0.6)
+                axes.annotate(f"n={n} b={b}", (omega, 1), xycoords=("data", "axes fraction"), fontsize="x-small",
+                              rotation=90, va="top", ha="right", color=colour)  # fmt: skip
+            b += 1
+
+
+def _colours() -> list[str]:
+    return [f"C{k}" for k in range(10)]

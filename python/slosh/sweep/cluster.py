@@ -1,0 +1,124 @@
+"""Running a sweep's points on `dask.distributed`: a local cluster, or an existing scheduler.
+
+Each point is one task; the scheduler places them, and reschedules the points of a worker
+that dies (up to its `allowed-failures`). Dask is imported here only, when a sweep runs.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import uuid
+from collections import Counter
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from ..errors import ClusterError
+from .plan import Point
+from .point import run_point
+from .progress import SweepProgress
+from .store import point_dir
+
+CONNECT_TIMEOUT_S = 30.0
+"""How long to wait for a scheduler to answer, and for the workers asked for to join it."""
+POLL_S = 1.0
+"""Interval between refreshes of the progress display."""
+
+
+def available_cores() -> int:
+    """The cores this process may run on (its affinity mask where the system has one)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+@contextmanager
+def connect(scheduler: str | None, workers: int | None, points: int) -> Iterator[Any]:
+    """A Dask client: of a new local cluster of `workers` single-task processes (default: one per
+    core, no more than the points), or of the scheduler at `scheduler`, once `workers` (default 1)
+    have joined it. Raises ClusterError if there is none to be had."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is None:
+        n = workers or max(1, min(available_cores(), points))
+        # One task per worker process: the solver's own threads are the parallelism inside a point.
+        cluster = LocalCluster(
+            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        )
+        with cluster, Client(cluster) as client:
+            yield client
+        return
+    try:
+        client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError, ValueError) as e:
+        raise ClusterError(f"cannot reach the Dask scheduler at {scheduler} ({e})") from None
+    with client:
+        try:
+            client.wait_for_workers(workers or 1, timeout=CONNECT_TIMEOUT_S)
+        except TimeoutError:
+            joined = len(client.scheduler_info(n_workers=-1)["workers"])
+            raise ClusterError(
+                f"the Dask scheduler at {scheduler} has {joined} workers after {CONNECT_TIMEOUT_S:g} s; "
+                f"{workers or 1} are needed"
+            ) from None
+        yield client
+
+
+def threads_per_point(client: Any) -> int:
+    """Solver threads for every point: on each host, its cores shared among the task slots of the
+    workers there, and the least of these over the hosts. One number for all points keeps a
+    point's result independent of the worker that ran it (the core is bitwise reproducible on a
+    given thread count)."""
+    workers = client.scheduler_info(n_workers=-1)["workers"]
+    cores = client.run(available_cores)
+    slots = Counter()
+    for info in workers.values():
+        slots[info["host"]] += info["nthreads"]
+    return max(1, min(cores[address] // slots[info["host"]] for address, info in workers.items() if address in cores))
+
+
+def run_points(
+    client: Any, points: list[Point], out_dir: Path, threads: int, progress: SweepProgress, already: int
+) -> dict[str, str]:
+    """Run `points` (none of them finished yet), each into its run directory; returns the error of
+    each point that failed, by id. `already` points of the sweep were finished before."""
+    from distributed import wait
+
+    # Keys unique to this sweep: a task of an earlier client may still be known to the scheduler.
+    token = uuid.uuid4().hex[:8]
+    futures = {
+        client.submit(
+            run_point, p.case, str(point_dir(out_dir, p.id)), p.id, p.parameters, threads,
+            key=f"slosh-point-{p.id}-{token}", pure=False,
+        ): p
+        for p in points
+    }  # fmt: skip
+    keys = {f.key for f in futures}
+    failures: dict[str, str] = {}
+    pending, done = set(futures), 0
+    try:
+        while pending:
+            try:
+                finished, pending = wait(pending, timeout=POLL_S, return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                finished = set()
+            for future in finished:
+                point = futures[future]
+                if future.status == "finished":
+                    done += 1
+                else:
+                    failures[point.id] = _failure(future)
+                    progress.note(f"point {point.id} {point.parameters} failed: {failures[point.id]}")
+            running = sum(key in keys for tasks in client.processing().values() for key in tasks)
+            progress.update(already + done, running, len(failures))
+    finally:
+        client.cancel(list(pending))
+    return failures
+
+
+def _failure(future: Any) -> str:
+    """Why a task did not finish: its exception, or that it was cancelled."""
+    if future.status == "cancelled":
+        return "cancelled by the scheduler"
+    error = future.exception()
+    return f"{type(error).__name__}: {error}"

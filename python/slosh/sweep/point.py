@@ -1,0 +1,40 @@
+"""One point of a sweep, as a Dask task: run the case, analyse it, then mark it finished.
+
+This module is what a worker imports: it needs slosh, not Dask.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ..analysis import analyze_run
+from ..case import Case
+from ..runner import run
+from .store import mark_finished
+
+FINAL_STATUSES = ("completed", "diverged")
+"""Run endings that are the point's answer: a diverged run diverges again when rerun on the same
+threads (bitwise), so it is finished too; anything else is a failure to run again."""
+
+
+def run_point(case: Case, run_dir: str, point_id: str, parameters: dict[str, Any], threads: int) -> dict[str, Any]:
+    """Run `case` on `threads` solver threads into `run_dir`, write its point.json and return it.
+
+    Raises RuntimeError when the run ends otherwise than completed or diverged, so the point
+    counts as failed and is run again by the next sweep.
+    """
+    solver = case.solver.model_copy(update={"threads": threads})
+    result = run(case.model_copy(update={"solver": solver}), run_dir, progress=False)
+    if result.status not in FINAL_STATUSES:
+        raise RuntimeError(f"the run ended {result.status}")
+    summary = {
+        "point_id": point_id,
+        "parameters": parameters,
+        "status": result.status,
+        "wall_s": result.record["wall_s"],
+        "threads": threads,
+        "analysis": analyze_run(Path(run_dir)),
+    }
+    mark_finished(Path(run_dir), summary)
+    return summary

@@ -1,0 +1,77 @@
+"""The linear theory of a sweep's point (`slosh.modes`): natural frequencies and the steady response
+of each layer-interface elevation probe to the excitation, per unit excitation amplitude.
+
+The excitation is the case's first sway or roll component; a roll's amplitude is counted in
+degrees, a sway's in metres, as the first-harmonic analysis counts them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..case import Case, Roll, Sway
+from ..errors import CaseError
+from ..modes import DEFAULT_DAMPING, natural_modes, probe_responses, stack
+
+THEORY_MODES = 5
+"""Wave numbers n = 1..5 of the natural frequencies in the results, as `slosh modes` prints by default."""
+
+
+@dataclass(frozen=True)
+class Theory:
+    """A point's linear theory: natural frequencies by (n, branch), rad/s, and per probe the steady
+    amplitude (m) and phase (rad, relative to the excitation's displacement) of its interface."""
+
+    natural_rad_s: dict[tuple[int, int], float]
+    response: dict[str, tuple[float, float]]
+    damping: float
+
+
+def excitation(case: Case) -> Sway | Roll | None:
+    """The component a sweep's response is read against: the first sway or roll, None if there is none."""
+    return next((c for c in case.motion if isinstance(c, (Sway, Roll))), None)
+
+
+def unit_amplitude(component: Sway | Roll) -> float:
+    """The component's amplitude in the unit an RAO divides by: m for sway, deg for roll."""
+    if isinstance(component, Sway):
+        return component.amplitude_m
+    return component.amplitude_deg or math.degrees(component.amplitude_rad)
+
+
+def linear_theory(case: Case, damping: float = DEFAULT_DAMPING) -> Theory | None:
+    """The case's linear theory, None where it does not apply (no layers, blocks, unstable stacking)."""
+    try:
+        modes = natural_modes(stack(case), THEORY_MODES)
+    except CaseError:
+        return None
+    return Theory({(m.n, m.branch): m.omega_rad_s for m in modes}, _response(case, damping), damping)
+
+
+def _response(case: Case, damping: float) -> dict[str, tuple[float, float]]:
+    component = excitation(case)
+    if component is None:
+        return {}
+    return {
+        r.probe: (r.amplitude_m, math.radians(r.phase_deg))
+        for r in probe_responses(case, damping)
+        if r.dof == component.dof and r.omega_rad_s == component.omega
+    }
+
+
+def rao_curves(case: Case, omegas_rad_s: np.ndarray, damping: float = DEFAULT_DAMPING) -> dict[str, np.ndarray]:
+    """Amplitude per unit excitation of each probe's linear response at each excitation frequency
+    (the case with only the excitation's frequency changed); empty without an excitation or theory."""
+    component = excitation(case)
+    if component is None or linear_theory(case, damping) is None:
+        return {}
+    curves: dict[str, list[float]] = {}
+    for omega in omegas_rad_s:
+        moved = component.model_copy(update={"omega_rad_s": float(omega), "frequency_hz": None})
+        motion = [moved if c is component else c for c in case.motion]
+        for probe, (amplitude_m, _) in _response(case.model_copy(update={"motion": motion}), damping).items():
+            curves.setdefault(probe, []).append(amplitude_m / unit_amplitude(component))
+    return {probe: np.array(values) for probe, values in curves.items()}
