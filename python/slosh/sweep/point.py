@@ -11,7 +11,7 @@ from typing import Any
 from ..analysis import analyze_run
 from ..case import Case
 from ..runner import run
-from .store import mark_finished
+from .store import mark_finished, read_finished
 
 FINAL_STATUSES = ("completed", "diverged")
 """Run endings that are the point's answer: a diverged run diverges again when rerun on the same
@@ -22,8 +22,13 @@ def run_point(case: Case, run_dir: str, point_id: str, parameters: dict[str, Any
     """Run `case` on `threads` solver threads into `run_dir`, write its point.json and return it.
 
     Raises RuntimeError when the run ends otherwise than completed or diverged, so the point
-    counts as failed and is run again by the next sweep.
+    counts as failed and is run again by the next sweep. A point already finished is not run
+    again: Dask recomputes a task whose result was held by a worker that died, and the result
+    is the point.json on disk.
     """
+    finished = read_finished(Path(run_dir))
+    if finished is not None:
+        return finished
     solver = case.solver.model_copy(update={"threads": threads})
     result = run(case.model_copy(update={"solver": solver}), run_dir, progress=False)
     if result.status not in FINAL_STATUSES:

@@ -1,0 +1,226 @@
+"""`slosh sweep`: a local-cluster sweep equals serial runs, a sweep on a separately started
+scheduler survives a killed worker and resumes, the results carry the linear theory of
+`slosh modes`, `slosh plot` draws the RAO, and a bad --vary is refused."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+from conftest import run_slosh
+from PIL import Image
+
+from slosh.analysis import analyze_run
+
+OMEGA = "motion.0.omega_rad_s"
+# Three coarse 6 cm layers (764 particles): about 2 s of wall time per point on one core.
+TINY_SWAY = """\
+name: tiny three-layer sway
+tank: {length_m: 0.4, height_m: 0.3}
+layers:
+  - {fluid: dichloromethane, depth_m: 0.06}
+  - {fluid: water, depth_m: 0.06}
+  - {fluid: cyclohexane, depth_m: 0.06}
+motion:
+  - {dof: sway, amplitude_m: 0.002, omega_rad_s: 8.0}
+ramp: {periods: 1}
+resolution: {spacing_m: 0.015}
+time: {end_s: 1.5, probe_interval_s: 0.01, snapshot_interval_s: 0.5}
+probes:
+  - {name: FS_left, kind: elevation, x_m: 0.01, interface: free_surface}
+  - {name: CW_left, kind: elevation, x_m: 0.01, interface: cyclohexane/water}
+  - {name: P_bottom, kind: pressure, x_m: 0.01, y_m: 0.02}
+"""
+OMEGAS = ("9.0", "10.0", "11.0")
+
+
+def rows_by_omega(sweep: Path) -> dict[float, dict]:
+    return {row[OMEGA]: row for row in pq.read_table(sweep / "results.parquet").to_pylist()}
+
+
+@pytest.fixture(scope="module")
+def local_sweep(tmp_path_factory) -> Path:
+    """A 3-point sweep of TINY_SWAY on a local cluster of two single-threaded workers."""
+    tmp_path = tmp_path_factory.mktemp("local")
+    (tmp_path / "case.yaml").write_text(TINY_SWAY)
+    result = run_slosh(
+        "sweep", "case.yaml", "--vary", f"{OMEGA}={','.join(OMEGAS)}", "--workers", "2", "--out", "sweep",
+        cwd=tmp_path, timeout=300,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert "3 completed" in result.stderr
+    return tmp_path / "sweep"
+
+
+def test_local_cluster_points_equal_serial_runs(local_sweep):
+    rows = rows_by_omega(local_sweep)
+    assert sorted(rows) == [float(w) for w in OMEGAS]
+    for omega in OMEGAS:
+        row = rows[float(omega)]
+        # Two workers share the cores: half each (one on two cores).
+        assert row["status"] == "completed" and row["threads"] == max(1, len(os.sched_getaffinity(0)) // 2)
+        serial = local_sweep.parent / f"serial-{omega}"
+        result = run_slosh(
+            "run", "case.yaml", "--set", f"{OMEGA}={omega}", "--threads", str(row["threads"]), "--out", serial.name,
+            cwd=local_sweep.parent,
+        )  # fmt: skip
+        assert result.returncode == 0, result.stderr
+        point = local_sweep / "points" / row["point_id"]
+        assert pq.read_table(point / "probes.parquet").equals(pq.read_table(serial / "probes.parquet"))
+        expected = analyze_run(serial)
+        for name, probe in expected["probes"].items():
+            harmonic = probe["first_harmonic"]
+            unit = "m" if probe["unit"] == "m" else "pa"
+            assert row[f"{name}_amplitude_{unit}"] == pytest.approx(harmonic["amplitude"], rel=1e-12, abs=0)
+            assert row[f"{name}_phase_rad"] == pytest.approx(harmonic["phase_rad"], rel=1e-12, abs=1e-12)
+        assert row["excitation_omega_rad_s"] == float(omega)
+
+
+def test_results_carry_the_linear_theory_of_slosh_modes(local_sweep):
+    rows = rows_by_omega(local_sweep)
+    for omega in OMEGAS[::2]:
+        result = run_slosh("modes", "case.yaml", "--set", f"{OMEGA}={omega}", "--json", cwd=local_sweep.parent)
+        assert result.returncode == 0, result.stderr
+        report = json.loads(result.stdout)
+        row = rows[float(omega)]
+        for response in report["response"]:
+            name = response["probe"]
+            assert row[f"{name}_theory_amplitude_m"] == pytest.approx(response["amplitude_m"], rel=1e-12)
+            assert row[f"{name}_theory_phase_rad"] == pytest.approx(math.radians(response["phase_deg"]), rel=1e-12)
+            assert row["theory_damping"] == response["damping"] == 0.01
+        assert {r["probe"] for r in report["response"]} == {"FS_left", "CW_left"}
+        for mode in report["modes"]:
+            assert row[f"omega_n{mode['n']}_b{mode['branch']}_rad_s"] == pytest.approx(mode["omega_rad_s"], rel=1e-12)
+    schema = pq.read_schema(local_sweep / "results.parquet")
+    assert schema.field("FS_left_amplitude_m").metadata[b"unit"] == b"m"
+    assert schema.field("P_bottom_amplitude_pa").metadata[b"unit"] == b"Pa"
+
+
+def test_rao_plot_of_the_sweep(local_sweep):
+    result = run_slosh("plot", str(local_sweep), cwd=local_sweep.parent)
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in (local_sweep / "plots").iterdir()) == ["rao.png"]
+    with Image.open(local_sweep / "plots" / "rao.png") as image:
+        assert image.format == "PNG" and image.width >= 600 and image.height >= 400
+        colours = np.unique(np.asarray(image.convert("RGB")).reshape(-1, 3), axis=0)
+    assert len(colours) > 50
+    refused = run_slosh("plot", str(local_sweep), "--movie", "gif", cwd=local_sweep.parent)
+    assert refused.returncode == 2 and "sweep" in refused.stderr
+
+
+def test_rerun_skips_finished_points(local_sweep):
+    markers = {p: p.stat().st_mtime_ns for p in (local_sweep / "points").glob("*/point.json")}
+    result = run_slosh(
+        "sweep", "case.yaml", "--vary", f"{OMEGA}={','.join(OMEGAS)}", "--out", "sweep", cwd=local_sweep.parent
+    )
+    assert result.returncode == 0, result.stderr
+    assert "(3 finished before)" in result.stderr
+    assert {p: p.stat().st_mtime_ns for p in markers} == markers
+
+
+@pytest.mark.parametrize(
+    ("vary", "words"),
+    [
+        ("motion.0.omega=1.0,2.0", "motion.0.omega"),  # unknown key
+        ("layers.7.depth_m=0.1", "3 items"),  # no such list item
+        (f"{OMEGA}=1.0:2.0", "not a range"),  # a range without its count
+        (f"{OMEGA}=1.0:2.0:1", "not a range"),
+        (f"{OMEGA}=-1.0,2.0", "greater than 0"),  # a value the case refuses
+        (OMEGA, "KEY=SPEC"),
+    ],
+)
+def test_bad_vary_is_one_paragraph_and_exit_2(write_case, tmp_path, vary, words):
+    case = write_case(TINY_SWAY)
+    result = run_slosh("sweep", str(case), "--vary", vary, "--out", "sweep", cwd=tmp_path)
+    assert result.returncode == 2
+    assert words in result.stderr and "--vary" in result.stderr
+    assert "Traceback" not in result.stderr and "\n\n" not in result.stderr.strip()
+    assert not (tmp_path / "sweep").exists()
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def dask_cluster(tmp_path):
+    """A Dask scheduler and two single-threaded workers without nannies (a killed worker stays
+    dead) on loopback, as separate processes; yields (address, workers). The scheduler gives up
+    on a task at the first worker lost with it, so a killed point fails instead of being rerun."""
+    address = f"tcp://127.0.0.1:{free_port()}"
+    env = os.environ | {"DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "0"}
+    quiet = {"cwd": tmp_path, "env": env, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    processes = [
+        subprocess.Popen(
+            [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+             "--port", address.rsplit(":", 1)[1], "--no-dashboard"], **quiet,
+        )
+    ]  # fmt: skip
+    try:
+        for _ in range(2):
+            processes.append(
+                subprocess.Popen(
+                    [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1",
+                     "--no-nanny", "--no-dashboard", "--host", "127.0.0.1"], **quiet,
+                )
+            )  # fmt: skip
+        yield address, processes[1:]
+    finally:
+        for process in processes:
+            process.kill()
+        for process in processes:
+            process.wait(timeout=30)
+
+
+def points_by_state(points: Path) -> tuple[list[Path], list[Path]]:
+    """The run directories of the finished points (with point.json) and of the started ones without it."""
+    runs = [p for p in points.glob("*") if (p / "run.json").is_file()]
+    finished = [p for p in runs if (p / "point.json").is_file()]
+    return finished, [p for p in runs if p not in finished]
+
+
+def test_killed_worker_loses_no_finished_point_and_the_sweep_resumes(dask_cluster, write_case, tmp_path):
+    address, workers = dask_cluster
+    case = write_case(TINY_SWAY)
+    points = tmp_path / "sweep" / "points"
+    argv = [sys.executable, "-m", "slosh", "sweep", str(case), "--vary", f"{OMEGA}=8.0,9.0,10.0,11.0",
+            "--scheduler", address, "--out", "sweep"]  # fmt: skip
+    sweep = subprocess.Popen([*argv, "--workers", "2"], cwd=tmp_path, stderr=subprocess.PIPE, text=True)
+    try:
+        # Kill a worker once a point has finished and both workers are inside a point.
+        deadline = time.monotonic() + 120
+        while not (len(points_by_state(points)[0]) >= 1 and len(points_by_state(points)[1]) == 2):
+            assert time.monotonic() < deadline and sweep.poll() is None, "no moment with one point finished, two running"
+            time.sleep(0.05)
+        finished, running = points_by_state(points)
+        markers = {p: (p / "point.json").read_bytes() for p in finished}
+        os.kill(workers[0].pid, signal.SIGKILL)
+        _, stderr = sweep.communicate(timeout=120)
+    finally:
+        sweep.kill()
+    assert sweep.returncode == 3, stderr
+    statuses = [row["status"] for row in pq.read_table(tmp_path / "sweep" / "results.parquet").to_pylist()]
+    assert "failed" in statuses and statuses.count("completed") >= len(finished)
+    assert all((p / "point.json").read_bytes() == data for p, data in markers.items())
+    killed = [p for p in running if not (p / "point.json").is_file()]
+    assert killed  # the point of the killed worker is not marked finished
+    assert json.loads((killed[0] / "run.json").read_text())["status"] == "running"
+
+    resumed = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert resumed.returncode == 0, resumed.stderr
+    rows = pq.read_table(tmp_path / "sweep" / "results.parquet").to_pylist()
+    assert [row["status"] for row in rows] == ["completed"] * 4
+    assert all((p / "point.json").read_bytes() == data for p, data in markers.items())
+    assert all(json.loads((p / "run.json").read_text())["status"] == "completed" for p in killed)
