@@ -126,15 +126,19 @@ def eigen(s: Stack, k: float) -> tuple[np.ndarray, np.ndarray]:
     return omega2[order], inv.T @ y[:, order]
 
 
+def wave_modes(s: Stack, n: int) -> list[Mode]:
+    """Every branch of wave number n (k = n pi / L), branch 0 first."""
+    out = []
+    omega2, vectors = eigen(s, n * math.pi / s.length_m)
+    for branch, (w2, v) in enumerate(zip(omega2, vectors.T, strict=True)):
+        v = v / v[np.argmax(np.abs(v))]
+        out.append(Mode(n, branch, math.sqrt(w2), dict(zip(s.names, map(float, v), strict=True))))
+    return out
+
+
 def natural_modes(s: Stack, modes: int) -> list[Mode]:
     """Every branch of n = 1..modes, branch 0 first within each n."""
-    out = []
-    for n in range(1, modes + 1):
-        omega2, vectors = eigen(s, n * math.pi / s.length_m)
-        for branch, (w2, v) in enumerate(zip(omega2, vectors.T, strict=True)):
-            v = v / v[np.argmax(np.abs(v))]
-            out.append(Mode(n, branch, math.sqrt(w2), dict(zip(s.names, map(float, v), strict=True))))
-    return out
+    return [mode for n in range(1, modes + 1) for mode in wave_modes(s, n)]
 
 
 def wall_series(n: int, length_m: float) -> float:

@@ -24,6 +24,7 @@ from .kinds import FLUID, KIND_NAMES
 from .motion import TANK_COLUMNS, motion_plan
 from .output import DIAGNOSTICS_STEM, FRAME, VTK_DIR, ProbeLog, drop_snapshots_from, prepare_output, write_run_json, write_snapshot
 from .paraview import ParticleSeries
+from .pre_run import pre_run_report, pre_run_text
 from .probes import ProbeColumn, ProbeSet
 from .progress import Progress
 from .scene import Scene, build_scene
@@ -215,6 +216,7 @@ def _initial_record(case: Case, scene: Scene, tank: dict[str, np.ndarray]) -> di
         "pressure": "gauge, Pa",
         "diagnostic": None,
         "wrong_side": None,
+        "pre_run": pre_run_report(case, scene),
     }
 
 
@@ -251,4 +253,4 @@ def _header(case: Case, record: dict[str, Any], out_dir: Path) -> str:
     line += f", spacing {case.resolution.spacing_m:g} m, until t = {case.time.end_s:g} s -> {out_dir}"
     if record["motion"] is not None:
         line += f"\nmotion: {record['motion']}"
-    return line
+    return f"{line}\n{pre_run_text(record['pre_run'])}"

@@ -82,6 +82,18 @@ class Interface:
     sigma_n_m: float
     sigma_source: str
     bond_number: float  # delta_rho g L^2 / sigma, L the tank length; inf where sigma = 0
+    atwood_number: float  # (rho_b - rho_a) / (rho_a + rho_b) for the name "a/b" (see `atwood_number`)
+
+
+def bond_number(delta_rho_kg_m3: float, gravity_m_s2: float, length_m: float, sigma_n_m: float) -> float:
+    """Bo = delta_rho g L^2 / sigma: gravity over capillarity at the tank's length L; inf where sigma = 0."""
+    return delta_rho_kg_m3 * gravity_m_s2 * length_m**2 / sigma_n_m if sigma_n_m > 0 else math.inf
+
+
+def atwood_number(rho_upper_kg_m3: float, rho_lower_kg_m3: float) -> float:
+    """At = (rho_lower - rho_upper) / (rho_lower + rho_upper): positive for a stable stratification,
+    negative for heavy over light (Rayleigh-Taylor); 1 at a free surface (no air phase is modelled)."""
+    return (rho_lower_kg_m3 - rho_upper_kg_m3) / (rho_lower_kg_m3 + rho_upper_kg_m3)
 
 
 def phase_names(case: Case) -> list[str]:
@@ -143,15 +155,17 @@ def _interface(
     fa, fb = fluids[a], fluids[b]
     sigma, source = pair_tension(case, a, b)
     delta_rho = abs(fa.density_kg_m3 - fb.density_kg_m3)
-    bond = delta_rho * gravity_m_s2 * case.tank.length_m**2 / sigma if sigma > 0 else math.inf
+    name = layer_names.get(frozenset((a, b)), f"{a}/{b}")
+    upper, lower = name.split("/")
     return Interface(
-        name=layer_names.get(frozenset((a, b)), f"{a}/{b}"),
+        name=name,
         phases=indices,
         density_ratio=max(fa.density_kg_m3, fb.density_kg_m3) / min(fa.density_kg_m3, fb.density_kg_m3),
         delta_rho_kg_m3=delta_rho,
         sigma_n_m=sigma,
         sigma_source=source,
-        bond_number=bond,
+        bond_number=bond_number(delta_rho, gravity_m_s2, case.tank.length_m, sigma),
+        atwood_number=atwood_number(fluids[upper].density_kg_m3, fluids[lower].density_kg_m3),
     )
 
 
