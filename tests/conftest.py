@@ -70,3 +70,33 @@ def killed_run(tmp_path_factory) -> Path:
     proc.kill()
     proc.wait(timeout=60)
     return out
+
+
+SWAYING_CASE = """\
+name: swaying tank
+tank: {length_m: 0.2, height_m: 0.2}
+layers:
+  - {fluid: water, depth_m: 0.1}
+resolution: {spacing_m: 0.01}
+time: {end_s: 5.0}
+probes:
+  - {name: P, kind: pressure, x_m: 0.02, y_m: 0.03}
+  - {name: FS, kind: elevation, x_m: 0.02}
+motion:
+  - {dof: sway, amplitude_m: 0.01, omega_rad_s: 8.0, phase_rad: 0.3}
+ramp: {periods: 2}
+"""
+"""Six periods of sway below the first mode (11.9 rad/s), ten particles deep."""
+SWAYING_STEADY_TOLERANCE = 0.2
+"""The steady tolerance of `slosh analyze` for SWAYING_CASE: at ten particles deep, one-period
+first harmonics scatter by up to 12%."""
+
+
+@pytest.fixture(scope="session")
+def swaying_run(tmp_path_factory) -> Path:
+    """The output directory of SWAYING_CASE, run by `slosh run` (about 10 s)."""
+    tmp_path = tmp_path_factory.mktemp("swaying")
+    (tmp_path / "case.yaml").write_text(SWAYING_CASE)
+    result = run_slosh("run", "case.yaml", "--out", "out", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    return tmp_path / "out"

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import re
 import sys
 from importlib import resources
@@ -18,6 +19,7 @@ import yaml
 from ._version import __version__
 from .case import Case, load_case, parse_case
 from .errors import CaseError, OutputError
+from .signals import STEADY_TOLERANCE
 
 EXIT_OK, EXIT_BROKEN, EXIT_INPUT, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -73,7 +75,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _output_commands(commands: argparse._SubParsersAction) -> None:
-    """`slosh plot` and `slosh vtk`: figures and ParaView files of a run directory, finished or not."""
+    """`slosh plot`, `slosh vtk` and `slosh analyze`: figures, ParaView files and probe analysis of a run
+    directory, finished or not."""
 
     def output_command(name: str, help: str) -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help, description=help)
@@ -84,6 +87,30 @@ def _output_commands(commands: argparse._SubParsersAction) -> None:
     plot.add_argument("--every", type=_positive_int, default=1, metavar="N", help="draw every N-th snapshot only")
     plot.add_argument("--movie", choices=("gif", "mp4"), help="also make a movie of the snapshot images")
     output_command("vtk", "write a run's snapshots as ParaView files (.vtu and a .pvd series) into DIR/vtk")
+    analyze = output_command(
+        "analyze",
+        "frequencies, free decay, steady state and first harmonics of a run's probes, also written to "
+        "DIR/analysis.json",
+    )
+    analyze.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    analyze.add_argument(
+        "--steady-tolerance",
+        type=_fraction,
+        default=STEADY_TOLERANCE,
+        metavar="F",
+        help="relative scatter of the one-period first harmonics allowed in the steady state "
+        f"(default {STEADY_TOLERANCE})",
+    )
+
+
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not 0 < value < 1:
+        raise argparse.ArgumentTypeError(f"expected a number between 0 and 1, got {text!r}")
+    return value
 
 
 def _positive_int(text: str) -> int:
@@ -164,10 +191,16 @@ def _run(args: argparse.Namespace, case: Case) -> int:
 
 
 def _output(args: argparse.Namespace) -> int:
-    """`slosh plot` and `slosh vtk`; the plotting and VTK libraries are imported only here."""
+    """`slosh plot`, `slosh vtk` and `slosh analyze`; the plotting and VTK libraries are imported only here."""
     from .output import PLOTS_DIR
     from .rundir import open_run
 
+    if args.command == "analyze":
+        from .analysis import analyze_run
+        from .analysis_report import print_analysis
+
+        print_analysis(analyze_run(args.run_dir, steady_tolerance=args.steady_tolerance), args.json)
+        return EXIT_OK
     run = open_run(args.run_dir)
     if args.command == "vtk":
         from .paraview import convert_run
@@ -186,7 +219,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the `slosh` console script; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
-        if args.command in ("plot", "vtk"):
+        if args.command in ("plot", "vtk", "analyze"):
             return _output(args)
         case = _load(args)
         if args.command == "check":

@@ -160,10 +160,14 @@ def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.n
 
 
 def write_run_json(out_dir: Path, record: dict[str, Any]) -> None:
-    """Write run.json atomically (a reader never sees half a file); non-finite numbers become null."""
-    path = out_dir / RUN_FILE
+    """Write run.json (see `write_json`)."""
+    write_json(out_dir / RUN_FILE, record)
+
+
+def write_json(path: Path, data: dict[str, Any]) -> None:
+    """Write `data` as JSON atomically (a reader never sees half a file); non-finite numbers become null."""
     tmp = path.with_suffix(".json.partial")
-    tmp.write_text(json.dumps(_strict_json(record), indent=2, allow_nan=False) + "\n")
+    tmp.write_text(json.dumps(_strict_json(data), indent=2, allow_nan=False) + "\n")
     os.replace(tmp, path)
 
 

@@ -1,0 +1,146 @@
+"""`slosh analyze`: the probe log of a run directory turned into frequencies, damping and an RAO point.
+
+`analyze_run(run_dir)` returns, and writes to `run_dir/analysis.json` (non-finite numbers null):
+
+    {"excitation": {"dof", "omega_rad_s", "amplitude", "amplitude_unit", "phase_rad", "note"},
+     "steady_tolerance": float,
+     "probes": {name: {"quantity": "elevation" | "pressure", "unit": "m" | "Pa",
+                       "dominant": [{"omega_rad_s", "amplitude"}, ...],
+                       "free_decay": {"omega_rad_s", "damping_ratio", "half_waves"} | None,
+                       "steady_from_s": float | None,
+                       "first_harmonic": {"amplitude", "phase_rad"} | None}}}
+
+The excitation is the case's harmonic motion component A sin(omega t + phase) (sway and heave
+A in m, roll A in deg); with several, the one that forces the liquid most (see
+`excitation`). A probe's first harmonic is x = c + amplitude sin(omega t + phase + phase_rad):
+`phase_rad` in (-pi, pi] is the lead of the probe over the excitation's own phase, the
+convention of `slosh modes`. Front probes are not oscillations and are left out; there is no
+free decay under a harmonic excitation. How each number is measured is in `slosh.signals`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .case import Heave, Roll, Sway
+from .errors import OutputError
+from .modes import GRAVITY_M_S2
+from .output import PARTS_DIR, PROBES_FILE, write_json
+from .rundir import open_run
+from .signals import STEADY_TOLERANCE, dominant_frequencies, free_decay, steady_from, steady_harmonic
+
+ANALYSIS_FILE = "analysis.json"
+MIN_SAMPLES = 16
+"""Fewest probe samples worth analysing: a shorter log resolves no tone."""
+
+HARMONIC_DOFS = {"sway": Sway, "heave": Heave, "roll": Roll}
+ANALYSED_KINDS = {"elevation": "m", "pressure": "Pa"}
+
+
+def analyze_run(run_dir: Path, *, steady_tolerance: float = STEADY_TOLERANCE) -> dict[str, Any]:
+    """Analyse the probe log of the run in `run_dir` (finished or not) and write analysis.json.
+
+    `steady_tolerance` is the relative scatter of the one-period first harmonics allowed in
+    the steady state (`slosh.signals.steady_from`); a coarse run's noisy probes may need more.
+
+    Raises OutputError when `run_dir` is not a run, has no probe samples or too few of them.
+    """
+    run_dir = Path(run_dir)
+    run = open_run(run_dir)
+    if run.probes is None:
+        raise OutputError(f"{run_dir} has no probe log: neither {PROBES_FILE} nor parts in {PARTS_DIR}/")
+    t = run.probes.column("t_s").to_numpy()
+    if t.size < MIN_SAMPLES:
+        raise OutputError(
+            f"{run_dir / PROBES_FILE}: {t.size} probe samples, too short a log to analyse (at least {MIN_SAMPLES})"
+        )
+    case = run.record.get("case") or {}
+    excitation = excitation_of(case.get("motion") or [], (case.get("physics") or {}).get("gravity_m_s2"))
+    kinds = _probe_kinds(run.probes.schema.metadata or {})
+    probes = {
+        name: analyze_probe(t, run.probes.column(name).to_numpy(), kind, excitation, steady_tolerance)
+        for name, kind in kinds.items()
+        if name in run.probes.column_names
+    }
+    report = {"excitation": excitation, "steady_tolerance": steady_tolerance, "probes": probes}
+    write_json(run_dir / ANALYSIS_FILE, report)
+    return report
+
+
+def excitation_of(motion: list[dict[str, Any]], gravity_m_s2: float | None = None) -> dict[str, Any]:
+    """The harmonic component of a resolved case's `motion` that the first harmonics are measured against.
+
+    With several, the one of the largest amplitude in the sense that compares metres with
+    degrees: the acceleration it imposes on the liquid, A omega^2 for sway and heave, g A (A in
+    rad) for roll; `note` then says so. A table or no motion gives nulls.
+    """
+    harmonics = [HARMONIC_DOFS[c["dof"]].model_validate(c) for c in motion if c.get("dof") in HARMONIC_DOFS]
+    has_table = len(harmonics) < len(motion)
+    if not harmonics:
+        note = "the motion is a table: no harmonic excitation" if has_table else "the tank is at rest"
+        return {"dof": None, "omega_rad_s": None, "amplitude": None, "amplitude_unit": None, "phase_rad": None,
+                "note": note}  # fmt: skip
+    g = gravity_m_s2 or GRAVITY_M_S2
+    chosen = max(harmonics, key=lambda c: _forcing_m_s2(c, g))
+    notes = []
+    if len(harmonics) > 1:
+        notes.append(f"the strongest of {len(harmonics)} harmonic components (by imposed acceleration)")
+    if has_table:
+        notes.append("the table's motion is not analysed")
+    if isinstance(chosen, Roll):
+        amplitude, unit = chosen.amplitude_deg or math.degrees(chosen.amplitude_rad), "deg"
+    else:
+        amplitude, unit = chosen.amplitude_m, "m"
+    return {"dof": chosen.dof, "omega_rad_s": chosen.omega, "amplitude": amplitude, "amplitude_unit": unit,
+            "phase_rad": chosen.phase_rad, "note": "; ".join(notes) or None}  # fmt: skip
+
+
+def analyze_probe(
+    t: np.ndarray, x: np.ndarray, quantity: str, excitation: dict[str, Any], steady_tolerance: float
+) -> dict[str, Any]:
+    """One probe's entry of the report (see the module docstring).
+
+    Under a harmonic excitation there is no free decay: a decreasing stretch is a beat or a
+    transient on top of the forced response.
+    """
+    omega = excitation["omega_rad_s"]
+    steady = first = decay = None
+    if omega is None:
+        decay = free_decay(t, x)
+    else:
+        steady = steady_from(t, x, omega, steady_tolerance)
+    if steady is not None:
+        fit = steady_harmonic(t, x, omega, steady)
+        first = {"amplitude": fit.amplitude, "phase_rad": _wrapped(fit.phase_rad - excitation["phase_rad"])}
+    return {
+        "quantity": quantity,
+        "unit": ANALYSED_KINDS[quantity],
+        "dominant": [{"omega_rad_s": p.omega_rad_s, "amplitude": p.amplitude} for p in dominant_frequencies(t, x)],
+        "free_decay": None if decay is None else asdict(decay),
+        "steady_from_s": steady,
+        "first_harmonic": first,
+    }
+
+
+def _forcing_m_s2(component: Sway | Heave | Roll, g: float) -> float:
+    if isinstance(component, Roll):
+        return g * (component.amplitude_rad or math.radians(component.amplitude_deg))
+    return component.amplitude_m * component.omega**2
+
+
+def _probe_kinds(metadata: dict[bytes, bytes]) -> dict[str, str]:
+    """Name -> kind of the elevation and pressure probes, from the probe log's metadata."""
+    described = json.loads(metadata.get(b"probes", b"{}"))
+    return {name: d["kind"] for name, d in described.items() if d.get("kind") in ANALYSED_KINDS}
+
+
+def _wrapped(angle: float) -> float:
+    """The angle in (-pi, pi]."""
+    wrapped = math.remainder(angle, 2 * math.pi)
+    return math.pi if wrapped == -math.pi else wrapped

@@ -1,0 +1,177 @@
+"""`slosh analyze`: frequencies, decay, steady state and first harmonics of synthetic probe logs with known
+signals, the refusals, and one real run through the command."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import SWAYING_STEADY_TOLERANCE, run_slosh
+
+from slosh.analysis import ANALYSIS_FILE, analyze_run, excitation_of
+from slosh.output import ProbeLog, write_run_json
+from slosh.probes import ProbeColumn
+from slosh.signals import STEADY_TOLERANCE
+
+DT = 0.01  # s, the default probe interval
+RNG = np.random.default_rng(5)
+
+
+def synthetic_run(out: Path, t: np.ndarray, signals: dict[str, tuple[str, np.ndarray]], motion: list[dict]) -> Path:
+    """A run directory holding `signals` (name -> (probe kind, samples)) as its probe log, written by the
+    solver's own writer, and a run.json whose case has `motion` (resolved-case form)."""
+    out.mkdir(parents=True)
+    units = {"elevation": "m", "pressure": "Pa"}
+    columns = [ProbeColumn(name, units[kind], {"name": name, "kind": kind}) for name, (kind, _) in signals.items()]
+    write_run_json(out, {"status": "completed", "case": {"name": "synthetic", "motion": motion}})
+    log = ProbeLog(out, columns, case_text="", motion="synthetic")
+    for k, tk in enumerate(t):
+        log.add(float(tk), [float(x[k]) for _, x in signals.values()])
+    log.merge()
+    return out
+
+
+def sway(amplitude_m: float, omega: float, phase: float = 0.0) -> dict:
+    return {"dof": "sway", "amplitude_m": amplitude_m, "omega_rad_s": omega, "frequency_hz": None, "phase_rad": phase}
+
+
+def test_free_decay_frequency_and_damping(tmp_path):
+    """A released wave c + A e^(-zeta w t) cos(w_d t), with 2% noise: omega_d within 0.5%, zeta within 5%."""
+    omega_n, zeta = 5.38, 0.02
+    omega_d = omega_n * math.sqrt(1 - zeta**2)
+    t = np.arange(0, 20, DT)
+    decay = np.exp(-zeta * omega_n * t) * np.cos(omega_d * t)
+    noise = RNG.normal(0, 0.02, t.size)
+    run = synthetic_run(
+        tmp_path / "run", t,
+        {"FS": ("elevation", 0.01 * (decay + noise)), "P": ("pressure", 980.0 + 50.0 * (decay + noise))},
+        motion=[],
+    )  # fmt: skip
+    report = analyze_run(run)
+    assert report["excitation"] == {
+        "dof": None, "omega_rad_s": None, "amplitude": None, "amplitude_unit": None, "phase_rad": None,
+        "note": "the tank is at rest",
+    }  # fmt: skip
+    for name in ("FS", "P"):
+        probe = report["probes"][name]
+        assert probe["free_decay"]["omega_rad_s"] == pytest.approx(omega_d, rel=0.005)
+        assert probe["free_decay"]["damping_ratio"] == pytest.approx(zeta, rel=0.05)
+        assert probe["dominant"][0]["omega_rad_s"] == pytest.approx(omega_d, rel=0.01)
+        assert probe["steady_from_s"] is None and probe["first_harmonic"] is None
+    assert report["probes"]["P"]["unit"] == "Pa" and report["probes"]["FS"]["quantity"] == "elevation"
+    assert json.loads((run / ANALYSIS_FILE).read_text()) == report
+
+
+def test_forced_response_amplitude_and_phase_after_a_ramp_and_a_transient(tmp_path):
+    """a r(t) sin(w t + phase_e + phi) + a decaying free oscillation: a within 1%, phi within 0.02 rad."""
+    omega, phase_e, a, phi = 3.62, 0.4, 0.012, -2.5
+    t = np.arange(0, 30, DT)
+    ramp_s = 2 * (2 * math.pi / omega)
+    ramp = np.where(t < ramp_s, (1 - np.cos(np.pi * t / ramp_s)) / 2, 1.0)
+    forced = ramp * np.sin(omega * t + phase_e + phi)
+    transient = np.exp(-0.02 * 5.38 * t) * np.sin(5.38 * t)
+    noise = RNG.normal(0, 0.02, t.size)
+    run = synthetic_run(
+        tmp_path / "run", t,
+        {"FS": ("elevation", a * (forced + 0.5 * transient + noise)), "P": ("pressure", 500.0 + 40.0 * forced)},
+        motion=[sway(0.01, omega, phase_e)],
+    )  # fmt: skip
+    report = analyze_run(run)
+    assert report["excitation"] == {
+        "dof": "sway", "omega_rad_s": omega, "amplitude": 0.01, "amplitude_unit": "m", "phase_rad": phase_e,
+        "note": None,
+    }  # fmt: skip
+    # The free oscillation decays slowly (zeta 0.02): the first harmonic is read once it has faded.
+    fs = report["probes"]["FS"]
+    assert fs["first_harmonic"]["amplitude"] == pytest.approx(a, rel=0.01)
+    assert fs["first_harmonic"]["phase_rad"] == pytest.approx(phi, abs=0.02)
+    assert fs["free_decay"] is None  # forced, not a decay
+    assert [d["omega_rad_s"] for d in fs["dominant"][:2]] == pytest.approx([omega, 5.38], rel=0.01)
+    p = report["probes"]["P"]
+    assert p["steady_from_s"] == pytest.approx(ramp_s, abs=2 * math.pi / omega)
+    assert p["first_harmonic"]["amplitude"] == pytest.approx(40.0, rel=1e-3)
+    assert p["first_harmonic"]["phase_rad"] == pytest.approx(phi, abs=1e-3)
+
+
+def test_two_tones_are_both_dominant(tmp_path):
+    t = np.arange(0, 25, DT)
+    x = 0.004 * np.sin(5.38 * t + 1.0) + 0.010 * np.sin(1.87 * t)
+    report = analyze_run(synthetic_run(tmp_path / "run", t, {"FS": ("elevation", x)}, motion=[]))
+    dominant = report["probes"]["FS"]["dominant"]
+    assert [d["omega_rad_s"] for d in dominant] == pytest.approx([1.87, 5.38], rel=0.01)
+    assert [d["amplitude"] for d in dominant] == pytest.approx([0.010, 0.004], rel=0.02)
+    assert report["probes"]["FS"]["free_decay"] is None
+
+
+@pytest.mark.parametrize("tau", [1.0, 3.0])
+def test_steady_state_starts_once_the_transient_has_died(tmp_path, tau):
+    """Steady from when a transient B e^(-t/tau) has died to about the tolerance: at most 2x it then,
+    and not later than when it is a quarter of it."""
+    omega, a = 3.62, 0.01
+    t = np.arange(0, 30, DT)
+    x = a * np.sin(omega * t) + a * np.exp(-t / tau) * np.sin(5.38 * t)
+    run = synthetic_run(tmp_path / "run", t, {"FS": ("elevation", x)}, motion=[sway(0.01, omega)])
+    steady = analyze_run(run)["probes"]["FS"]["steady_from_s"]
+    assert math.exp(-steady / tau) <= 2 * STEADY_TOLERANCE
+    assert steady <= -tau * math.log(STEADY_TOLERANCE / 4)
+
+
+def test_a_growing_response_is_never_steady(tmp_path):
+    t = np.arange(0, 20, DT)
+    x = 0.01 * (t / 20) * np.sin(3.0 * t)  # resonance without damping
+    probe = analyze_run(synthetic_run(tmp_path / "run", t, {"FS": ("elevation", x)}, [sway(0.01, 3.0)]))["probes"]["FS"]
+    assert probe["steady_from_s"] is None and probe["first_harmonic"] is None and probe["free_decay"] is None
+
+
+def test_the_strongest_of_several_components_is_the_excitation():
+    roll = {"dof": "roll", "amplitude_deg": 1.0, "amplitude_rad": None, "omega_rad_s": 1.83, "frequency_hz": None,
+            "phase_rad": 0.2, "center_m": [0.285, 0.0]}  # fmt: skip
+    # g * 1 deg = 0.171 m/s^2 against 0.01 m * 3.62^2 = 0.131 m/s^2
+    e = excitation_of([sway(0.01, 3.62), roll])
+    chosen = (e["dof"], e["amplitude"], e["amplitude_unit"], e["omega_rad_s"], e["phase_rad"])
+    assert chosen == ("roll", 1.0, "deg", 1.83, 0.2)
+    assert "strongest of 2" in e["note"]
+    assert excitation_of([sway(0.01, 1.0), sway(0.005, 4.0)])["amplitude"] == 0.005  # 0.08 m/s^2 beats 0.01
+    table = excitation_of([{"dof": "table", "file": "motion.csv", "center_m": None}])
+    assert table["omega_rad_s"] is None and "table" in table["note"]
+
+
+def test_bad_run_directories_exit_with_2(tmp_path):
+    short = synthetic_run(tmp_path / "short", np.arange(0, 0.1, DT), {"FS": ("elevation", np.zeros(10))}, [])
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    write_run_json(empty, {"status": "running", "case": {}})
+    for target, reason in (
+        (tmp_path / "missing", "is not a slosh run directory"),
+        (empty, "has no probe log"),
+        (short, "too short a log"),
+    ):
+        result = run_slosh("analyze", str(target), cwd=tmp_path)
+        assert result.returncode == 2, result.stderr
+        assert reason in result.stderr and "Traceback" not in result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_analyze_a_real_run_through_the_command(swaying_run):
+    tolerance = str(SWAYING_STEADY_TOLERANCE)
+    table = run_slosh("analyze", str(swaying_run), "--steady-tolerance", tolerance, cwd=swaying_run.parent)
+    assert table.returncode == 0, table.stderr
+    assert "excitation: sway 0.01 m sin(8 t + 0.3)" in table.stdout
+    assert all(name in table.stdout for name in ("FS", "P"))
+    as_json = run_slosh("analyze", str(swaying_run), "--json", "--steady-tolerance", tolerance, cwd=swaying_run.parent)
+    assert as_json.returncode == 0, as_json.stderr
+    report = json.loads(as_json.stdout)
+    assert report == json.loads((swaying_run / ANALYSIS_FILE).read_text())
+    assert report["excitation"]["omega_rad_s"] == 8.0 and report["steady_tolerance"] == SWAYING_STEADY_TOLERANCE
+    for name, quantity, unit in (("P", "pressure", "Pa"), ("FS", "elevation", "m")):
+        probe = report["probes"][name]
+        assert (probe["quantity"], probe["unit"]) == (quantity, unit)
+        assert probe["dominant"][0]["omega_rad_s"] == pytest.approx(8.0, rel=0.03)
+        # Below the first mode the liquid follows the body force -D'' in the tank frame: it piles
+        # up at the right wall when the tank is furthest right, so the left wall reads half a
+        # period out of phase with the displacement.
+        assert abs(probe["first_harmonic"]["phase_rad"]) > 0.8 * math.pi
+        assert probe["free_decay"] is None
