@@ -27,11 +27,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from pydantic import ValidationError
 
 from .case import Heave, Roll, Sway
 from .errors import OutputError
 from .modes import GRAVITY_M_S2
-from .output import PARTS_DIR, PROBES_FILE, write_json
+from .output import PARTS_DIR, PROBES_FILE, RUN_FILE, write_json
 from .rundir import open_run
 from .signals import STEADY_TOLERANCE, dominant_frequencies, free_decay, steady_from, steady_harmonic
 
@@ -78,9 +79,14 @@ def excitation_of(motion: list[dict[str, Any]], gravity_m_s2: float | None = Non
 
     With several, the one of the largest amplitude in the sense that compares metres with
     degrees: the acceleration it imposes on the liquid, A omega^2 for sway and heave, g A (A in
-    rad) for roll; `note` then says so. A table or no motion gives nulls.
+    rad) for roll; `note` then says so. A table or no motion gives nulls. Raises OutputError
+    for components this version cannot read.
     """
-    harmonics = [HARMONIC_DOFS[c["dof"]].model_validate(c) for c in motion if c.get("dof") in HARMONIC_DOFS]
+    try:
+        harmonics = [HARMONIC_DOFS[c["dof"]].model_validate(c) for c in motion if c.get("dof") in HARMONIC_DOFS]
+    except ValidationError as e:
+        reason = e.errors()[0]["msg"].removeprefix("Value error, ")
+        raise OutputError(f"the case's motion in {RUN_FILE} is not one this slosh reads: {reason}") from None
     has_table = len(harmonics) < len(motion)
     if not harmonics:
         note = "the motion is a table: no harmonic excitation" if has_table else "the tank is at rest"
