@@ -12,7 +12,7 @@
 
 The excitation is the case's harmonic motion component A sin(omega t + phase) (sway and heave
 A in m, roll A in deg); with several, the one that forces the liquid most (see
-`excitation`). A probe's first harmonic is x = c + amplitude sin(omega t + phase + phase_rad):
+`excitation_of`). A probe's first harmonic is x = c + amplitude sin(omega t + phase + phase_rad):
 `phase_rad` in (-pi, pi] is the lead of the probe over the excitation's own phase, the
 convention of `slosh modes`. Front probes are not oscillations and are left out; there is no
 free decay under a harmonic excitation. How each number is measured is in `slosh.signals`.
