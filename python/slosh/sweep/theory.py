@@ -1,8 +1,9 @@
 """The linear theory of a sweep's point (`slosh.modes`): natural frequencies and the steady response
 of each layer-interface elevation probe to the excitation, per unit excitation amplitude.
 
-The excitation is the case's first sway or roll component; a roll's amplitude is counted in
-degrees, a sway's in metres, as the first-harmonic analysis counts them.
+The excitation is the component that `slosh.analysis` measures the first harmonics against;
+a roll's amplitude is counted in degrees, a sway's in metres, as the analysis counts them, and
+phases are the lead over the excitation's own phase in both.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..analysis import excitation_of
 from ..case import Case, Roll, Sway
 from ..errors import CaseError
 from ..modes import DEFAULT_DAMPING, natural_modes, probe_responses, stack
@@ -31,8 +33,13 @@ class Theory:
 
 
 def excitation(case: Case) -> Sway | Roll | None:
-    """The component a sweep's response is read against: the first sway or roll, None if there is none."""
-    return next((c for c in case.motion if isinstance(c, (Sway, Roll))), None)
+    """The component a sweep's response is read against (`excitation_of`), None unless it is a sway or
+    a roll (linear theory has no response to heave)."""
+    chosen = excitation_of(case.resolved()["motion"], case.physics.gravity_m_s2)
+    return next(
+        (c for c in case.motion if isinstance(c, (Sway, Roll)) and (c.dof, c.omega) == (chosen["dof"], chosen["omega_rad_s"])),
+        None,
+    )
 
 
 def unit_amplitude(component: Sway | Roll) -> float:
