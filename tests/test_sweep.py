@@ -23,25 +23,31 @@ from PIL import Image
 from slosh.analysis import analyze_run
 
 OMEGA = "motion.0.omega_rad_s"
-# Three coarse 6 cm layers (764 particles): about 2 s of wall time per point on one core.
+# Three coarse 6 cm layers (764 particles), about 4 s of wall time per point on one core. The
+# liquids are as viscous as syrup so that the transient dies within the ramp and the probes are
+# steady (to the analysis's 5%) from t = 0.9 to 1.4 s: the first harmonics have three periods.
 TINY_SWAY = """\
 name: tiny three-layer sway
 tank: {length_m: 0.4, height_m: 0.3}
+fluids:
+  light: {density_kg_m3: 800.0, viscosity_pa_s: 10.0, surface_tension_n_m: 0.0}
+  middle: {density_kg_m3: 1000.0, viscosity_pa_s: 10.0, surface_tension_n_m: 0.0}
+  heavy: {density_kg_m3: 1300.0, viscosity_pa_s: 10.0, surface_tension_n_m: 0.0}
 layers:
-  - {fluid: dichloromethane, depth_m: 0.06}
-  - {fluid: water, depth_m: 0.06}
-  - {fluid: cyclohexane, depth_m: 0.06}
+  - {fluid: heavy, depth_m: 0.06}
+  - {fluid: middle, depth_m: 0.06}
+  - {fluid: light, depth_m: 0.06}
 motion:
-  - {dof: sway, amplitude_m: 0.002, omega_rad_s: 8.0}
+  - {dof: sway, amplitude_m: 0.005, omega_rad_s: 14.0}
 ramp: {periods: 1}
 resolution: {spacing_m: 0.015}
-time: {end_s: 1.5, probe_interval_s: 0.01, snapshot_interval_s: 0.5}
+time: {end_s: 3.0, probe_interval_s: 0.01, snapshot_interval_s: 0.5}
 probes:
   - {name: FS_left, kind: elevation, x_m: 0.01, interface: free_surface}
-  - {name: CW_left, kind: elevation, x_m: 0.01, interface: cyclohexane/water}
+  - {name: ML_left, kind: elevation, x_m: 0.01, interface: light/middle}
   - {name: P_bottom, kind: pressure, x_m: 0.01, y_m: 0.02}
 """
-OMEGAS = ("9.0", "10.0", "11.0")
+OMEGAS = ("13.0", "14.0", "15.0")
 
 
 def rows_by_omega(sweep: Path) -> dict[float, dict]:
@@ -78,8 +84,10 @@ def test_local_cluster_points_equal_serial_runs(local_sweep):
         point = local_sweep / "points" / row["point_id"]
         assert pq.read_table(point / "probes.parquet").equals(pq.read_table(serial / "probes.parquet"))
         expected = analyze_run(serial)
+        assert sorted(expected["probes"]) == ["FS_left", "ML_left", "P_bottom"]
         for name, probe in expected["probes"].items():
             harmonic = probe["first_harmonic"]
+            assert harmonic is not None and harmonic["amplitude"] > 0
             unit = "m" if probe["unit"] == "m" else "pa"
             assert row[f"{name}_amplitude_{unit}"] == pytest.approx(harmonic["amplitude"], rel=1e-12, abs=0)
             assert row[f"{name}_phase_rad"] == pytest.approx(harmonic["phase_rad"], rel=1e-12, abs=1e-12)
@@ -98,7 +106,7 @@ def test_results_carry_the_linear_theory_of_slosh_modes(local_sweep):
             assert row[f"{name}_theory_amplitude_m"] == pytest.approx(response["amplitude_m"], rel=1e-12)
             assert row[f"{name}_theory_phase_rad"] == pytest.approx(math.radians(response["phase_deg"]), rel=1e-12)
             assert row["theory_damping"] == response["damping"] == 0.01
-        assert {r["probe"] for r in report["response"]} == {"FS_left", "CW_left"}
+        assert {r["probe"] for r in report["response"]} == {"FS_left", "ML_left"}
         for mode in report["modes"]:
             assert row[f"omega_n{mode['n']}_b{mode['branch']}_rad_s"] == pytest.approx(mode["omega_rad_s"], rel=1e-12)
     schema = pq.read_schema(local_sweep / "results.parquet")
@@ -195,7 +203,7 @@ def test_killed_worker_loses_no_finished_point_and_the_sweep_resumes(dask_cluste
     address, workers = dask_cluster
     case = write_case(TINY_SWAY)
     points = tmp_path / "sweep" / "points"
-    argv = [sys.executable, "-m", "slosh", "sweep", str(case), "--vary", f"{OMEGA}=8.0,9.0,10.0,11.0",
+    argv = [sys.executable, "-m", "slosh", "sweep", str(case), "--vary", f"{OMEGA}=12.0,13.0,14.0,15.0",
             "--scheduler", address, "--out", "sweep"]  # fmt: skip
     sweep = subprocess.Popen([*argv, "--workers", "2"], cwd=tmp_path, stderr=subprocess.PIPE, text=True)
     try:
