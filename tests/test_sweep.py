@@ -21,6 +21,7 @@ from conftest import run_slosh
 from PIL import Image
 
 from slosh.analysis import analyze_run
+from slosh.sweep.cluster import available_cores
 
 OMEGA = "motion.0.omega_rad_s"
 # Three coarse 6 cm layers (764 particles), about 4 s of wall time per point on one core. The
@@ -74,7 +75,7 @@ def test_local_cluster_points_equal_serial_runs(local_sweep):
     for omega in OMEGAS:
         row = rows[float(omega)]
         # Two workers share the cores: half each (one on two cores).
-        assert row["status"] == "completed" and row["threads"] == max(1, len(os.sched_getaffinity(0)) // 2)
+        assert row["status"] == "completed" and row["threads"] == max(1, available_cores() // 2)
         serial = local_sweep.parent / f"serial-{omega}"
         result = run_slosh(
             "run", "case.yaml", "--set", f"{OMEGA}={omega}", "--threads", str(row["threads"]), "--out", serial.name,
@@ -210,7 +211,7 @@ def test_killed_worker_loses_no_finished_point_and_the_sweep_resumes(dask_cluste
         # Kill a worker once a point has finished and both workers are inside a point.
         deadline = time.monotonic() + 120
         while not (len(points_by_state(points)[0]) >= 1 and len(points_by_state(points)[1]) == 2):
-            assert time.monotonic() < deadline and sweep.poll() is None, "no moment with one point finished, two running"
+            assert time.monotonic() < deadline and sweep.poll() is None, "never one point finished and two running"
             time.sleep(0.05)
         finished, running = points_by_state(points)
         markers = {p: (p / "point.json").read_bytes() for p in finished}

@@ -104,6 +104,7 @@ def _sweep_command(sweep: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help="sweep directory (default sweeps/<case name>); an earlier sweep of the case there is resumed",
     )
+    _steady_tolerance_option(sweep)
 
 
 def _output_commands(commands: argparse._SubParsersAction) -> None:
@@ -129,7 +130,12 @@ def _output_commands(commands: argparse._SubParsersAction) -> None:
         "DIR/analysis.json",
     )
     analyze.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    analyze.add_argument(
+    _steady_tolerance_option(analyze)
+
+
+def _steady_tolerance_option(sub: argparse.ArgumentParser) -> None:
+    """`--steady-tolerance F` of the probe analysis (`slosh analyze`, and of every point of `slosh sweep`)."""
+    sub.add_argument(
         "--steady-tolerance",
         type=_fraction,
         default=STEADY_TOLERANCE,
@@ -272,7 +278,7 @@ def _sweep(args: argparse.Namespace, base: Case) -> int:
 
     axes = [parse_vary(text, base.source) for text in args.vary]
     out_dir = args.out if args.out is not None else Path("sweeps") / _slug(base.name)
-    result = run_sweep(base, axes, out_dir, args.scheduler, args.workers)
+    result = run_sweep(base, axes, out_dir, args.scheduler, args.workers, args.steady_tolerance)
     counts = ", ".join(f"{n} {status}" for status, n in sorted(result.statuses.items()))
     print(f"sweep: {counts} ({result.skipped} finished before); results in {result.results}", file=sys.stderr)
     if set(result.statuses) == {"completed"}:

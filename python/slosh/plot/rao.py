@@ -37,7 +37,7 @@ def plot_rao(results: pa.Table, record: dict[str, Any], title: str, out_dir: Pat
     probes = [p for p in cases[0].probes if isinstance(p, (ElevationProbe, PressureProbe))]
     component = excitation(cases[0])
     if component is None or not probes:
-        raise OutputError("the sweep's case has no sway or roll excitation and elevation or pressure probe: no RAO")
+        raise OutputError("the sweep's case has no sway or roll excitation, or no elevation or pressure probe: no RAO")
     families = _families(record, rows, cases)
     columns = 2 if len(probes) > 1 else 1
     panel_rows = math.ceil(len(probes) / columns)
@@ -45,8 +45,8 @@ def plot_rao(results: pa.Table, record: dict[str, Any], title: str, out_dir: Pat
     excitation_unit = "m" if component.dof == "sway" else "deg"
     for k, probe in enumerate(probes):
         axes = figure.add_subplot(panel_rows, columns, k + 1)
-        for colour, (label, members) in zip(_colours(), families.items(), strict=False):
-            _draw_family(axes, probe, label, members, colour)
+        for k_family, (label, members) in enumerate(families.items()):
+            _draw_family(axes, probe, label, members, f"C{k_family % 10}")  # matplotlib's colour cycle
         where = f"{probe.interface}, " if isinstance(probe, ElevationProbe) else ""
         axes.set(
             xlabel="omega (rad/s)",
@@ -74,7 +74,9 @@ def _families(record: dict[str, Any], rows: list[dict[str, Any]], cases: list[Ca
     return families
 
 
-def _draw_family(axes: Any, probe: ElevationProbe | PressureProbe, label: str, members: list[Member], colour: str) -> None:
+def _draw_family(
+    axes: Any, probe: ElevationProbe | PressureProbe, label: str, members: list[Member], colour: str
+) -> None:
     """The family's simulated points, its linear-theory line and its natural frequencies in range."""
     omegas = np.array([excitation(case).omega for _, case in members])
     width = max(omegas.max() - omegas.min(), 0.5 * omegas.mean())
@@ -101,7 +103,3 @@ def _draw_family(axes: Any, probe: ElevationProbe | PressureProbe, label: str, m
                 axes.annotate(f"n={n} b={b}", (omega, 1), xycoords=("data", "axes fraction"), fontsize="x-small",
                               rotation=90, va="top", ha="right", color=colour)  # fmt: skip
             b += 1
-
-
-def _colours() -> list[str]:
-    return [f"C{k}" for k in range(10)]

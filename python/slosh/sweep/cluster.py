@@ -17,7 +17,7 @@ from typing import Any
 
 from ..errors import ClusterError
 from .plan import Point
-from .point import run_point
+from .point import PointSettings, run_point
 from .progress import SweepProgress
 from .store import point_dir
 
@@ -78,7 +78,7 @@ def threads_per_point(client: Any) -> int:
 
 
 def run_points(
-    client: Any, points: list[Point], out_dir: Path, threads: int, progress: SweepProgress, already: int
+    client: Any, points: list[Point], out_dir: Path, settings: PointSettings, progress: SweepProgress, already: int
 ) -> dict[str, str]:
     """Run `points` (none of them finished yet), each into its run directory; returns the error of
     each point that failed, by id. `already` points of the sweep were finished before."""
@@ -88,7 +88,7 @@ def run_points(
     token = uuid.uuid4().hex[:8]
     futures = {
         client.submit(
-            run_point, p.case, str(point_dir(out_dir, p.id)), p.id, p.parameters, threads,
+            run_point, p.case, str(point_dir(out_dir, p.id)), p.id, p.parameters, settings,
             key=f"slosh-point-{p.id}-{token}", pure=False,
         ): p
         for p in points

@@ -81,7 +81,8 @@ def _columns(base: Case, keys: list[str], theory: Theory | None) -> list[Column]
         if isinstance(probe, (ElevationProbe, PressureProbe)):
             unit = PROBE_UNITS[probe.kind]
             names = probe_columns(probe.name, unit)
-            columns += [(names["amplitude"], real, unit), (names["phase_rad"], real, "rad"), (names["steady_from_s"], real, "s")]
+            columns += [(names["amplitude"], real, unit), (names["phase_rad"], real, "rad")]
+            columns.append((names["steady_from_s"], real, "s"))
     if theory is not None:
         for probe in theory.response:
             amplitude, phase = theory_columns(probe)

@@ -7,10 +7,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..case import Case
+from ..signals import STEADY_TOLERANCE
 from .cluster import connect, run_points, threads_per_point
 from .dataset import results_table, write_results
 from .grid import Axis
 from .plan import plan_points
+from .point import PointSettings
 from .progress import SweepProgress
 from .store import open_sweep, point_dir, read_finished, sweep_record
 
@@ -26,9 +28,17 @@ class SweepResult:
     results: Path
 
 
-def run_sweep(base: Case, axes: list[Axis], out_dir: Path, scheduler: str | None, workers: int | None) -> SweepResult:
+def run_sweep(
+    base: Case,
+    axes: list[Axis],
+    out_dir: Path,
+    scheduler: str | None,
+    workers: int | None,
+    steady_tolerance: float = STEADY_TOLERANCE,
+) -> SweepResult:
     """Run every point of the grid of `axes` over `base` that is not finished in `out_dir`, on a new
-    local cluster or on `scheduler`, then write results.parquet (also when interrupted).
+    local cluster or on `scheduler`, then write results.parquet (also when interrupted). Each
+    point's probes are analysed with `steady_tolerance` (see `slosh.analysis.analyze_run`).
 
     Raises CaseError for a bad axis or point (before anything runs) and ClusterError when no
     cluster can be had. The solver threads of a point are `base.solver.threads` where set.
@@ -43,7 +53,8 @@ def run_sweep(base: Case, axes: list[Axis], out_dir: Path, scheduler: str | None
         if todo:
             with connect(scheduler, workers, len(todo)) as client, SweepProgress(len(points), skipped) as progress:
                 threads = base.solver.threads if base.solver.threads is not None else threads_per_point(client)
-                failures = run_points(client, todo, out_dir, threads, progress, skipped)
+                settings = PointSettings(threads, steady_tolerance)
+                failures = run_points(client, todo, out_dir, settings, progress, skipped)
     finally:
         table = results_table(record, points, out_dir, failures)
         results = write_results(out_dir, table)

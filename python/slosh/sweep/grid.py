@@ -47,7 +47,8 @@ def _list(spec: str, where: str, source: str) -> tuple[Any, ...]:
     try:
         loaded = yaml.safe_load(spec if spec.startswith("[") else f"[{spec}]")
     except yaml.YAMLError as e:
-        raise CaseError(source, [(where, f"the values are not valid YAML ({getattr(e, 'problem', e)}); {SPEC_HELP}")])
+        problem = getattr(e, "problem", e)
+        raise CaseError(source, [(where, f"the values are not valid YAML ({problem}); {SPEC_HELP}")]) from None
     if not isinstance(loaded, list) or not loaded or any(isinstance(v, (list, dict)) or v is None for v in loaded):
         raise CaseError(source, [(where, SPEC_HELP)])
     return tuple(loaded)

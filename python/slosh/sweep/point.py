@@ -5,6 +5,7 @@ This module is what a worker imports: it needs slosh, not Dask.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -18,8 +19,19 @@ FINAL_STATUSES = ("completed", "diverged")
 threads (bitwise), so it is finished too; anything else is a failure to run again."""
 
 
-def run_point(case: Case, run_dir: str, point_id: str, parameters: dict[str, Any], threads: int) -> dict[str, Any]:
-    """Run `case` on `threads` solver threads into `run_dir`, write its point.json and return it.
+@dataclass(frozen=True)
+class PointSettings:
+    """How every point of a sweep runs: its solver threads, and the relative scatter of the
+    one-period first harmonics that the analysis allows in a steady state."""
+
+    threads: int
+    steady_tolerance: float
+
+
+def run_point(
+    case: Case, run_dir: str, point_id: str, parameters: dict[str, Any], settings: PointSettings
+) -> dict[str, Any]:
+    """Run `case` with `settings` into `run_dir`, write its point.json and return it.
 
     Raises RuntimeError when the run ends otherwise than completed or diverged, so the point
     counts as failed and is run again by the next sweep. A point already finished is not run
@@ -29,7 +41,7 @@ def run_point(case: Case, run_dir: str, point_id: str, parameters: dict[str, Any
     finished = read_finished(Path(run_dir))
     if finished is not None:
         return finished
-    solver = case.solver.model_copy(update={"threads": threads})
+    solver = case.solver.model_copy(update={"threads": settings.threads})
     result = run(case.model_copy(update={"solver": solver}), run_dir, progress=False)
     if result.status not in FINAL_STATUSES:
         raise RuntimeError(f"the run ended {result.status}")
@@ -38,8 +50,8 @@ def run_point(case: Case, run_dir: str, point_id: str, parameters: dict[str, Any
         "parameters": parameters,
         "status": result.status,
         "wall_s": result.record["wall_s"],
-        "threads": threads,
-        "analysis": analyze_run(Path(run_dir)),
+        "threads": settings.threads,
+        "analysis": analyze_run(Path(run_dir), steady_tolerance=settings.steady_tolerance),
     }
     mark_finished(Path(run_dir), summary)
     return summary

@@ -36,10 +36,8 @@ def excitation(case: Case) -> Sway | Roll | None:
     """The component a sweep's response is read against (`excitation_of`), None unless it is a sway or
     a roll (linear theory has no response to heave)."""
     chosen = excitation_of(case.resolved()["motion"], case.physics.gravity_m_s2)
-    return next(
-        (c for c in case.motion if isinstance(c, (Sway, Roll)) and (c.dof, c.omega) == (chosen["dof"], chosen["omega_rad_s"])),
-        None,
-    )
+    key = (chosen["dof"], chosen["omega_rad_s"])
+    return next((c for c in case.motion if isinstance(c, (Sway, Roll)) and (c.dof, c.omega) == key), None)
 
 
 def unit_amplitude(component: Sway | Roll) -> float:
