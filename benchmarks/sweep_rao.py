@@ -6,6 +6,7 @@ Prints the core count, both wall times and their ratio.
 """
 
 import argparse
+import json
 import subprocess
 import sys
 import tempfile
@@ -39,17 +40,21 @@ def main() -> None:
         sweep = Path(tmp) / "sweep"
         command = ["slosh", "sweep", *common, "--vary", f"{OMEGA}={args.omegas}", "--out", str(sweep)]
         sweep_s = timed(command + (["--workers", str(args.workers)] if args.workers else []))
-        rows = pq.read_table(sweep / "results.parquet", columns=[OMEGA, "status", "threads"]).to_pylist()
-        serial_s = sum(
-            timed(["slosh", "run", *common, "--set", f"{OMEGA}={row[OMEGA]}", "--threads", "0", "--out", f"{tmp}/run"])
-            for row in rows
-        )
+        rows = pq.read_table(sweep / "results.parquet", columns=[OMEGA, "status", "threads", "wall_s"]).to_pylist()
+        serial_s = serial_runs_s = 0.0
+        for row in rows:
+            run = Path(tmp) / "run"
+            command = ["slosh", "run", *common, "--set", f"{OMEGA}={row[OMEGA]}", "--threads", "0", "--out", str(run)]
+            serial_s += timed(command)
+            serial_runs_s += json.loads((run / "run.json").read_text())["wall_s"]
     statuses = sorted({row["status"] for row in rows})
     cores = available_cores()
     print(f"{len(rows)} points ({', '.join(statuses)}), spacing {args.spacing} m, {args.end_time} s each")
     print(f"{cores} cores")
-    print(f"sweep on the local cluster: {sweep_s:.1f} s wall ({rows[0]['threads']} solver threads per point)")
-    print(f"one after another, all cores each: {serial_s:.1f} s wall")
+    points_s = sum(row["wall_s"] for row in rows)
+    print(f"sweep on the local cluster: {sweep_s:.1f} s wall ({rows[0]['threads']} solver threads per point, "
+          f"the points' own wall times {points_s:.1f} s in all)")  # fmt: skip
+    print(f"one after another, all cores each: {serial_s:.1f} s wall (the runs' own {serial_runs_s:.1f} s)")
     print(f"ratio (one after another / sweep): {serial_s / sweep_s:.2f}")
 
 
