@@ -65,6 +65,14 @@ def test_user_fluid_replaces_a_builtin(write_case):
     assert BUILTIN_FLUIDS["water"].density_kg_m3 == 1000.0
 
 
+def test_probe_intervals_default_to_the_case_wide_one(write_case):
+    case = load_case(write_case(MINIMAL_CASE.replace("x_m: 0.1}\n", "x_m: 0.1, interval_s: 0.05}\n")))
+    assert [p.interval_s for p in case.probes] == [0.01, 0.05]
+    case = load_case(write_case(MINIMAL_CASE), ["time.probe_interval_s=0.02"])
+    assert [p.interval_s for p in case.probes] == [0.02, 0.02]
+    assert [p["interval_s"] for p in case.resolved()["probes"]] == [0.02, 0.02]
+
+
 def test_overrides_apply_before_validation(write_case):
     case = load_case(write_case(MINIMAL_CASE), ["layers.0.depth_m=0.15", "solver.time_step.courant=0.1"])
     assert case.layers[0].depth_m == 0.15 and case.solver.time_step.courant == 0.1
@@ -96,6 +104,18 @@ BAD_INPUTS = [
     ("unknown fluid", lambda t: t.replace("fluid: water", "fluid: mercury"), "layers.0.fluid", "unknown fluid"),
     ("end time zero", lambda t: t.replace("end_s: 0.05", "end_s: 0"), "time.end_s", "greater than 0"),
     ("duplicate probe", lambda t: t.replace("name: FS", "name: P"), "probes.1.name", "used twice"),
+    (
+        "probe interval zero",
+        lambda t: t.replace("x_m: 0.1}\n", "x_m: 0.1, interval_s: 0}\n"),
+        "probes.1.interval_s",
+        "greater than 0",
+    ),
+    (
+        "probe interval negative",
+        lambda t: t.replace("y_m: 0.02}", "y_m: 0.02, interval_s: -0.01}"),
+        "probes.0.interval_s",
+        "greater than 0",
+    ),
     (
         "roll without centre",
         lambda t: t + "motion:\n  - {dof: roll, amplitude_deg: 1.0, omega_rad_s: 1.83}\n",

@@ -14,7 +14,9 @@ import numpy as np
 import pyarrow.parquet as pq
 from conftest import MINIMAL_CASE, run_slosh
 
+# FS_slow samples at its own interval: its column is null between its times, and must resume so.
 LONG_CASE = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 4.0, snapshot_interval_s: 0.2}") + (
+    "  - {name: FS_slow, kind: elevation, x_m: 0.1, interval_s: 0.03}\n"
     "motion:\n  - {dof: sway, amplitude_m: 0.005, omega_rad_s: 6.0}\nramp: {periods: 1}\n"
 )
 
@@ -55,7 +57,9 @@ def test_killed_run_keeps_its_probe_log_and_resumes_bitwise(write_case, tmp_path
         expected, got = pq.read_table(reference / name), pq.read_table(killed / name)
         assert got.column_names == expected.column_names, name
         for column in expected.column_names:
-            assert np.array_equal(got.column(column).to_numpy(), expected.column(column).to_numpy()), (name, column)
+            want, have = expected.column(column), got.column(column)
+            assert have.is_null().to_pylist() == want.is_null().to_pylist(), (name, column)
+            assert np.array_equal(have.to_numpy(), want.to_numpy(), equal_nan=want.null_count > 0), (name, column)
 
 
 def test_resume_refuses_a_directory_without_a_checkpoint(write_case, tmp_path):

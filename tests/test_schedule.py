@@ -1,10 +1,12 @@
-"""The advance loop stops on every probe and snapshot time, on independent grids, and lands on the end."""
+"""The advance loop stops on every probe and snapshot time, on independent grids, and lands on the end;
+the diagnostics get the solve figures of every advance since their last sample."""
 
 from __future__ import annotations
 
 import pytest
 from conftest import MINIMAL_CASE
 from slosh import load_case
+from slosh.diagnostics import accumulate_solves
 from slosh.runner import _advance_all
 
 
@@ -29,11 +31,28 @@ def test_probe_and_snapshot_times_are_independent_grids(write_case):
         ["time.end_s=0.16", "time.probe_interval_s=0.03", "time.snapshot_interval_s=0.05"],
     )
     clock = SteppingClock(dt=0.007)
-    samples, frames, solves = [], [], {}
-    _advance_all(
-        case, clock, lambda: frames.append(clock.time_s), lambda: samples.append(clock.time_s), False, solves
-    )
-    assert samples == pytest.approx([0.03, 0.06, 0.09, 0.12, 0.15], abs=1e-12)
-    assert frames == pytest.approx([0.05, 0.10, 0.15], abs=1e-12)
+    stops: list[tuple[float, list[bool]]] = []
+    steps = []
+    intervals = [case.time.probe_interval_s, case.time.snapshot_interval_s, 0.04]
+
+    def stop(due: list[bool], info: dict[str, float]) -> None:
+        stops.append((clock.time_s, due))
+        steps.append(info["steps"])
+
+    _advance_all(case.time.end_s, clock, intervals, stop, False)
+    times = [[t for t, due in stops if due[i]] for i in range(len(intervals))]
+    assert times[0] == pytest.approx([0.03, 0.06, 0.09, 0.12, 0.15], abs=1e-12)
+    assert times[1] == pytest.approx([0.05, 0.10, 0.15], abs=1e-12)
+    assert times[2] == pytest.approx([0.04, 0.08, 0.12, 0.16], abs=1e-12)
+    # One stop per distinct time (0.12 and 0.15 are shared), then the end.
+    assert [t for t, _ in stops] == pytest.approx([0.03, 0.04, 0.05, 0.06, 0.08, 0.09, 0.10, 0.12, 0.15, 0.16], abs=1e-12)
     assert clock.time_s == pytest.approx(0.16, abs=1e-12)
-    assert solves["steps"] >= 1  # the figures of the last advance, for the diagnostics log
+    assert sum(steps) == clock.step_count  # every advance's figures reach the caller
+
+
+def test_solve_figures_accumulate_over_the_advances_between_samples():
+    since: dict[str, float] = {}
+    accumulate_solves(since, {"steps": 3, "cg_iterations_mean": 10.0, "cg_iterations_max": 12})
+    accumulate_solves(since, {"steps": 1, "cg_iterations_mean": 2.0, "cg_iterations_max": 2})
+    accumulate_solves(since, {"steps": 0, "cg_iterations_mean": 0.0, "cg_iterations_max": 0})
+    assert since == {"steps": 4, "cg_iterations_mean": 8.0, "cg_iterations_max": 12}

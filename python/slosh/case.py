@@ -334,29 +334,36 @@ class Solver(StrictModel):
     threads: Annotated[int, BeforeValidator(_reject_bool), Field(ge=0)] | None = None  # 0: all cores
 
 
-class ElevationProbe(StrictModel):
-    """Height of an interface on the vertical line x = x_m, minus its rest height, m."""
+class _Probe(StrictModel):
+    """What every probe has: its column name and its sampling interval.
+
+    `interval_s` left out takes the case's `time.probe_interval_s` (filled in by `Case`).
+    """
 
     name: str
+    interval_s: Positive | None = None
+
+
+class ElevationProbe(_Probe):
+    """Height of an interface on the vertical line x = x_m, minus its rest height, m."""
+
     kind: Literal["elevation"]
     x_m: Real
     interface: str = "free_surface"  # or "upper/lower", two fluids meeting in the tank
 
 
-class PressureProbe(StrictModel):
+class PressureProbe(_Probe):
     """Gauge pressure averaged over a disc of `radius_m` (default 2 spacings) at (x_m, y_m), Pa."""
 
-    name: str
     kind: Literal["pressure"]
     x_m: Real
     y_m: Real
     radius_m: Positive | None = None
 
 
-class FrontProbe(StrictModel):
+class FrontProbe(_Probe):
     """Leading edge of the fluid on the floor (within 2 spacings of it), m."""
 
-    name: str
     kind: Literal["front"]
 
 
@@ -381,6 +388,13 @@ class Case(StrictModel):
     probes: list[Probe] = []
 
     _source: str = PrivateAttr(default="<case>")
+
+    @model_validator(mode="after")
+    def _probe_intervals(self) -> Case:
+        for probe in self.probes:
+            if probe.interval_s is None:
+                probe.interval_s = self.time.probe_interval_s
+        return self
 
     @property
     def source(self) -> str:

@@ -83,6 +83,18 @@ HEALTH_MEANING = {
 }
 
 
+def accumulate_solves(since: dict[str, float], info: dict[str, float]) -> None:
+    """Fold one advance's pressure-solve figures (`steps`, `cg_iterations_mean`, `cg_iterations_max`)
+    into `since`, those of the advances since the last diagnostics sample; the mean weighted by steps."""
+    before, steps = since.get("steps", 0), info["steps"]
+    if before + steps == 0:
+        return
+    mean = (since.get("cg_iterations_mean", 0.0) * before + info["cg_iterations_mean"] * steps) / (before + steps)
+    since["steps"] = before + steps
+    since["cg_iterations_mean"] = mean
+    since["cg_iterations_max"] = max(since.get("cg_iterations_max", 0), info["cg_iterations_max"])
+
+
 def health_names(phases: list[str], layered: bool) -> list[str]:
     """Column names of the diagnostics log: the solver figures, then `wrong_side_<phase>` if layered."""
     return [*HEALTH_UNITS, *([f"wrong_side_{p}" for p in phases] if layered else [])]
@@ -98,7 +110,8 @@ def health(
     bands: list[list[tuple[float, float]]] | None,
     solves: dict[str, float],
 ) -> list[float]:
-    """One diagnostics sample in the order of `health_names`; `solves` holds the last advance's CG figures."""
+    """One diagnostics sample in the order of `health_names`; `solves` holds the CG figures since the last
+    sample (see `accumulate_solves`)."""
     fluid = kind == FLUID
     x, y = position[fluid, 0], position[fluid, 1]
     outside = np.sum((x < 0) | (x > tank_m[0]) | (y < 0) | (y > tank_m[1]))

@@ -52,7 +52,9 @@ class ProbeLog:
     """Probe samples of a run: `t_s`, one float64 column per probe, then the tank's motion; SI units.
 
     `add` buffers a sample and writes a closed part when `flush_every_s` of wall time
-    have passed; `merge` joins the parts into probes.parquet and removes them. With another
+    have passed; `merge` joins the parts into probes.parquet and removes them. A value of
+    None is written as null: a probe not sampled at that time (NaN stays a reading that
+    found nothing). `sampling` says in the metadata when each column is sampled. With another
     `stem` the same log holds other per-sample columns (the diagnostics).
     """
 
@@ -62,6 +64,7 @@ class ProbeLog:
         columns: list[ProbeColumn],
         case_text: str,
         motion: str = "",
+        sampling: str = "",
         flush_every_s: float = 2.0,
         stem: str = "probes",
     ):
@@ -79,6 +82,7 @@ class ProbeLog:
                 "pressure": "gauge, Pa, over fluid and wall particles",
                 "case": case_text,
                 "motion": motion,
+                "sampling": sampling,
             },
         )
         self._rows: list[list[float]] = []
@@ -100,7 +104,7 @@ class ProbeLog:
         self._rows = [list(row) for row in zip(*(c.to_pylist() for c in table.columns), strict=True)]
         self.flush()
 
-    def add(self, t_s: float, values: list[float]) -> None:
+    def add(self, t_s: float, values: list[float | None]) -> None:
         """Buffer one sample at simulated time `t_s`; write a part if one is due."""
         self._rows.append([t_s, *values])
         if time.monotonic() - self._last_flush >= self._flush_every_s:
@@ -111,8 +115,8 @@ class ProbeLog:
         self._last_flush = time.monotonic()
         if not self._rows:
             return
-        columns = np.array(self._rows, dtype=np.float64).T
-        table = pa.Table.from_arrays([pa.array(c) for c in columns], schema=self._schema)
+        columns = zip(*self._rows, strict=True)
+        table = pa.Table.from_arrays([pa.array(c, type=pa.float64()) for c in columns], schema=self._schema)
         part = self._parts_dir / f"part-{self._parts:04d}.parquet"
         pq.write_table(table, part.with_suffix(".partial"))
         os.replace(part.with_suffix(".partial"), part)

@@ -7,6 +7,7 @@ it can be checked on synthetic fields; `ProbeSet` evaluates the probes of a case
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,6 +54,13 @@ PRESSURE_METHOD = (
 FRONT_METHOD = (
     "leading edge on the floor: largest x of fluid particles with y < 2 spacings, plus half "
     "a spacing (a particle stands for a square one spacing wide); NaN when none"
+)
+
+SAMPLING_METHOD = (
+    "a row at every multiple of the case's time.probe_interval_s (the times of the diagnostics "
+    "too) and of each probe's own interval_s (in its description), counted from t = 0; the "
+    "tank's motion at every row; a probe not due at a row is null there (NaN is a reading that "
+    "found nothing)"
 )
 
 
@@ -223,13 +231,22 @@ class ProbeSet:
         return out
 
     def sample(
-        self, position: np.ndarray, kind: np.ndarray, pressure: np.ndarray, phase: np.ndarray | None = None
-    ) -> list[float]:
-        """Every probe's reading for one particle state, in case order."""
+        self,
+        position: np.ndarray,
+        kind: np.ndarray,
+        pressure: np.ndarray,
+        phase: np.ndarray | None = None,
+        due: Sequence[bool] | None = None,
+    ) -> list[float | None]:
+        """Every probe's reading for one particle state, in case order; None for a probe whose
+        `due` flag is false (not sampled at this time; by default every probe is due)."""
         phase = np.zeros(len(kind), dtype=np.uint32) if phase is None else phase
-        values = []
-        for probe, pair, rest in zip(self._probes, self._pairs, self._rest, strict=True):
-            if isinstance(probe, ElevationProbe):
+        due = [True] * len(self._probes) if due is None else due
+        values: list[float | None] = []
+        for probe, pair, rest, now in zip(self._probes, self._pairs, self._rest, due, strict=True):
+            if not now:
+                values.append(None)
+            elif isinstance(probe, ElevationProbe):
                 values.append(self._elevation(probe, pair, position, kind, phase, near_m=rest) - rest)
             elif isinstance(probe, PressureProbe):
                 values.append(probe_pressure(position, kind, pressure, probe.x_m, probe.y_m, self.radius(probe)))

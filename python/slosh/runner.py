@@ -19,13 +19,13 @@ from ._version import __version__
 from .case import Case
 from .checkpoint import CHECKPOINT_FILE, Checkpoint, read_checkpoint, write_checkpoint
 from .errors import CaseError
-from .diagnostics import HEALTH_MEANING, HEALTH_UNITS, health, health_names, layer_bands, wrong_side
+from .diagnostics import HEALTH_MEANING, HEALTH_UNITS, accumulate_solves, health, health_names, layer_bands, wrong_side
 from .kinds import FLUID, KIND_NAMES
 from .motion import TANK_COLUMNS, motion_plan
 from .output import DIAGNOSTICS_STEM, FRAME, VTK_DIR, ProbeLog, drop_snapshots_from, prepare_output, write_run_json, write_snapshot
 from .paraview import ParticleSeries
 from .pre_run import pre_run_report, pre_run_text
-from .probes import ProbeColumn, ProbeSet
+from .probes import SAMPLING_METHOD, ProbeColumn, ProbeSet
 from .progress import Progress
 from .scene import Scene, build_scene
 
@@ -90,12 +90,13 @@ def run(
     probes = ProbeSet(case.probes, spacing, rest["position"], rest["kind"], rest["phase"], scene.phases)
     tank_columns = [ProbeColumn(name, unit, {"meaning": meaning}) for name, (unit, meaning) in TANK_COLUMNS.items()]
     motion_text = record["motion"] or "none: the tank is at rest"
-    log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=motion_text)
+    log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=motion_text, sampling=SAMPLING_METHOD)
     bands = layer_bands(case, scene.phases)
     health_log = ProbeLog(out_dir, _health_columns(scene.phases, bands is not None), case_text, stem=DIAGNOSTICS_STEM)
     if checkpoint is not None:
         log.keep_until(checkpoint.time_s)
         health_log.keep_until(checkpoint.time_s)
+    # CG figures since the last diagnostics sample (after a resume: since the checkpoint).
     solves: dict[str, float] = {}
     tank_m = (case.tank.length_m, case.tank.height_m)
     series = ParticleSeries(out_dir / VTK_DIR) if vtk else None
@@ -111,19 +112,32 @@ def run(
         frames += 1
         write_checkpoint(out_dir, sim, frames, earlier_wall_s + time.monotonic() - started)
 
-    def sample() -> None:
+    def sample(probes_due: list[bool], diagnostics_due: bool) -> None:
         tank = sim.tank_kinematics(sim.time_s)
-        readings = probes.sample(sim.position, sim.kind, sim.pressure, sim.phase)
+        readings = probes.sample(sim.position, sim.kind, sim.pressure, sim.phase, due=probes_due)
         log.add(sim.time_s, [*readings, tank["x_m"], tank["y_m"], tank["theta_rad"]])
-        state = (sim.position, sim.kind, sim.phase, sim.number_density)
-        health_log.add(sim.time_s, health(*state, n_rest, tank_m, bands, solves))
+        if diagnostics_due:
+            state = (sim.position, sim.kind, sim.phase, sim.number_density)
+            health_log.add(sim.time_s, health(*state, n_rest, tank_m, bands, solves))
+            solves.clear()
 
+    def stop(due: list[bool], info: dict[str, float]) -> None:
+        accumulate_solves(solves, info)
+        snapshot_due, diagnostics_due, *probes_due = due
+        if diagnostics_due or any(probes_due):
+            sample(probes_due, diagnostics_due)
+        if snapshot_due:
+            snapshot()
+
+    # Stop on every snapshot, every case-wide probe time (a probe-log row and the diagnostics)
+    # and every time of each probe's own interval.
+    intervals = [case.time.snapshot_interval_s, case.time.probe_interval_s, *(p.interval_s for p in case.probes)]
     record["status"] = "failed"  # replaced below unless an unexpected error escapes
     try:
         if checkpoint is None:
             snapshot()
-            sample()
-        _advance_all(case, sim, snapshot, sample, progress, solves)
+            sample([True] * len(case.probes), True)
+        _advance_all(case.time.end_s, sim, intervals, stop, progress)
         record["status"] = "completed"
     except _core.DivergedError as e:
         record["status"] = "diverged"
@@ -166,28 +180,27 @@ def _health_columns(phases: list[str], layered: bool) -> list[ProbeColumn]:
 
 
 def _advance_all(
-    case: Case,
+    end_s: float,
     sim: Any,
-    snapshot: Callable[[], None],
-    sample: Callable[[], None],
+    intervals: list[float],
+    stop: Callable[[list[bool], dict[str, float]], None],
     progress: bool,
-    solves: dict[str, float],
 ) -> None:
-    """Advance to the end time, stopping on every probe and snapshot time (counted from 0, not
-    accumulated); `solves` always holds the pressure-solve figures of the last advance."""
-    end = case.time.end_s
-    intervals = {sample: case.time.probe_interval_s, snapshot: case.time.snapshot_interval_s}
-    tolerance = 1e-9 * min(intervals.values())
-    # The next time of each action after the current one (1 from rest; later on a resume).
-    count = {action: math.floor((sim.time_s + tolerance) / dt) + 1 for action, dt in intervals.items()}
-    with Progress(end, enabled=progress) as bar:
-        while sim.time_s < end - tolerance:
-            target = min(end, *(count[a] * dt for a, dt in intervals.items()))
-            solves.update(sim.advance(until_s=target))
-            for action, dt in intervals.items():
-                if sim.time_s >= count[action] * dt - tolerance:
-                    action()
-                    count[action] = math.floor((sim.time_s + tolerance) / dt) + 1
+    """Advance to `end_s`, stopping on every multiple of each of `intervals` (counted from 0, not
+    accumulated); after each advance `stop(due, info)` gets, per interval, whether one of its
+    times is reached, and the advance's figures (steps, CG iterations)."""
+    tolerance = 1e-9 * min(intervals)
+    # The next multiple of each interval after the current time (1 from rest; later on a resume).
+    count = [math.floor((sim.time_s + tolerance) / dt) + 1 for dt in intervals]
+    with Progress(end_s, enabled=progress) as bar:
+        while sim.time_s < end_s - tolerance:
+            info = sim.advance(until_s=min(end_s, *(k * dt for k, dt in zip(count, intervals, strict=True))))
+            due = [sim.time_s >= k * dt - tolerance for k, dt in zip(count, intervals, strict=True)]
+            count = [
+                math.floor((sim.time_s + tolerance) / dt) + 1 if now else k
+                for k, dt, now in zip(count, intervals, due, strict=True)
+            ]
+            stop(due, info)
             bar.update(sim.time_s, sim.step_count)
 
 

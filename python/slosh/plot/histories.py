@@ -61,7 +61,9 @@ def _plot(probes: pa.Table, panels: list[Panel], title: str, path: Path) -> Path
     for k, (ylabel, lines) in enumerate(panels):
         axes = figure.add_subplot(len(panels), 1, k + 1)
         for column, factor, label in lines:
-            axes.plot(t_s, factor * probes.column(column).to_numpy(), label=label)
+            values = probes.column(column)
+            sampled = ~values.is_null().to_numpy()  # null: the probe was not due at that row
+            axes.plot(t_s[sampled], factor * values.to_numpy()[sampled], label=label)
         axes.set(xlabel="t (s)", ylabel=ylabel, title=title if k == 0 else "")
         axes.grid(True, alpha=0.3)
         axes.legend(loc="best", fontsize="small")
