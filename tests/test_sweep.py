@@ -202,7 +202,7 @@ def points_by_state(points: Path) -> tuple[list[Path], list[Path]]:
 
 def test_killed_worker_loses_no_finished_point_and_the_sweep_resumes(dask_cluster, write_case, tmp_path):
     address, workers = dask_cluster
-    case = write_case(TINY_SWAY)
+    case = write_case(TINY_SWAY.replace("end_s: 3.0", "end_s: 2.0"))  # no steady state needed here
     points = tmp_path / "sweep" / "points"
     argv = [sys.executable, "-m", "slosh", "sweep", str(case), "--vary", f"{OMEGA}=12.0,13.0,14.0,15.0",
             "--scheduler", address, "--out", "sweep"]  # fmt: skip
