@@ -109,11 +109,18 @@ def run_points(
                 else:
                     failures[point.id] = _failure(future)
                     progress.note(f"point {point.id} {point.parameters} failed: {failures[point.id]}")
-            running = sum(key in keys for tasks in client.processing().values() for key in tasks)
-            progress.update(already + done, running, len(failures))
+            progress.update(already + done, _running(client, keys), len(failures))
     finally:
         client.cancel(list(pending))
     return failures
+
+
+def _running(client: Any, keys: set[str]) -> int:
+    """How many of the tasks `keys` are running: those a worker holds, at most its threads per worker
+    (the scheduler hands a worker a few more than it runs at once)."""
+    slots = client.nthreads()
+    held = client.processing()
+    return sum(min(slots.get(worker, 0), sum(key in keys for key in tasks)) for worker, tasks in held.items())
 
 
 def _failure(future: Any) -> str:
