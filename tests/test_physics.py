@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +10,8 @@ import pyarrow.parquet as pq
 import pytest
 from conftest import CASES, run_slosh
 from slosh import load_case
+from slosh.validation.dam_break import front_errors
+from slosh.validation.hydrostatic import layered_pressure
 
 RHO, G = 1000.0, 9.81
 
@@ -56,33 +57,12 @@ def test_hydrostatic_tank_stays_at_rest(hydrostatic):
     assert speed.max() < 0.05, f"max fluid speed {speed.max():.3f} m/s"
 
 
-# Martin & Moyce (1952), 2-D column of aspect ratio 2: surge front Z = x / a against T = t sqrt(2 g / a).
-MARTIN_MOYCE_T = [0.41, 0.84, 1.19, 1.43, 1.63, 1.83, 1.98, 2.20, 2.32, 2.51, 2.65]
-MARTIN_MOYCE_Z = [1.11, 1.22, 1.44, 1.67, 1.89, 2.11, 2.33, 2.56, 2.78, 3.00, 3.22]
-
-
 def test_dam_break_front_follows_martin_and_moyce(tmp_path):
     record, probes = run_case(tmp_path / "out", CASES / "dam_break.yaml", "--end-time", "0.25")
-    a = record["case"]["blocks"][0]["x_m"][1]
-    T = probes["t_s"] * math.sqrt(2 * G / a)
-    Z = probes["front"] / a
-    window = (T >= 1.0) & (T <= 2.5)
-    expected = np.interp(T[window], MARTIN_MOYCE_T, MARTIN_MOYCE_Z)
-    error = np.abs(Z[window] - expected) / expected
-    worst = int(np.argmax(error))
-    at = f"T = {T[window][worst]:.2f}: Z = {Z[window][worst]:.3f} against {expected[worst]:.3f}"
-    assert error.max() < 0.10, f"front off by {error.max():.1%} at {at}"
-
-
-def layered_pressure(case, y: float) -> float:
-    """Hydrostatic gauge pressure at height y under the case's layers, Pa: sum of rho_i g h_i above y."""
-    fluids = case.fluid_table()
-    bottom, p = 0.0, 0.0
-    for layer in case.layers:
-        top = bottom + layer.depth_m
-        p += fluids[layer.fluid].density_kg_m3 * G * max(0.0, top - max(bottom, y))
-        bottom = top
-    return p
+    front = front_errors(probes["t_s"], probes["front"], record["case"]["blocks"][0]["x_m"][1], G)
+    worst = int(np.argmax(np.abs(front["error"])))
+    at = f"T = {front['T'][worst]:.2f}: Z = {front['Z'][worst]:.3f} against {front['expected'][worst]:.3f}"
+    assert abs(front["error"][worst]) < 0.10, f"front off by {abs(front['error'][worst]):.1%} at {at}"
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,80 @@
+"""Dam break: the surge front of a collapsing column against Martin & Moyce (1952), physics.md 3.1.
+
+The set-up of `cases/dam_break.yaml`: a water column a = 0.146 m wide and 2a high against the
+left wall of a tank 4a long, Martin & Moyce's column of aspect ratio n^2 = 2. The front Z = x / a
+is compared with their Table 2 against T = t sqrt(2 g / a) over WINDOW_T, where the front has
+left the start-up (the experiment's gate opens slower than a column released at once) and has
+not yet reached the far wall (T = 3.2).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..case import Case
+from ..modes import GRAVITY_M_S2
+from .spec import Check, Measurement, Run, build_case, probe_log
+
+COLUMN_M = 0.146
+"""Column width a, m."""
+MARTIN_MOYCE_T = (0.41, 0.84, 1.19, 1.43, 1.63, 1.83, 1.98, 2.20, 2.32, 2.51, 2.65, 2.83, 2.98, 3.11, 3.33)
+MARTIN_MOYCE_Z = (1.11, 1.22, 1.44, 1.67, 1.89, 2.11, 2.33, 2.56, 2.78, 3.00, 3.22, 3.44, 3.67, 3.89, 4.11)
+"""Martin & Moyce (1952), Table 2, n^2 = 2: surge front Z = x / a against T = t sqrt(2 g / a)."""
+WINDOW_T = (1.0, 2.5)
+"""The stretch of T compared."""
+END_S = 0.25
+"""T = 2.65: past the window."""
+
+
+def scene(spacing_m: float) -> dict:
+    a = COLUMN_M
+    return {
+        "name": "dam break",
+        "tank": {"length_m": 4 * a, "height_m": 2.4 * a},
+        "blocks": [{"fluid": "water", "x_m": [0.0, a], "y_m": [0.0, 2 * a]}],
+        "resolution": {"spacing_m": spacing_m},
+        "time": {"end_s": END_S, "probe_interval_s": 0.005, "snapshot_interval_s": END_S},
+        "probes": [{"name": "front", "kind": "front"}],
+    }
+
+
+def front_errors(t_s: np.ndarray, front_m: np.ndarray, column_m: float, g: float = GRAVITY_M_S2) -> dict[str, np.ndarray]:
+    """T, Z and the relative error of Z against Martin & Moyce (interpolated in T) over WINDOW_T."""
+    T = t_s * math.sqrt(2 * g / column_m)
+    Z = front_m / column_m
+    inside = (T >= WINDOW_T[0]) & (T <= WINDOW_T[1])
+    expected = np.interp(T[inside], MARTIN_MOYCE_T, MARTIN_MOYCE_Z)
+    return {"T": T[inside], "Z": Z[inside], "expected": expected, "error": Z[inside] / expected - 1}
+
+
+def runs(quick: bool) -> list[Run]:
+    columns = (10, 15) if quick else (10, 20, 30)
+    return [Run("dam_break", COLUMN_M / n, f"a/{n}", END_S) for n in columns]
+
+
+def case(run: Run) -> Case:
+    return build_case(scene(run.spacing_m), run)
+
+
+def measure(out_dir: Path, case: Case) -> Measurement:
+    """The front's relative error of largest magnitude over WINDOW_T."""
+    log = probe_log(out_dir)
+    front = front_errors(log["t_s"], log["front"], COLUMN_M, case.physics.gravity_m_s2 or GRAVITY_M_S2)
+    k = int(np.argmax(np.abs(front["error"])))
+    detail = {"T": float(front["T"][k]), "rms_error": float(np.sqrt(np.mean(front["error"] ** 2)))}
+    return Measurement(float(front["Z"][k]), float(front["expected"][k]), float(front["error"][k]), detail)
+
+
+CHECK = Check(
+    "dam_break",
+    "Dam break",
+    f"surge front x / a, worst over T = {WINDOW_T[0]}-{WINDOW_T[1]}",
+    "Martin & Moyce (1952), Table 2",
+    0.10,
+    runs,
+    case,
+    measure,
+)

@@ -1,0 +1,149 @@
+"""Free decay of one standing mode, n = 1, against the natural frequency of linear theory
+(`slosh modes`, physics.md 2.2): the free-surface mode of one water layer, and the internal mode
+of water over dichloromethane (the seed paper's lower interface).
+
+The layers start at rest with every interface displaced by a v_i cos(pi x / L), v the mode's
+shape from `slosh.modes`, so only that mode is excited (to within the lattice's staircase). The
+probe near the left wall reads the displaced interface; its decay gives the damped frequency
+omega_d and the damping ratio zeta by the logarithmic decrement (`slosh.signals.free_decay`),
+so the undamped omega_n = omega_d / sqrt(1 - zeta^2) is what is compared with the inviscid
+theory; zeta is reported (physics.md 3.5: MPS damping is far above the laminar value). When the
+oscillation dies too fast for a decrement, the strongest spectral peak gives the frequency, if it
+is an oscillation at all (MIN_OSCILLATION).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+from ..case import Case
+from ..modes import Mode, stack, wave_modes
+from ..signals import dominant_frequencies, free_decay
+from .spec import Check, Measurement, MeasurementError, Run, build_case, probe_log
+
+LENGTH_M = 0.4
+FREE_SURFACE_DEPTH_M = 0.1
+FREE_SURFACE_AMPLITUDE = 0.1
+"""Initial amplitude over the depth: k a = 0.08, linear, and one spacing at 10 particles per depth."""
+INTERNAL_LENGTH_M = 0.2
+INTERNAL_LAYER_M = 0.05
+INTERNAL_AMPLITUDE = 0.25
+"""The interface's initial amplitude over the layer depth: one spacing at 4 particles per layer
+(a smaller wave moves no particle of the lattice), k a = 0.2."""
+FREQUENCY_TOLERANCE = 0.05
+"""The natural frequency within 5%: the resolution limit the issue asks for."""
+MIN_OSCILLATION = 0.1
+"""Without a clean decay, the strongest tone must reach this fraction of the initial displacement
+to count as the mode: below it the interface creeps back without oscillating, and the peak is noise."""
+PROBE_AT = 0.1
+"""The probe's distance from the left wall over the tank length: near the crest, cos(0.1 pi) = 0.95."""
+
+
+def layers_scene(
+    name: str, length_m: float, layers: list[tuple[str, float]], probe: str, spacing_m: float, end_s: float
+) -> dict[str, Any]:
+    """Flat layers (fluid, depth) bottom to top with an elevation probe on `probe` ("free_surface"
+    or "upper/lower") near the left wall."""
+    return {
+        "name": name,
+        "tank": {"length_m": length_m, "height_m": 2 * sum(d for _, d in layers)},
+        "layers": [{"fluid": f, "depth_m": d} for f, d in layers],
+        "resolution": {"spacing_m": spacing_m},
+        "time": {"end_s": end_s, "probe_interval_s": 0.005, "snapshot_interval_s": end_s},
+        "probes": [{"name": "eta", "kind": "elevation", "x_m": PROBE_AT * length_m, "interface": probe}],
+    }
+
+
+def mode_of(case: Case, branch: int) -> Mode:
+    """The case's n = 1 mode of `branch` (0: free surface, 1: the first interface)."""
+    return wave_modes(stack(case), 1)[branch]
+
+
+def excited(scene: dict[str, Any], branch: int, amplitude_m: float) -> dict[str, Any]:
+    """`scene` with every layer top displaced by amplitude_m times the mode's shape there."""
+    shape = mode_of(build_case(scene), branch).shape
+    # Interfaces of the shape run top first; layer k's top is interface len(layers) - 1 - k.
+    tops = list(shape.values())[::-1]
+    layers = [
+        layer | {"wave": {"mode": 1, "amplitude_m": amplitude_m * v}}
+        for layer, v in zip(scene["layers"], tops, strict=True)
+    ]
+    return scene | {"layers": layers}
+
+
+def free_surface_scene(spacing_m: float, end_s: float) -> dict[str, Any]:
+    layers = [("water", FREE_SURFACE_DEPTH_M)]
+    flat = layers_scene("free-surface decay", LENGTH_M, layers, "free_surface", spacing_m, end_s)
+    return excited(flat, 0, FREE_SURFACE_AMPLITUDE * FREE_SURFACE_DEPTH_M)
+
+
+def internal_scene(spacing_m: float, end_s: float) -> dict[str, Any]:
+    layers = [("dichloromethane", INTERNAL_LAYER_M), ("water", INTERNAL_LAYER_M)]
+    flat = layers_scene("internal decay", INTERNAL_LENGTH_M, layers, "water/dichloromethane", spacing_m, end_s)
+    return excited(flat, 1, INTERNAL_AMPLITUDE * INTERNAL_LAYER_M)
+
+
+def period_s(scene: dict[str, Any], branch: int) -> float:
+    """The natural period of the scene's n = 1 mode of `branch`, s: the runs last a few of them."""
+    return mode_of(build_case(scene), branch).period_s
+
+
+def decay_measure(branch: int):
+    """The measurement of a free decay of the n = 1 mode of `branch`."""
+
+    def measure(out_dir: Path, case: Case) -> Measurement:
+        log = probe_log(out_dir)
+        theory = mode_of(case, branch).omega_rad_s
+        decay = free_decay(log["t_s"], log["eta"])
+        if decay is not None:
+            omega = decay.omega_rad_s / math.sqrt(1 - decay.damping_ratio**2)
+            detail = {"method": "log decrement", "omega_d_rad_s": decay.omega_rad_s, "half_waves": decay.half_waves}
+            return Measurement(omega, theory, omega / theory - 1, detail, damping_ratio=decay.damping_ratio)
+        peaks = dominant_frequencies(log["t_s"], log["eta"])
+        start = abs(float(log["eta"][0]))
+        if not peaks or peaks[0].amplitude < MIN_OSCILLATION * start:
+            strongest = peaks[0].amplitude / start if peaks else 0.0
+            raise MeasurementError(
+                f"no oscillation: the strongest tone is {strongest:.1%} of the initial displacement "
+                "(the interface creeps back, overdamped)"
+            )
+        omega = peaks[0].omega_rad_s
+        return Measurement(omega, theory, omega / theory - 1, {"method": "spectral peak (no clean decay)"})
+
+    return measure
+
+
+def free_surface_runs(quick: bool) -> list[Run]:
+    per_depth, periods = ((10, 13), 4) if quick else ((10, 15, 20), 6)
+    end = periods * period_s(free_surface_scene(0.01, 1.0), 0)
+    return [Run("free_surface_decay", FREE_SURFACE_DEPTH_M / n, f"{n}/depth", end) for n in per_depth]
+
+
+def internal_runs(quick: bool) -> list[Run]:
+    per_layer, periods = ((5, 8), 3.5) if quick else ((4, 5, 6, 8, 10), 5)
+    end = periods * period_s(internal_scene(INTERNAL_LAYER_M / 5, 1.0), 1)
+    return [Run("internal_decay", INTERNAL_LAYER_M / n, f"{n}/layer", end) for n in per_layer]
+
+
+FREE_SURFACE = Check(
+    "free_surface_decay",
+    "Free-surface mode, free decay",
+    "natural frequency omega_1, rad/s",
+    "slosh modes, branch 0",
+    FREQUENCY_TOLERANCE,
+    free_surface_runs,
+    lambda run: build_case(free_surface_scene(run.spacing_m, run.end_s), run),
+    decay_measure(0),
+)
+INTERNAL = Check(
+    "internal_decay",
+    "Internal mode, free decay",
+    "natural frequency of the water/dichloromethane mode n = 1, rad/s",
+    "slosh modes, branch 1",
+    FREQUENCY_TOLERANCE,
+    internal_runs,
+    lambda run: build_case(internal_scene(run.spacing_m, run.end_s), run),
+    decay_measure(1),
+)
