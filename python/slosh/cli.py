@@ -72,6 +72,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     _sweep_command(case_command("sweep", "run a case over a grid of values (RAOs) on a Dask cluster"))
     _output_commands(commands)
+    _validate_command(commands)
     return parser
 
 
@@ -105,6 +106,20 @@ def _sweep_command(sweep: argparse.ArgumentParser) -> None:
         help="sweep directory (default sweeps/<case name>); an earlier sweep of the case there is resumed",
     )
     _steady_tolerance_option(sweep)
+
+
+def _validate_command(commands: argparse._SubParsersAction) -> None:
+    """`slosh validate`: the verification set against theory and data, with its wall times."""
+    from .validation.checks import CHECKS
+
+    help = "run the verification set: errors against theory and data, and wall times, charted"
+    sub = commands.add_parser("validate", help=help, description=help)
+    sub.add_argument("--quick", action="store_true", help="coarse spacings and short runs (minutes, not an hour)")
+    sub.add_argument("--out", type=Path, default=Path("validation"), metavar="DIR",
+                     help="where results.parquet, results.json and chart.png go (default validation/)")  # fmt: skip
+    sub.add_argument("--report", type=Path, metavar="FILE", help="the Markdown report (default DIR/validation.md)")
+    sub.add_argument("--only", type=_names(list(CHECKS)), metavar="CHECK[,CHECK]",
+                     help=f"run these checks only: {', '.join(CHECKS)}")  # fmt: skip
 
 
 def _output_commands(commands: argparse._SubParsersAction) -> None:
@@ -153,6 +168,20 @@ def _fraction(text: str) -> float:
     if not 0 < value < 1:
         raise argparse.ArgumentTypeError(f"expected a number between 0 and 1, got {text!r}")
     return value
+
+
+def _names(allowed: list[str]):
+    """A parser of a comma-separated selection from `allowed`."""
+
+    def parse(text: str) -> list[str]:
+        names = [name.strip() for name in text.split(",") if name.strip()]
+        unknown = [name for name in names if name not in allowed]
+        if unknown or not names:
+            what = ", ".join(unknown) or repr(text)
+            raise argparse.ArgumentTypeError(f"unknown check {what}; choose from {', '.join(allowed)}")
+        return names
+
+    return parse
 
 
 def _positive_int(text: str) -> int:
@@ -287,12 +316,24 @@ def _sweep(args: argparse.Namespace, base: Case) -> int:
     return EXIT_DIVERGED
 
 
+def _validate(args: argparse.Namespace) -> int:
+    from .validation.suite import validate
+
+    command = " ".join(["slosh", *sys.argv[1:]]) if sys.argv[1:2] == ["validate"] else "slosh validate"
+    rows = validate(args.out, args.quick, args.only, args.report, command, echo=lambda line: print(line, file=sys.stderr))
+    failed = sum(r["status"] != "ok" for r in rows)
+    print(f"{len(rows)} runs, {failed} without a result (recorded); results in {args.out}", file=sys.stderr)
+    return EXIT_OK
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the `slosh` console script; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
         if args.command in ("plot", "vtk", "analyze"):
             return _output(args)
+        if args.command == "validate":
+            return _validate(args)
         case = _load(args)
         if args.command == "check":
             print(yaml.safe_dump(case.resolved(), sort_keys=False), end="")

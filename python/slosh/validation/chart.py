@@ -1,0 +1,121 @@
+"""The chart the user asked for: error (log) against wall seconds (log).
+
+Left, the spacing series: one curve per check, each point labelled by its resolution and the
+pressure solve's tolerance. Right, the knob sweeps: one curve per check and knob, through the
+sweep's reference run at the defaults, each point labelled by the knob's value. A run with no
+error (diverged, unmeasured) is drawn as a cross on the top edge at its wall time.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+from matplotlib.axes import Axes
+
+from ..plot.canvas import new_figure, save
+from .knobs import KNOBS
+from .spec import Check
+
+ERROR_FLOOR = 1e-4
+"""Errors below this are drawn at it: an exact result has no place on a log axis."""
+
+
+def draw_chart(rows: list[dict[str, Any]], checks: dict[str, Check], path: Path) -> Path:
+    figure = new_figure(15, 6.5)
+    spacing, knobs = figure.subplots(1, 2)
+    colours = {name: f"C{k % 10}" for k, name in enumerate(checks)}
+    for name, check in checks.items():
+        series = sorted((r for r in rows if r["check"] == name and r["sweep"] == "spacing"), key=lambda r: -r["spacing_m"])
+        if not series:
+            continue  # a limit sweep (density ratio) has no spacing series; the report tabulates it
+        _curve(spacing, series, colours[name], check.title, lambda r: f"{r['resolution']}, tol {_tolerance(r)}")
+    for (name, curve), points in _sweeps(rows).items():
+        knob = next(r["sweep"] for r in points if r["sweep"] != "spacing")
+        label = f"{checks[name].title}: {curve}"
+        marker, line = _STYLES[curve]
+        _curve(knobs, points, colours[name], label, lambda r, knob=knob: knob_value(r, knob), marker, line)
+    for axes, title in ((spacing, "spacing series, defaults"), (knobs, "solver settings swept on one spacing")):
+        axes.set_xscale("log")
+        axes.set_yscale("log")
+        axes.set_xlabel("wall time, s")
+        axes.set_ylabel("|relative error|")
+        axes.set_title(title)
+        axes.grid(True, which="both", alpha=0.3)
+        if axes.get_legend_handles_labels()[0]:
+            axes.legend(fontsize=7, loc="best")
+    return save(figure, path)
+
+
+_STYLES = {"ppe tolerance": ("s", "-"), "gamma": ("^", "--"), "Courant number": ("D", ":"), "fixed time step": ("v", "-.")}
+"""Marker and line style of each knob's curve."""
+
+
+def _sweeps(rows: list[dict[str, Any]]) -> dict[tuple[str, str], list[dict[str, Any]]]:
+    """Per (check, curve), the sweep's runs in the knob's order: one curve per knob, the time step's
+    split into the Courant number and the fixed step; all but the fixed step pass through the
+    sweep's reference run at the defaults."""
+    out: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for r in rows:
+        if r["sweep"] in KNOBS:
+            out.setdefault((r["check"], _curve_name(r)), []).append(r)
+    for (name, curve), points in out.items():
+        reference = [
+            r for r in rows
+            if r["check"] == name and r["sweep"] == "spacing" and r["resolution"] == points[0]["resolution"]
+        ]  # fmt: skip
+        knob = points[0]["sweep"]
+        if curve != "fixed time step":
+            points += reference
+        points.sort(key=lambda r, knob=knob: _order(r, knob))
+    return out
+
+
+def _curve_name(row: dict[str, Any]) -> str:
+    if row["sweep"] != "time_step":
+        return row["sweep"].replace("_", " ")
+    return "fixed time step" if row["time_step"] == "fixed" else "Courant number"
+
+
+def knob_value(row: dict[str, Any], knob: str) -> str:
+    """The swept setting of a run, as a label: `tol 1e-05`, `gamma 0.03`, `C 0.3`, `dt 1 ms`."""
+    if knob == "ppe_tolerance":
+        return f"tol {_tolerance(row)}"
+    if knob == "gamma":
+        return f"gamma {row['gamma']:g}"
+    if row["time_step"] == "fixed":
+        return f"dt {row['dt_s'] * 1e3:g} ms"
+    return f"C {row['courant']:g}"
+
+
+def _order(row: dict[str, Any], knob: str) -> tuple[float, float]:
+    if knob == "ppe_tolerance":
+        return (0.0, row["ppe_tolerance"])
+    if knob == "gamma":
+        return (0.0, row["gamma"])
+    return (1.0, row["dt_s"]) if row["time_step"] == "fixed" else (0.0, row["courant"])
+
+
+def _tolerance(row: dict[str, Any]) -> str:
+    return "?" if row.get("ppe_tolerance") is None else f"{row['ppe_tolerance']:.0e}"
+
+
+def _curve(
+    axes: Axes, points: list[dict[str, Any]], colour: str, label: str, text, marker: str = "o", line: str = "-"
+) -> None:
+    measured = [r for r in points if r.get("wall_s") is not None and _finite(r.get("abs_error"))]
+    x = [r["wall_s"] for r in measured]
+    y = [max(r["abs_error"], ERROR_FLOOR) for r in measured]
+    axes.plot(x, y, marker=marker, linestyle=line, color=colour, label=label, linewidth=1, markersize=4)
+    for r, xi, yi in zip(measured, x, y, strict=True):
+        axes.annotate(text(r), (xi, yi), fontsize=6, xytext=(3, 3), textcoords="offset points", color=colour)
+    for r in points:
+        if r.get("wall_s") is not None and not _finite(r.get("abs_error")):
+            axes.plot([r["wall_s"]], [1.0], marker="x", color=colour, markersize=7, transform=axes.get_xaxis_transform())
+            axes.annotate(f"{text(r)}: {r['status']}", (r["wall_s"], 1.0), xycoords=("data", "axes fraction"),
+                          fontsize=6, xytext=(3, -10), textcoords="offset points", color=colour)  # fmt: skip
+
+
+def _finite(value: Any) -> bool:
+    return value is not None and math.isfinite(value)
