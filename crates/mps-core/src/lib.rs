@@ -9,6 +9,7 @@ pub mod conjugate_gradient;
 pub mod error;
 pub mod free_surface;
 pub mod geometry;
+pub mod hierarchy_reuse;
 pub mod kernel;
 pub mod motion;
 pub mod multigrid;

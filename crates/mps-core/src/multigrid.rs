@@ -25,6 +25,14 @@
 //! correction and a backward sweep after it, with an exact (dense Cholesky)
 //! solve on the coarsest level, make the cycle a symmetric positive definite
 //! operator, as conjugate gradients need.
+//!
+//! A hierarchy can be rebound to a later matrix of the same problem (see
+//! [`Hierarchy::rebind`]): only the finest smoother and the rows of the
+//! finest prolongator follow the new matrix, the coarse levels stay as they
+//! were built. The cycle stays symmetric positive definite with any symmetric
+//! positive definite coarse operator, since its smoothers converge on the
+//! operator of their own level; what a stale coarse level costs is
+//! iterations, never correctness.
 
 use faer::linalg::solvers::Solve;
 use faer::{ColMut, Mat, Side};
@@ -53,6 +61,9 @@ const UNAGGREGATED: u32 = u32::MAX;
 /// Marks a node without strong couplings: no aggregate, zero row in P.
 const ISOLATED: u32 = u32::MAX - 1;
 
+/// Marks, in [`Hierarchy::rebind`], a row the matrix of the build did not have.
+pub const NEW_ROW: u32 = u32::MAX;
+
 /// The setup failed: the coarsest operator is not positive definite, so
 /// neither is the matrix.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,6 +84,9 @@ pub struct Hierarchy {
     coarsest: Option<faer::linalg::solvers::Llt<f64>>,
     /// Right-hand side, iterate and residual of every level.
     work: Vec<LevelWork>,
+    /// P_0 as built, its rows those of the matrix of the last build; the
+    /// finest prolongator in use is gathered from it by [`Hierarchy::rebind`].
+    built_prolongator: Csr,
 }
 
 #[derive(Debug, Default)]
@@ -124,6 +138,47 @@ impl Hierarchy {
         }
         let last = self.operators.last().unwrap_or(a);
         self.coarsest = Some(dense(last).llt(Side::Lower).map_err(|_| NotPositiveDefinite)?);
+        self.built_prolongator = self.prolongators.first().cloned().unwrap_or_default();
+        self.resize_work();
+        Ok(())
+    }
+
+    /// Binds the hierarchy to `a`, a later matrix of the problem it was built
+    /// for, whose row k was row `built_row[k]` of the build's matrix
+    /// (`NEW_ROW` for a row the build did not have): the finest smoother is
+    /// made for `a`, the finest prolongator takes the built rows in the new
+    /// order (a new row gets none and is left to the smoother), the coarse
+    /// levels are kept. Costs a few passes over `a`, against the tens of
+    /// matrix-vector products of [`Hierarchy::build`]. Returns false, and
+    /// changes nothing, for a hierarchy of one level (a direct solve of the
+    /// build's matrix), which only a build can follow.
+    pub fn rebind(&mut self, a: &Csr, built_row: &[u32]) -> bool {
+        assert_eq!(built_row.len(), a.nrows(), "one built row per row of the new matrix");
+        if self.smoothers.is_empty() {
+            return false;
+        }
+        self.smoothers[0] = Smoother::new(a, &a.diagonal());
+        let built = &self.built_prolongator;
+        let p = Csr::from_rows(
+            a.nrows(),
+            built.ncols(),
+            || (),
+            |k, (), col, val| {
+                if built_row[k] != NEW_ROW {
+                    let (cols, vals) = built.row(built_row[k] as usize);
+                    col.extend_from_slice(cols);
+                    val.extend_from_slice(vals);
+                }
+            },
+        );
+        self.restrictors[0] = p.transpose();
+        self.prolongators[0] = p;
+        self.resize_work();
+        true
+    }
+
+    /// Sizes the work vectors of every level to the level's unknowns.
+    fn resize_work(&mut self) {
         let sizes = self.sizes();
         self.work.resize_with(sizes.len(), LevelWork::default);
         for (w, &n) in self.work.iter_mut().zip(&sizes) {
@@ -131,10 +186,9 @@ impl Hierarchy {
                 v.resize(n, 0.0);
             }
         }
-        Ok(())
     }
 
-    /// One V(1,1)-cycle on `a` (the matrix the hierarchy was built from)
+    /// One V(1,1)-cycle on `a` (the matrix of the last build or rebind)
     /// from a zero initial guess: z = B r.
     fn cycle(&mut self, a: &Csr, r: &[f64], z: &mut [f64]) {
         let coarse_levels = self.prolongators.len();
@@ -161,7 +215,8 @@ impl Hierarchy {
         z.copy_from_slice(&self.work[0].x);
     }
 
-    /// The V-cycle as a preconditioner for `a`, the matrix of the last build.
+    /// The V-cycle as a preconditioner for `a`, the matrix of the last build
+    /// or rebind.
     pub fn preconditioner<'a>(&'a mut self, a: &'a Csr) -> VCycle<'a> {
         VCycle { hierarchy: self, matrix: a }
     }
@@ -445,11 +500,11 @@ mod tests {
         assert!(*sizes.last().expect("levels") <= COARSEST_SIZE);
     }
 
-    #[test]
-    fn v_cycle_is_symmetric_and_positive() {
-        let (a, mut h) = lattice_hierarchy(48);
+    /// Asserts that the V-cycle of `h` on `a` is symmetric and positive on
+    /// a few random vectors.
+    fn assert_symmetric_positive(a: &Csr, h: &mut Hierarchy) {
         let n = a.nrows();
-        let mut b = h.preconditioner(&a);
+        let mut b = h.preconditioner(a);
         let (mut mx, mut my) = (vec![0.0; n], vec![0.0; n]);
         for seed in 0..4 {
             let (x, y) = (pseudo_random(n, 2 * seed), pseudo_random(n, 2 * seed + 1));
@@ -461,6 +516,59 @@ mod tests {
             assert!((ymx - xmy).abs() <= 1e-12 * ymx.abs().max(xmy.abs()), "y.Bx {ymx} x.By {xmy}");
             assert!(dot(&x, &mx) > 0.0 && dot(&y, &my) > 0.0);
         }
+    }
+
+    #[test]
+    fn v_cycle_is_symmetric_and_positive() {
+        let (a, mut h) = lattice_hierarchy(48);
+        assert_symmetric_positive(&a, &mut h);
+    }
+
+    /// The principal submatrix of `a` on the rows `keep` (increasing), and
+    /// `a` rescaled as D A D with D = diag(1 + 0.2 sin k): symmetric positive
+    /// definite like `a`, a later matrix of the same problem.
+    fn later_matrix(a: &Csr, keep: &[u32]) -> Csr {
+        let mut new_of = vec![NEW_ROW; a.nrows()];
+        for (k, &i) in keep.iter().enumerate() {
+            new_of[i as usize] = k as u32;
+        }
+        let scale = |i: u32| 1.0 + 0.2 * (i as f64).sin();
+        Csr::from_rows(
+            keep.len(),
+            keep.len(),
+            || (),
+            |k, (), col, val| {
+                let i = keep[k];
+                let (cols, vals) = a.row(i as usize);
+                for (&j, &v) in cols.iter().zip(vals) {
+                    if new_of[j as usize] != NEW_ROW {
+                        col.push(new_of[j as usize]);
+                        val.push(scale(i) * v * scale(j));
+                    }
+                }
+            },
+        )
+    }
+
+    #[test]
+    fn rebound_hierarchy_stays_symmetric_positive_and_effective() {
+        let (a, mut h) = lattice_hierarchy(48);
+        // Every seventh unknown leaves, and the matrix changes elsewhere.
+        let keep: Vec<u32> = (0..a.nrows() as u32).filter(|k| k % 7 != 3).collect();
+        let later = later_matrix(&a, &keep);
+        assert!(h.rebind(&later, &keep));
+        assert_symmetric_positive(&later, &mut h);
+        let b = pseudo_random(later.nrows(), 99);
+        let params = CgParams { rel_tolerance: 1e-8, max_iterations: 1000 };
+        let solve = |h: &mut Hierarchy| {
+            let mut x = vec![0.0; later.nrows()];
+            cg::solve(&later, &b, &mut x, &mut h.preconditioner(&later), &params, &mut CgWork::default()).expect("converges").iterations
+        };
+        let rebound = solve(&mut h);
+        h.build(&later).expect("SPD");
+        let fresh = solve(&mut h);
+        // The stale coarse levels cost iterations, a few, never convergence.
+        assert!(rebound <= 2 * fresh + 5, "rebound {rebound}, fresh {fresh}");
     }
 
     /// Iterations of a cold-started solve to 1e-7 on an n x n lattice.

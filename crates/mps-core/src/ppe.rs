@@ -12,6 +12,7 @@
 use rayon::prelude::*;
 
 use crate::conjugate_gradient::{self as cg, CgError, CgParams, CgWork, Jacobi};
+use crate::hierarchy_reuse::HierarchyReuse;
 use crate::kernel::weight;
 use crate::motion::frame::BodyForce;
 use crate::multigrid::Hierarchy;
@@ -26,7 +27,8 @@ pub enum PpePreconditioner {
     /// the iterations grow as the square root of the unknowns.
     Jacobi,
     /// A V-cycle of smoothed-aggregation algebraic multigrid (Vanek, Mandel
-    /// & Brezina 1996), rebuilt for every solve; see [`crate::multigrid`].
+    /// & Brezina 1996), see [`crate::multigrid`], rebuilt when the rule of
+    /// [`crate::hierarchy_reuse`] says the last one has gone stale.
     /// Iterations grow only with the number of levels, about one more per
     /// doubling of the particles per side. Its smoother works on one block
     /// of rows per thread, so the pressure is reproducible for a given
@@ -100,6 +102,7 @@ pub struct PressureSystem {
     rhs: Vec<f64>,
     solution: Vec<f64>,
     multigrid: Hierarchy,
+    reuse: HierarchyReuse,
     work: CgWork,
 }
 
@@ -123,6 +126,12 @@ fn split_rows<'a, T>(mut buf: &'a mut [T], row_ptr: &[u32]) -> Vec<&'a mut [T]> 
 }
 
 impl PressureSystem {
+    /// Makes the next multigrid-preconditioned solve build its hierarchy
+    /// afresh rather than reuse that of an earlier solve.
+    pub fn invalidate_preconditioner(&mut self) {
+        self.reuse.invalidate();
+    }
+
     /// Number of unknowns of the last assembly.
     pub fn unknowns(&self) -> usize {
         self.particle_of_row.len()
@@ -283,8 +292,14 @@ impl PressureSystem {
             let result = match params.preconditioner {
                 PpePreconditioner::Jacobi => cg::solve(a, b, x, &mut Jacobi { inv_diag: &self.inv_diag }, &cg_params, work),
                 PpePreconditioner::SmoothedAggregation => {
-                    self.multigrid.build(a).map_err(|_| not_positive_definite)?;
-                    cg::solve(a, b, x, &mut self.multigrid.preconditioner(a), &cg_params, work)
+                    self.reuse
+                        .prepare(&mut self.multigrid, a, &self.row_of, &self.particle_of_row, NOT_A_ROW)
+                        .map_err(|_| not_positive_definite)?;
+                    let result = cg::solve(a, b, x, &mut self.multigrid.preconditioner(a), &cg_params, work);
+                    if let Ok(out) = &result {
+                        self.reuse.record(out.iterations);
+                    }
+                    result
                 }
             };
             match result {

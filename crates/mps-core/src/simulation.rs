@@ -220,7 +220,14 @@ impl Simulation {
 
     /// Advances the simulation. On a divergence the store holds the last good
     /// state and the error says where and why.
+    ///
+    /// The first pressure solve of every advance builds its multigrid
+    /// hierarchy afresh (see [`crate::hierarchy_reuse`]), so that what a run
+    /// computes never depends on state older than the last advance: a run
+    /// restored from a checkpoint taken between advances goes on exactly as
+    /// the run that was never stopped.
     pub fn advance(&mut self, how: Advance) -> Result<AdvanceInfo, MpsError> {
+        self.ppe.invalidate_preconditioner();
         let pool = Arc::clone(&self.pool);
         pool.install(|| self.advance_in_pool(how))
     }
