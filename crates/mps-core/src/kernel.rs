@@ -16,10 +16,23 @@ pub fn weight(r: f64, re: f64) -> f64 {
     }
 }
 
+/// Kernel weight W(r, r_e), eq. (3), from the squared distance `r2`, m^2.
+/// Beyond the support it is zero without a square root: the neighbour list
+/// reaches 3.3 spacings, so for the models of radius 2.1 spacings about
+/// three neighbours in five lie outside.
+#[inline]
+pub fn weight_of_squared(r2: f64, re: f64) -> f64 {
+    if r2 < re * re {
+        weight(r2.sqrt(), re)
+    } else {
+        0.0
+    }
+}
+
 /// Kernel weight between the points `p` and `q`: W(|q - p|, r_e), eq. (3).
 #[inline]
 pub fn weight_between(p: [f64; 2], q: [f64; 2], re: f64) -> f64 {
-    weight(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(), re)
+    weight_of_squared((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2), re)
 }
 
 /// The fluid neighbours `j` of the particle at `p` that lie inside `re`,

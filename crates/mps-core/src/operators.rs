@@ -3,7 +3,7 @@
 //!
 //! All radii here are in metres; the caller converts ratios of the spacing.
 
-use crate::kernel::{weight, weight_between};
+use crate::kernel::{weight, weight_between, weight_of_squared};
 
 /// Number of space dimensions, D in eqs. (4)-(6).
 pub const DIM: f64 = 2.0;
@@ -127,7 +127,7 @@ pub fn gradient(
         let j = j as usize;
         let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
         let r2 = dx * dx + dy * dy;
-        let w = weight(r2.sqrt(), re);
+        let w = weight_of_squared(r2, re);
         if w > 0.0 {
             let c = (phi[j] - phi_ref) / r2 * w;
             g[0] += c * dx;
@@ -148,7 +148,7 @@ pub fn divergence(i: usize, nbr: &[u32], position: &[[f64; 2]], u: &[[f64; 2]], 
         let j = j as usize;
         let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
         let r2 = dx * dx + dy * dy;
-        let w = weight(r2.sqrt(), re);
+        let w = weight_of_squared(r2, re);
         if w > 0.0 {
             div += ((u[j][0] - ui[0]) * dx + (u[j][1] - ui[1]) * dy) / r2 * w;
         }
@@ -165,7 +165,7 @@ pub fn laplacian(i: usize, nbr: &[u32], position: &[[f64; 2]], phi: &[f64], refv
     for &j in nbr {
         let j = j as usize;
         let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
-        sum += (phi[j] - phi[i]) * weight((dx * dx + dy * dy).sqrt(), re);
+        sum += (phi[j] - phi[i]) * weight_of_squared(dx * dx + dy * dy, re);
     }
     sum * refv.laplacian_coefficient()
 }

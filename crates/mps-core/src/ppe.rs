@@ -192,10 +192,12 @@ impl PressureSystem {
         let rows = self.particle_of_row.len();
         let re = refv.re_laplacian;
         let row_of = &self.row_of;
-        let in_row = |i: usize, j: usize| {
+        // The squared distance of a pair inside the Laplacian radius; both
+        // passes below test pairs by it, so that they agree on every pair.
+        let within = |i: usize, j: usize| {
             let (p, q) = (position[i], position[j]);
-            let r = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt();
-            (r < re).then_some(r)
+            let r2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+            (r2 < re * re).then_some(r2)
         };
         let mut counts = vec![0u32; rows];
         counts.par_iter_mut().zip(self.particle_of_row.par_iter()).for_each(|(c, &i)| {
@@ -203,7 +205,7 @@ impl PressureSystem {
             *c = 1 + neighbours
                 .of(i)
                 .iter()
-                .filter(|&&j| row_of[j as usize] != NOT_A_ROW && in_row(i, j as usize).is_some())
+                .filter(|&&j| row_of[j as usize] != NOT_A_ROW && within(i, j as usize).is_some())
                 .count() as u32;
         });
         let m = &mut self.matrix;
@@ -239,14 +241,14 @@ impl PressureSystem {
                 for &j in neighbours.of(i) {
                     let j = j as usize;
                     if !in_laplacian(kind[j]) {
-                        if let Some(r) = in_row(i, j) {
+                        if let Some(r2) = within(i, j) {
                             let (dx, dy) = (position[j][0] - position[i][0], position[j][1] - position[i][1]);
-                            wall_closure += weight(r, re) * density[i] * (f[0] * dx + f[1] * dy);
+                            wall_closure += weight(r2.sqrt(), re) * density[i] * (f[0] * dx + f[1] * dy);
                         }
                         continue;
                     }
-                    if let Some(r) = in_row(i, j) {
-                        let w = weight(r, re);
+                    if let Some(r2) = within(i, j) {
+                        let w = weight(r2.sqrt(), re);
                         diag += w;
                         if row_of[j] != NOT_A_ROW {
                             if diag_slot.is_none() && j > i {
