@@ -66,3 +66,34 @@ def test_a_diverged_run_is_a_recorded_result(tmp_path):
 def test_unknown_check_exits_2(tmp_path):
     result = run_slosh("validate", "--only", "hydrostatic,sloshing", cwd=tmp_path)
     assert result.returncode == 2 and "unknown check sloshing" in result.stderr
+
+
+def synthetic(check: str, sweep: str, resolution: str, error: float | None, status: str = "ok", **more) -> dict:
+    """A results row with only what the report reads."""
+    return {"check": check, "sweep": sweep, "resolution": resolution, "spacing_m": 0.05 / int(resolution.split("/")[0]),
+            "error": error, "abs_error": None if error is None else abs(error), "wall_s": 1.0, "steps": 10,
+            "measured": 1.0, "theory": 1.0, "status": status, "diagnostic": None if status == "ok" else "why"} | more  # fmt: skip
+
+
+def test_report_states_the_limits_found(tmp_path):
+    from slosh.validation.report import write_report
+
+    rows = [
+        synthetic("internal_decay", "spacing", "4/layer", None, "unmeasured"),
+        synthetic("internal_decay", "spacing", "6/layer", 0.08),
+        synthetic("internal_decay", "spacing", "8/layer", 0.03),
+        synthetic("internal_decay", "spacing", "10/layer", -0.01),
+        synthetic("density_ratio", "density_ratio", "8/layer", 0.01, density_ratio=2.0, density_smoothing=False),
+        synthetic("density_ratio", "density_ratio", "8/layer", 0.2, density_ratio=5.0, density_smoothing=False),
+        synthetic("density_ratio", "density_ratio", "8/layer", None, "diverged", density_ratio=10.0, density_smoothing=False),
+        synthetic("density_ratio", "density_ratio", "8/layer", 0.01, density_ratio=10.0, density_smoothing=True),
+    ]
+    about = {"quick": False, "command": "slosh validate", "slosh_version": "0", "core_version": "0",
+             "cpu_count": 2, "total_wall_s": 60.0, "core_defaults": {"gamma": 0.01}}  # fmt: skip
+    checks = {name: CHECKS[name] for name in ("internal_decay", "density_ratio")}
+    text = write_report(rows, about, checks, tmp_path / "chart.png", tmp_path / "report.md").read_text()
+    assert "exceeds 5% at 6 particles per layer depth and below" in text
+    assert "4: unmeasured, 6: +8.00%, 8: +3.00%, 10: -1.00%" in text
+    assert "Without density smoothing the first ratio that breaks is 5 (pressure off by +20.00%)" in text
+    assert "With density smoothing every ratio run holds, up to 10." in text
+    assert "internal_decay 4/layer: unmeasured: why" in text and "The core's defaults: gamma 0.01." in text

@@ -34,6 +34,8 @@ def write_report(rows: list[Row], about: dict[str, Any], checks: dict[str, Check
         "Each error is relative and signed, measured / theory - 1; where a check reads several probes "
         "or times it is the one of largest magnitude. Wall times are the solver's, on a shared machine.",
         "",
+        "The core's defaults: " + _defaults(about["core_defaults"]) + ".",
+        "",
         f"![error against wall time]({chart_link})",
         "",
         "| check | quantity | theory | tolerance |",
@@ -51,6 +53,11 @@ def write_report(rows: list[Row], about: dict[str, Any], checks: dict[str, Check
     lines += ["## Where the method fails", "", *_failures(rows, checks)]
     path.write_text("\n".join(lines).rstrip() + "\n")
     return path
+
+
+def _defaults(params: dict[str, Any]) -> str:
+    """The core's scalar default parameters as `name value` pairs (the tables' empty lists left out)."""
+    return ", ".join(f"{name} {value}" for name, value in params.items() if not isinstance(value, (list, tuple, dict)))
 
 
 def _series(rows: list[Row], check: str, sweep: str) -> list[Row]:

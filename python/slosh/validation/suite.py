@@ -60,6 +60,7 @@ def validate(
     about = {
         "slosh_version": __version__,
         "core_version": _core.__version__,
+        "core_defaults": _core.default_params(),
         "quick": quick,
         "command": command,
         "cpu_count": os.cpu_count(),
