@@ -175,3 +175,16 @@ def test_analyze_a_real_run_through_the_command(swaying_run):
         # period out of phase with the displacement.
         assert abs(probe["first_harmonic"]["phase_rad"]) > 0.8 * math.pi
         assert probe["free_decay"] is None
+
+
+@pytest.mark.parametrize("zeta", [0.05, 0.3])
+def test_damped_fit_recovers_a_short_heavily_damped_decay(zeta):
+    from slosh.signals import damped_fit
+
+    omega_n = 8.8
+    omega_d, sigma = omega_n * math.sqrt(1 - zeta**2), zeta * omega_n
+    t = np.arange(0.0, 2.0, 0.005)
+    x = 0.003 - 0.001 * t + 0.01 * np.exp(-sigma * t) * np.cos(omega_d * t + 0.4)
+    fit, r2 = damped_fit(t, x, omega_guess_rad_s=7.0)
+    assert fit.omega_rad_s == pytest.approx(omega_d, rel=2e-3) and fit.damping_ratio == pytest.approx(zeta, rel=0.02)
+    assert r2 > 0.999

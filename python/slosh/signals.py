@@ -166,6 +166,39 @@ def free_decay(t: np.ndarray, x: np.ndarray) -> Decay | None:
     return Decay(omega_d, sigma / math.hypot(omega_d, sigma), int(heights.size))
 
 
+def damped_fit(t: np.ndarray, x: np.ndarray, omega_guess_rad_s: float) -> tuple[Decay, float] | None:
+    """The least-squares damped oscillation about a drifting mean, c + d t + exp(-sigma t) (a cos(omega_d t)
+    + b sin(omega_d t)), of the signal, and its R^2; None for fewer than 8 samples.
+
+    For the decays too short or too damped for `free_decay`'s decrement: the model is linear in
+    (a, b, c, d) at each (omega_d, sigma), so those two are searched on a grid, omega_d from 0.3 to 3
+    times the guess and sigma from 0 to 3 times it, then twice on a grid ten times finer around
+    the best. `half_waves` of the returned Decay is 0 (no decrement was taken).
+    """
+    t, x = _finite(t, x)
+    if t.size < 8:
+        return None
+    t = t - t[0]
+
+    def misfit(omega: float, sigma: float) -> float:
+        envelope = np.exp(-sigma * t)
+        basis = np.column_stack([envelope * np.cos(omega * t), envelope * np.sin(omega * t), np.ones_like(t), t])
+        residual = x - basis @ np.linalg.lstsq(basis, x, rcond=None)[0]
+        return float(residual @ residual)
+
+    omegas = omega_guess_rad_s * np.geomspace(0.3, 3.0, 61)
+    sigmas = omega_guess_rad_s * np.linspace(0.0, 3.0, 31)
+    for _ in range(3):
+        costs = np.array([[misfit(w, s) for s in sigmas] for w in omegas])
+        i, j = np.unravel_index(np.argmin(costs), costs.shape)
+        omega, sigma = omegas[i], sigmas[j]
+        omegas = omega + (omegas[1] - omegas[0] if i == 0 else omegas[i] - omegas[i - 1]) * np.linspace(-1, 1, 21)
+        sigmas = np.maximum(sigma + (sigmas[1] - sigmas[0]) * np.linspace(-1, 1, 21), 0.0)
+    total = float(np.sum((x - x.mean()) ** 2))
+    r2 = 1 - costs[i, j] / total if total > 0 else 0.0
+    return Decay(float(omega), float(sigma / math.hypot(omega, sigma)), 0), r2
+
+
 def harmonic_fit(t: np.ndarray, x: np.ndarray, omega_rad_s: float) -> Harmonic:
     """Least-squares a sin(omega t) + b cos(omega t) + c, returned as amplitude sin(omega t + phase) + c:
     amplitude = hypot(a, b), phase = atan2(b, a)."""

@@ -110,11 +110,12 @@ def _curve(
     axes.plot(x, y, marker=marker, linestyle=line, color=colour, label=label, linewidth=1, markersize=4)
     for r, xi, yi in zip(measured, x, y, strict=True):
         axes.annotate(text(r), (xi, yi), fontsize=6, xytext=(3, 3), textcoords="offset points", color=colour)
-    for r in points:
-        if r.get("wall_s") is not None and not _finite(r.get("abs_error")):
-            axes.plot([r["wall_s"]], [1.0], marker="x", color=colour, markersize=7, transform=axes.get_xaxis_transform())
-            axes.annotate(f"{text(r)}: {r['status']}", (r["wall_s"], 1.0), xycoords=("data", "axes fraction"),
-                          fontsize=6, xytext=(3, -10), textcoords="offset points", color=colour)  # fmt: skip
+    failed = [r for r in points if r.get("wall_s") is not None and not _finite(r.get("abs_error"))]
+    for k, r in enumerate(failed):
+        axes.plot([r["wall_s"]], [1.0], marker="x", color=colour, markersize=7, transform=axes.get_xaxis_transform())
+        # Staggered downwards: failed runs of one curve often share a wall time.
+        axes.annotate(f"{text(r)}: {r['status']}", (r["wall_s"], 1.0), xycoords=("data", "axes fraction"),
+                      fontsize=6, xytext=(3, -10 - 8 * (k % 4)), textcoords="offset points", color=colour)  # fmt: skip
 
 
 def _finite(value: Any) -> bool:

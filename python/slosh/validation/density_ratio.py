@@ -2,9 +2,11 @@
 density ratios, with the density smoothing of eq. (14) off and on.
 
 The scene and the measurement are those of the hydrostatic check (`hydrostatic.stack_scene`,
-`hydrostatic.measure`) with two layers. A ratio breaks the method when its run diverges, mixes
-its phases (`hydrostatic.MIXED_FRACTION`) or misses the hydrostatic pressure by more than
-BREAK_ERROR.
+`hydrostatic.measure`) with two layers, read at the bottom probe only: the interface probe's
+averaging disc straddles the kink of p(y), whose slopes differ by the density ratio, so what it
+reads there is the probe's bias as much as the solver's. A ratio breaks the method when its run
+diverges, mixes its phases (`hydrostatic.MIXED_FRACTION`) or misses the hydrostatic bottom
+pressure by more than BREAK_ERROR.
 """
 
 from __future__ import annotations
@@ -54,10 +56,10 @@ def case(run: Run) -> Case:
 CHECK = Check(
     "density_ratio",
     "Density ratio at rest",
-    "pressure at the bottom and the interface, Pa (worst probe)",
+    "pressure near the bottom, Pa",
     "sum of rho_i g h_i above the probe",
     BREAK_ERROR,
     runs,
     case,
-    hydrostatic.measure,
+    lambda out_dir, case: hydrostatic.measure(out_dir, case, only=("P_bottom",)),
 )

@@ -8,8 +8,8 @@ probe near the left wall reads the displaced interface; its decay gives the damp
 omega_d and the damping ratio zeta by the logarithmic decrement (`slosh.signals.free_decay`),
 so the undamped omega_n = omega_d / sqrt(1 - zeta^2) is what is compared with the inviscid
 theory; zeta is reported (physics.md 3.5: MPS damping is far above the laminar value). When the
-oscillation dies too fast for a decrement, the strongest spectral peak gives the frequency, if it
-is an oscillation at all (MIN_OSCILLATION).
+oscillation dies too fast for a decrement, a least-squares damped cosine gives both, if it is an
+oscillation at all (FIT_MIN_R2, MAX_DAMPING, MIN_PERIODS).
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from typing import Any
 
 from ..case import Case
 from ..modes import Mode, stack, wave_modes
-from ..signals import dominant_frequencies, free_decay
+from ..signals import damped_fit, free_decay
 from .spec import Check, Measurement, MeasurementError, Run, build_case, probe_log
 
 LENGTH_M = 0.4
@@ -34,9 +34,13 @@ INTERNAL_AMPLITUDE = 0.25
 (a smaller wave moves no particle of the lattice), k a = 0.2."""
 FREQUENCY_TOLERANCE = 0.05
 """The natural frequency within 5%: the resolution limit the issue asks for."""
-MIN_OSCILLATION = 0.1
-"""Without a clean decay, the strongest tone must reach this fraction of the initial displacement
-to count as the mode: below it the interface creeps back without oscillating, and the peak is noise."""
+FIT_MIN_R2 = 0.5
+MAX_DAMPING = 0.5
+MIN_PERIODS = 1.5
+"""Without a clean decrement, a damped fit counts as the mode's oscillation only if it explains
+FIT_MIN_R2 of the signal's variance with a damping ratio of at most MAX_DAMPING and MIN_PERIODS
+periods in the record: a layer creeping back to rest is fitted well by a slow, heavily damped
+cosine, and that is no frequency."""
 PROBE_AT = 0.1
 """The probe's distance from the left wall over the tank length: near the crest, cos(0.1 pi) = 0.95."""
 
@@ -101,16 +105,19 @@ def decay_measure(branch: int):
             omega = decay.omega_rad_s / math.sqrt(1 - decay.damping_ratio**2)
             detail = {"method": "log decrement", "omega_d_rad_s": decay.omega_rad_s, "half_waves": decay.half_waves}
             return Measurement(omega, theory, omega / theory - 1, detail, damping_ratio=decay.damping_ratio)
-        peaks = dominant_frequencies(log["t_s"], log["eta"])
-        start = abs(float(log["eta"][0]))
-        if not peaks or peaks[0].amplitude < MIN_OSCILLATION * start:
-            strongest = peaks[0].amplitude / start if peaks else 0.0
+        fitted = damped_fit(log["t_s"], log["eta"], theory)
+        if fitted is None:
+            raise MeasurementError("too few probe samples")
+        fit, r2 = fitted
+        periods = fit.omega_rad_s * (log["t_s"][-1] - log["t_s"][0]) / (2 * math.pi)
+        if r2 < FIT_MIN_R2 or fit.damping_ratio > MAX_DAMPING or periods < MIN_PERIODS:
             raise MeasurementError(
-                f"no oscillation: the strongest tone is {strongest:.1%} of the initial displacement "
-                "(the interface creeps back, overdamped)"
+                f"no oscillation to measure: the best damped fit (R^2 {r2:.2f}) has damping ratio "
+                f"{fit.damping_ratio:.2f} and {periods:.1f} periods in the record (overdamped or creeping)"
             )
-        omega = peaks[0].omega_rad_s
-        return Measurement(omega, theory, omega / theory - 1, {"method": "spectral peak (no clean decay)"})
+        omega = fit.omega_rad_s / math.sqrt(1 - fit.damping_ratio**2)
+        detail = {"method": "damped fit", "omega_d_rad_s": fit.omega_rad_s, "r2": r2}
+        return Measurement(omega, theory, omega / theory - 1, detail, damping_ratio=fit.damping_ratio)
 
     return measure
 

@@ -73,12 +73,15 @@ def case(run: Run) -> Case:
     return build_case(stack_scene(STACK, run.spacing_m, run.end_s), run)
 
 
-def measure(out_dir: Path, case: Case) -> Measurement:
-    """Worst relative error of the probes' means over the second half of the run; phases mixed are `broken`."""
+def measure(out_dir: Path, case: Case, only: tuple[str, ...] = ()) -> Measurement:
+    """Worst relative error of the probes' means (of those named in `only`, if given) over the second
+    half of the run; phases mixed are `broken`."""
     log = probe_log(out_dir)
     window = log["t_s"] >= case.time.end_s / 2 - 1e-9
     detail = {}
     for probe in case.probes:
+        if only and probe.name not in only:
+            continue
         theory = layered_pressure(case, probe.y_m)
         mean = float(np.nanmean(log[probe.name][window]))
         detail[probe.name] = {"measured_pa": mean, "theory_pa": theory, "error": mean / theory - 1}

@@ -5,7 +5,8 @@ The drop, of side SIDE_M, relaxes to a circle of radius R = SIDE_M / sqrt(pi). B
 have the density of water, so gravity only adds the hydrostatic background that keeps the gauge
 pressure positive; the jump is read against outer liquid at the drop's own height: the mean
 pressure inside half the radius, less the mean in a ring 4 to 8 spacings outside the interface,
-both within a quarter radius of the drop's level.
+both within a quarter radius of the drop's level, averaged over the snapshots of the second half
+of the run (SNAPSHOT_S apart): particle pressures are noisy from step to step.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ TANK_M = (0.06, 0.07)
 DEPTH_M = 0.06
 END_S = 0.5
 """Long enough for the square's corners to round off (a few capillary times)."""
+SNAPSHOT_S = 0.025
 
 
 def radius_m() -> float:
@@ -48,7 +50,7 @@ def scene(spacing_m: float, end_s: float) -> dict:
         "layers": [{"fluid": "outer", "depth_m": DEPTH_M}],
         "blocks": [{"fluid": "inner", "x_m": [x0, x1], "y_m": [y0, y1]}],
         "resolution": {"spacing_m": spacing_m},
-        "time": {"end_s": end_s, "snapshot_interval_s": end_s},
+        "time": {"end_s": end_s, "snapshot_interval_s": SNAPSHOT_S},
         "physics": {"surface_tension": "on"},
     }
 
@@ -79,11 +81,13 @@ def case(run: Run) -> Case:
 
 
 def measure(out_dir: Path, case: Case) -> Measurement:
-    """The jump in the last snapshot against sigma / R."""
+    """The jump, averaged over the second half of the run, against sigma / R."""
     inner = phase_names(case).index("inner")
-    jump = pressure_jump(snapshots(out_dir)[-1], case.resolution.spacing_m, inner)
-    theory = SIGMA_N_M / radius_m()
-    return Measurement(jump, theory, jump / theory - 1)
+    frames = [f for f in snapshots(out_dir) if f["t_s"][0] >= case.time.end_s / 2 - 1e-9]
+    jumps = [pressure_jump(f, case.resolution.spacing_m, inner) for f in frames]
+    jump, theory = float(np.mean(jumps)), SIGMA_N_M / radius_m()
+    detail = {"frames": len(jumps), "jump_std_pa": float(np.std(jumps))}
+    return Measurement(jump, theory, jump / theory - 1, detail)
 
 
 CHECK = Check(
