@@ -68,7 +68,7 @@ def _sweeps(rows: list[dict[str, Any]]) -> dict[tuple[str, str], list[dict[str, 
         knob = points[0]["sweep"]
         if curve != "fixed time step":
             points += reference
-        points.sort(key=lambda r, knob=knob: _order(r, knob))
+        points.sort(key=lambda r, knob=knob: knob_order(r, knob))
     return out
 
 
@@ -89,7 +89,8 @@ def knob_value(row: dict[str, Any], knob: str) -> str:
     return f"C {row['courant']:g}"
 
 
-def _order(row: dict[str, Any], knob: str) -> tuple[float, float]:
+def knob_order(row: dict[str, Any], knob: str) -> tuple[float, float]:
+    """Sort key of a run along a knob's sweep (the Courant runs before the fixed steps)."""
     if knob == "ppe_tolerance":
         return (0.0, row["ppe_tolerance"])
     if knob == "gamma":

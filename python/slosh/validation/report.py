@@ -9,7 +9,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from .chart import knob_value
+from .chart import knob_order, knob_value
 from .knobs import KNOBS
 from .density_ratio import BREAK_ERROR
 from .spec import Check
@@ -130,6 +130,7 @@ def _failures(rows: list[Row], checks: dict[str, Check]) -> list[str]:
         lines += [_resolution_limit(_series(rows, "internal_decay", "spacing"), checks["internal_decay"]), ""]
     if "density_ratio" in checks:
         lines += _density_limit(rows)
+    lines += _time_step_limits(rows, checks)
     lines += _outside_tolerance(rows, checks)
     lines += _not_ok(rows)
     return lines
@@ -188,6 +189,28 @@ def _density_limit(rows: list[Row]) -> list[str]:
         else:
             lines.append(f"- {state.capitalize()} every ratio run holds, up to {runs[-1]['density_ratio']:g}.")
     return [*lines, ""]
+
+
+def _time_step_limits(rows: list[Row], checks: dict[str, Check]) -> list[str]:
+    """Per check whose time step was swept: which Courant numbers and fixed steps ran stably."""
+    lines = []
+    for name, check in checks.items():
+        swept = [r for r in rows if r["check"] == name and r["sweep"] == "time_step"]
+        if not swept:
+            continue
+        reference = [r for r in _series(rows, name, "spacing") if r["resolution"] == swept[0]["resolution"]]
+        parts = []
+        for rule, runs in (("Courant number", [r for r in reference + swept if r["time_step"] == "adaptive"]),
+                           ("fixed step", [r for r in swept if r["time_step"] == "fixed"])):  # fmt: skip
+            if runs:
+                runs.sort(key=lambda r: knob_order(r, "time_step"))
+                stable = [knob_value(r, "time_step") for r in runs if r["status"] != "diverged"]
+                unstable = [knob_value(r, "time_step") for r in runs if r["status"] == "diverged"]
+                parts.append(f"{rule}: stable at {', '.join(stable) or 'none'}; diverged at {', '.join(unstable) or 'none'}")
+        mean_dt = [f"{r['end_s'] / r['steps'] * 1e3:.2g} ms" for r in reference if r.get("steps")]
+        default = f" (the default rule's mean step: {mean_dt[0]})" if mean_dt else ""
+        lines.append(f"- {check.title}, {swept[0]['resolution']}{default}: " + "; ".join(parts) + ".")
+    return ["**Time-step stability:**", "", *lines, ""] if lines else []
 
 
 def _outside_tolerance(rows: list[Row], checks: dict[str, Check]) -> list[str]:
