@@ -5,6 +5,12 @@
 
 use rayon::prelude::*;
 
+/// Room left above the largest neighbour count when the stride grows, so
+/// that a count creeping up by one or two does not force another gather
+/// pass; about a tenth of the 34 neighbours of a particle in the bulk at
+/// the default radius, which is what the list's memory grows by.
+const STRIDE_SLACK: usize = 4;
+
 /// Neighbours of every particle within `radius`, in a fixed stride per
 /// particle (grown on demand). Each particle's neighbours are sorted by
 /// index: the list is the same whatever the thread count, gathers walk memory
@@ -93,7 +99,7 @@ impl NeighbourList {
             if max_count <= self.stride {
                 break;
             }
-            self.stride = max_count.next_power_of_two();
+            self.stride = max_count + STRIDE_SLACK;
         }
     }
 

@@ -108,13 +108,16 @@ pub struct PressureSystem {
 
 const NOT_A_ROW: u32 = u32::MAX;
 
+/// Rows of the matrix that one parallel task of the assembly fills.
+const ROWS_PER_TASK: usize = 512;
+
 /// Whether a particle takes part in the PPE sum of eq. (6).
 #[inline]
 fn in_laplacian(kind: ParticleKind) -> bool {
     kind != ParticleKind::DummyWall
 }
 
-/// Splits `buf` into the consecutive row segments given by `row_ptr`.
+/// Splits `buf` into the consecutive segments given by the offsets `row_ptr`.
 fn split_rows<'a, T>(mut buf: &'a mut [T], row_ptr: &[u32]) -> Vec<&'a mut [T]> {
     let mut rows = Vec::with_capacity(row_ptr.len().saturating_sub(1));
     for w in row_ptr.windows(2) {
@@ -199,8 +202,12 @@ impl PressureSystem {
             let r2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
             (r2 < re * re).then_some(r2)
         };
-        let mut counts = vec![0u32; rows];
-        counts.par_iter_mut().zip(self.particle_of_row.par_iter()).for_each(|(c, &i)| {
+        let m = &mut self.matrix;
+        m.ncols = rows;
+        // Row lengths first, then their prefix sums in place: row_ptr.
+        m.row_ptr.clear();
+        m.row_ptr.resize(rows + 1, 0);
+        m.row_ptr[1..].par_iter_mut().zip(self.particle_of_row.par_iter()).for_each(|(c, &i)| {
             let i = i as usize;
             *c = 1 + neighbours
                 .of(i)
@@ -208,64 +215,69 @@ impl PressureSystem {
                 .filter(|&&j| row_of[j as usize] != NOT_A_ROW && within(i, j as usize).is_some())
                 .count() as u32;
         });
-        let m = &mut self.matrix;
-        m.ncols = rows;
-        m.row_ptr.clear();
-        m.row_ptr.push(0);
-        let mut total = 0u32;
-        for c in &counts {
-            total += c;
-            m.row_ptr.push(total);
+        for k in 0..rows {
+            m.row_ptr[k + 1] += m.row_ptr[k];
         }
-        m.col.resize(total as usize, 0);
-        m.val.resize(total as usize, 0.0);
+        let total = m.row_ptr[rows] as usize;
+        m.col.resize(total, 0);
+        m.val.resize(total, 0.0);
         self.inv_diag.resize(rows, 0.0);
         self.rhs.resize(rows, 0.0);
         let scale = -1.0 / refv.laplacian_coefficient();
-        let col_rows = split_rows(&mut m.col, &m.row_ptr);
-        let val_rows = split_rows(&mut m.val, &m.row_ptr);
-        col_rows
-            .into_par_iter()
-            .zip(val_rows)
-            .zip(self.inv_diag.par_iter_mut().zip(self.rhs.par_iter_mut()))
-            .enumerate()
-            .for_each(|(row, ((cols, vals), (inv_diag, rhs)))| {
-                let i = self.particle_of_row[row] as usize;
-                // Neighbours are sorted by index and rows follow particle
-                // order, so the diagonal goes before the first j > i.
-                let mut diag_slot = None;
-                let mut diag = 0.0;
-                let mut k = 0;
-                let mut wall_closure = 0.0;
-                let f = body.at(position[i]);
-                for &j in neighbours.of(i) {
-                    let j = j as usize;
-                    if !in_laplacian(kind[j]) {
-                        if let Some(r2) = within(i, j) {
-                            let (dx, dy) = (position[j][0] - position[i][0], position[j][1] - position[i][1]);
-                            wall_closure += weight(r2.sqrt(), re) * density[i] * (f[0] * dx + f[1] * dy);
-                        }
-                        continue;
-                    }
-                    if let Some(r2) = within(i, j) {
-                        let w = weight(r2.sqrt(), re);
-                        diag += w;
-                        if row_of[j] != NOT_A_ROW {
-                            if diag_slot.is_none() && j > i {
-                                diag_slot = Some(k);
-                                k += 1;
-                            }
-                            cols[k] = row_of[j];
-                            vals[k] = -w;
-                            k += 1;
-                        }
-                    }
+        let particle_of_row = &self.particle_of_row;
+        // Fills row `row` into its entries `cols` and `vals`; returns the
+        // inverse diagonal and the right-hand side.
+        let fill_row = |row: usize, cols: &mut [u32], vals: &mut [f64]| {
+            let i = particle_of_row[row] as usize;
+            // Neighbours are sorted by index and rows follow particle
+            // order, so the diagonal goes before the first j > i.
+            let mut diag_slot = None;
+            let mut diag = 0.0;
+            let mut k = 0;
+            let mut wall_closure = 0.0;
+            let f = body.at(position[i]);
+            for &j in neighbours.of(i) {
+                let j = j as usize;
+                let Some(r2) = within(i, j) else { continue };
+                let w = weight(r2.sqrt(), re);
+                if !in_laplacian(kind[j]) {
+                    let (dx, dy) = (position[j][0] - position[i][0], position[j][1] - position[i][1]);
+                    wall_closure += w * density[i] * (f[0] * dx + f[1] * dy);
+                    continue;
                 }
-                let slot = diag_slot.unwrap_or(k);
-                cols[slot] = row as u32;
-                vals[slot] = diag;
-                *inv_diag = if diag > 0.0 { 1.0 / diag } else { 0.0 };
-                *rhs = scale * source[i] + wall_closure;
+                diag += w;
+                if row_of[j] != NOT_A_ROW {
+                    if diag_slot.is_none() && j > i {
+                        diag_slot = Some(k);
+                        k += 1;
+                    }
+                    cols[k] = row_of[j];
+                    vals[k] = -w;
+                    k += 1;
+                }
+            }
+            let slot = diag_slot.unwrap_or(k);
+            cols[slot] = row as u32;
+            vals[slot] = diag;
+            (if diag > 0.0 { 1.0 / diag } else { 0.0 }, scale * source[i] + wall_closure)
+        };
+        // One task per ROWS_PER_TASK rows, each filling its own contiguous
+        // stretch of the column and value arrays.
+        let last = (rows % ROWS_PER_TASK != 0).then_some(m.row_ptr[rows]);
+        let task_ptr: Vec<u32> = m.row_ptr.iter().step_by(ROWS_PER_TASK).copied().chain(last).collect();
+        let row_ptr = &m.row_ptr;
+        split_rows(&mut m.col, &task_ptr)
+            .into_par_iter()
+            .zip(split_rows(&mut m.val, &task_ptr))
+            .zip(self.inv_diag.par_chunks_mut(ROWS_PER_TASK).zip(self.rhs.par_chunks_mut(ROWS_PER_TASK)))
+            .enumerate()
+            .for_each(|(task, ((cols, vals), (inv_diag, rhs)))| {
+                let first = task * ROWS_PER_TASK;
+                let offset = row_ptr[first];
+                for (row, (inv_diag, rhs)) in (first..).zip(inv_diag.iter_mut().zip(rhs)) {
+                    let span = (row_ptr[row] - offset) as usize..(row_ptr[row + 1] - offset) as usize;
+                    (*inv_diag, *rhs) = fill_row(row, &mut cols[span.clone()], &mut vals[span]);
+                }
             });
     }
 

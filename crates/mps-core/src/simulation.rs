@@ -22,7 +22,8 @@ pub(crate) struct Scratch {
     pub delta: Vec<[f64; 2]>,
     /// A per-particle scalar: PPE source, then interpolated pressures.
     pub source: Vec<f64>,
-    /// Surface-tension acceleration, m/s^2.
+    /// Surface-tension acceleration, m/s^2; empty where surface tension is
+    /// off, which the parameters fix for the simulation's life.
     pub surface: Vec<[f64; 2]>,
     saved_position: Vec<[f64; 2]>,
     saved_velocity: Vec<[f64; 2]>,
@@ -32,11 +33,11 @@ pub(crate) struct Scratch {
 }
 
 impl Scratch {
-    fn new(n: usize) -> Self {
+    fn new(n: usize, surface_tension: bool) -> Self {
         Self {
             delta: vec![[0.0; 2]; n],
             source: vec![0.0; n],
-            surface: vec![[0.0; 2]; n],
+            surface: if surface_tension { vec![[0.0; 2]; n] } else { Vec::new() },
             saved_position: vec![[0.0; 2]; n],
             saved_velocity: vec![[0.0; 2]; n],
             saved_pressure: vec![0.0; n],
@@ -178,7 +179,7 @@ impl Simulation {
             domain,
             neighbours: NeighbourList::default(),
             ppe: PressureSystem::default(),
-            scratch: Scratch::new(n),
+            scratch: Scratch::new(n, params.surface_tension.is_some()),
             timers: PhaseTimes::default(),
             motion: None,
             time: 0.0,
