@@ -87,6 +87,8 @@ pub struct Hierarchy {
     /// P_0 as built, its rows those of the matrix of the last build; the
     /// finest prolongator in use is gathered from it by [`Hierarchy::rebind`].
     built_prolongator: Csr,
+    /// The built row of every row of the finest prolongator in use.
+    fine_rows: Vec<u32>,
 }
 
 #[derive(Debug, Default)]
@@ -139,6 +141,8 @@ impl Hierarchy {
         let last = self.operators.last().unwrap_or(a);
         self.coarsest = Some(dense(last).llt(Side::Lower).map_err(|_| NotPositiveDefinite)?);
         self.built_prolongator = self.prolongators.first().cloned().unwrap_or_default();
+        self.fine_rows.clear();
+        self.fine_rows.extend(0..self.built_prolongator.nrows() as u32);
         self.resize_work();
         Ok(())
     }
@@ -158,21 +162,27 @@ impl Hierarchy {
             return false;
         }
         self.smoothers[0] = Smoother::new(a, &a.diagonal());
-        let built = &self.built_prolongator;
-        let p = Csr::from_rows(
-            a.nrows(),
-            built.ncols(),
-            || (),
-            |k, (), col, val| {
-                if built_row[k] != NEW_ROW {
-                    let (cols, vals) = built.row(built_row[k] as usize);
-                    col.extend_from_slice(cols);
-                    val.extend_from_slice(vals);
-                }
-            },
-        );
-        self.restrictors[0] = p.transpose();
-        self.prolongators[0] = p;
+        // The rows often stay as they were (no particle crossed the free
+        // surface since the last solve): then P_0 and R_0 stay too.
+        if self.fine_rows != built_row {
+            let built = &self.built_prolongator;
+            let p = Csr::from_rows(
+                a.nrows(),
+                built.ncols(),
+                || (),
+                |k, (), col, val| {
+                    if built_row[k] != NEW_ROW {
+                        let (cols, vals) = built.row(built_row[k] as usize);
+                        col.extend_from_slice(cols);
+                        val.extend_from_slice(vals);
+                    }
+                },
+            );
+            self.restrictors[0] = p.transpose();
+            self.prolongators[0] = p;
+            self.fine_rows.clear();
+            self.fine_rows.extend_from_slice(built_row);
+        }
         self.resize_work();
         true
     }

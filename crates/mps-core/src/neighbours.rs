@@ -5,6 +5,12 @@
 
 use rayon::prelude::*;
 
+/// Cells per radius along each axis. With cells of half the radius the
+/// candidates of a particle fill 5 x 5 cells, 2.5 radii on a side, against
+/// 3 radii with cells of one radius: about 30% fewer distance tests, for a
+/// grid four times as fine (still a fraction of the particle count).
+const CELLS_PER_RADIUS: usize = 2;
+
 /// Room left above the largest neighbour count when the stride grows, so
 /// that a count creeping up by one or two does not force another gather
 /// pass; about a tenth of the 34 neighbours of a particle in the bulk at
@@ -87,7 +93,7 @@ impl NeighbourList {
     pub fn build(&mut self, position: &[[f64; 2]], radius: f64) {
         let n = position.len();
         self.radius = radius;
-        let grid = Grid::covering(position, radius);
+        let grid = Grid::covering(position, radius / CELLS_PER_RADIUS as f64);
         self.sort_into_cells(position, &grid);
         if self.stride == 0 {
             self.stride = 16;
@@ -145,9 +151,10 @@ impl NeighbourList {
                 let p = position[i];
                 let (cx, cy) = grid.coords(&p);
                 let mut found = 0usize;
-                let (x_lo, x_hi) = (cx.saturating_sub(1), (cx + 1).min(grid.nx - 1));
-                for ny in cy.saturating_sub(1)..=(cy + 1).min(grid.ny - 1) {
-                    // The three cells of a grid row are contiguous in `sorted`.
+                let reach = CELLS_PER_RADIUS;
+                let (x_lo, x_hi) = (cx.saturating_sub(reach), (cx + reach).min(grid.nx - 1));
+                for ny in cy.saturating_sub(reach)..=(cy + reach).min(grid.ny - 1) {
+                    // The cells of a grid row are contiguous in `sorted`.
                     let range = cell_start[ny * grid.nx + x_lo] as usize..cell_start[ny * grid.nx + x_hi + 1] as usize;
                     for (&j, q) in sorted[range.clone()].iter().zip(&sorted_position[range]) {
                         let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
