@@ -165,7 +165,7 @@ def _resolution_limit(series: list[Row], check: Check) -> str:
 
 def _density_limit(rows: list[Row]) -> list[str]:
     lines = [f"**Density ratio at rest** (two layers, heavy under water; broken = diverged, phases mixed, or the "
-             f"hydrostatic pressure off by more than {BREAK_ERROR:.0%}):", "",
+             f"hydrostatic bottom pressure off by more than {BREAK_ERROR:.0%}):", "",
              "| density ratio | density smoothing | error | wall, s | status |", "|---|---|---|---|---|"]  # fmt: skip
     sweep = sorted(
         (r for r in rows if r["sweep"] == "density_ratio"), key=lambda r: (bool(r.get("density_smoothing")), r["density_ratio"])
