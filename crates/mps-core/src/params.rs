@@ -5,6 +5,7 @@ use crate::error::MpsError;
 use crate::free_surface::FreeSurfaceParams;
 use crate::operators::Radii;
 use crate::ppe::PpeParams;
+use crate::pressure_gradient::{ContactRepulsion, PressureGradientModel};
 use crate::surface_tension::SurfaceTensionParams;
 use crate::timestep::TimeStepRule;
 use crate::velocity_smoothing::VelocitySmoothing;
@@ -41,6 +42,10 @@ pub struct SimulationParams {
     /// stabilisation of eq. (13) against row sliding of the lattice; `None`
     /// for off. See [`crate::velocity_smoothing`].
     pub velocity_smoothing: Option<VelocitySmoothing>,
+    /// Pressure-gradient model of the correction: the corrected gradient
+    /// with contact repulsion by default, eq. (13) as an option. See
+    /// [`crate::pressure_gradient`] and docs/stabilisation.md.
+    pub pressure_gradient: PressureGradientModel,
     /// Time-step rule.
     pub time_step: TimeStepRule,
     /// Worker threads; 0 takes one per core.
@@ -60,6 +65,7 @@ impl Default for SimulationParams {
             density_smoothing: true,
             surface_tension: None,
             velocity_smoothing: Some(VelocitySmoothing::default()),
+            pressure_gradient: PressureGradientModel::Corrected(ContactRepulsion::default()),
             time_step: TimeStepRule::default(),
             threads: 0,
         }
@@ -87,6 +93,7 @@ impl SimulationParams {
         require(fs.beta1 > 0.0 && fs.beta1 <= fs.beta2 && fs.beta2 <= 1.0, "surface_beta1/surface_beta2", "need 0 < beta1 <= beta2 <= 1")?;
         require(fs.alpha > 0.0, "surface_alpha", "must be > 0")?;
         require((0.0..1.0).contains(&self.ppe.gamma), "gamma", "must be in [0, 1)")?;
+        require((0.0..=1.0).contains(&self.ppe.free_surface_depth), "free_surface_depth", "must be a ratio of the spacing in [0, 1]")?;
         require(self.ppe.rel_tolerance > 0.0 && self.ppe.rel_tolerance < 1.0, "ppe_rel_tolerance", "must be in (0, 1)")?;
         require(self.ppe.max_iterations > 0, "ppe_max_iterations", "must be > 0")?;
         if let Some(c) = &self.collision {
@@ -103,6 +110,10 @@ impl SimulationParams {
                     require(s_ab.is_finite() && s_ab >= 0.0 && s_ab == s_ba, "interfacial_tension_n_m", "must be symmetric, finite and >= 0")?;
                 }
             }
+        }
+        if let PressureGradientModel::Corrected(c) = &self.pressure_gradient {
+            require(c.radius > 0.0 && c.radius <= self.radii.gradient, "pressure_repulsion_radius", "must be a ratio of the spacing in (0, radius_gradient]")?;
+            require(c.stiffness.is_finite() && c.stiffness >= 0.0, "pressure_repulsion_stiffness", "must be finite and >= 0")?;
         }
         if let Some(s) = &self.velocity_smoothing {
             require((0.0..=0.5).contains(&s.epsilon), "velocity_smoothing_epsilon", "must be in [0, 0.5]")?;

@@ -5,9 +5,11 @@
 //! pressure.
 //!
 //! Unknowns are the fluid particles and the wall particles of the first type
-//! that are not on the free surface; free-surface particles carry the
-//! Dirichlet condition p = 0 and wall particles of the second type do not
-//! take part (their pressure is interpolated afterwards).
+//! that are not on the free surface; free-surface particles carry a
+//! Dirichlet condition (the paper's p = 0, or by default the head of the half
+//! spacing of liquid above the particle's centre, see
+//! [`PpeParams::free_surface_depth`]), and wall particles of the second type
+//! do not take part (their pressure is interpolated afterwards).
 
 use rayon::prelude::*;
 
@@ -55,11 +57,24 @@ pub struct PpeParams {
     /// benchmark tank (13k to 181k particles) and its cost grows about
     /// linearly with the particles, Jacobi's as N^1.5 (docs/benchmarks.md).
     pub preconditioner: PpePreconditioner,
+    /// Depth of a free-surface particle's centre below the liquid's edge,
+    /// ratio of the spacing: the particle stands for the cell of side l0
+    /// around it, so the liquid ends half a spacing above it. Its Dirichlet
+    /// pressure is the head of that depth ([`surface_pressure`]); 0 gives the
+    /// paper's p = 0 at the particle, which leaves every pressure below short
+    /// by rho g l0 / 2.
+    pub free_surface_depth: f64,
 }
 
 impl Default for PpeParams {
     fn default() -> Self {
-        Self { gamma: 0.01, rel_tolerance: 1e-7, max_iterations: 2000, preconditioner: PpePreconditioner::default() }
+        Self {
+            gamma: 0.01,
+            rel_tolerance: 1e-7,
+            max_iterations: 2000,
+            preconditioner: PpePreconditioner::default(),
+            free_surface_depth: 0.5,
+        }
     }
 }
 
@@ -96,6 +111,9 @@ pub fn mixed_source(gamma: f64, density: f64, dt: f64, divergence: f64, number_d
 #[derive(Debug, Default)]
 pub struct PressureSystem {
     row_of: Vec<u32>,
+    /// Per particle, the Dirichlet pressure of a free-surface fluid particle
+    /// (see [`surface_pressure`]); zero for every other particle.
+    dirichlet: Vec<f64>,
     particle_of_row: Vec<u32>,
     matrix: Csr,
     inv_diag: Vec<f64>,
@@ -110,6 +128,14 @@ const NOT_A_ROW: u32 = u32::MAX;
 
 /// Rows of the matrix that one parallel task of the assembly fills.
 const ROWS_PER_TASK: usize = 512;
+
+/// Dirichlet pressure of a free-surface fluid particle of density `density`
+/// under the body force `f`: the hydrostatic head rho |f| d of the liquid
+/// between its centre and the liquid's edge, `depth` (m) above it.
+#[inline]
+pub fn surface_pressure(density: f64, f: [f64; 2], depth: f64) -> f64 {
+    density * f[0].hypot(f[1]) * depth
+}
 
 /// Whether a particle takes part in the PPE sum of eq. (6).
 #[inline]
@@ -181,8 +207,17 @@ impl PressureSystem {
         density: &[f64],
         body: &BodyForce,
         refv: &ReferenceValues,
+        free_surface_depth: f64,
     ) {
         let n = position.len();
+        let depth = free_surface_depth * refv.spacing;
+        self.dirichlet.clear();
+        self.dirichlet.resize(n, 0.0);
+        self.dirichlet.par_iter_mut().enumerate().for_each(|(i, p)| {
+            if kind[i] == ParticleKind::Fluid && free_surface[i] != 0 {
+                *p = surface_pressure(density[i], body.at(position[i]), depth);
+            }
+        });
         self.row_of.clear();
         self.row_of.resize(n, NOT_A_ROW);
         self.particle_of_row.clear();
@@ -225,6 +260,7 @@ impl PressureSystem {
         self.rhs.resize(rows, 0.0);
         let scale = -1.0 / refv.laplacian_coefficient();
         let particle_of_row = &self.particle_of_row;
+        let dirichlet = &self.dirichlet;
         // Fills row `row` into its entries `cols` and `vals`; returns the
         // inverse diagonal and the right-hand side.
         let fill_row = |row: usize, cols: &mut [u32], vals: &mut [f64]| {
@@ -235,6 +271,7 @@ impl PressureSystem {
             let mut diag = 0.0;
             let mut k = 0;
             let mut wall_closure = 0.0;
+            let mut known = 0.0;
             let f = body.at(position[i]);
             for &j in neighbours.of(i) {
                 let j = j as usize;
@@ -254,12 +291,14 @@ impl PressureSystem {
                     cols[k] = row_of[j];
                     vals[k] = -w;
                     k += 1;
+                } else {
+                    known += w * dirichlet[j];
                 }
             }
             let slot = diag_slot.unwrap_or(k);
             cols[slot] = row as u32;
             vals[slot] = diag;
-            (if diag > 0.0 { 1.0 / diag } else { 0.0 }, scale * source[i] + wall_closure)
+            (if diag > 0.0 { 1.0 / diag } else { 0.0 }, scale * source[i] + wall_closure + known)
         };
         // One task per ROWS_PER_TASK rows, each filling its own contiguous
         // stretch of the column and value arrays.
@@ -283,7 +322,8 @@ impl PressureSystem {
 
     /// Solves the assembled system, warm started from `pressure` (per
     /// particle), and writes the result back into `pressure` for every
-    /// unknown and zero for free-surface particles. Dummy-wall entries are
+    /// unknown and its Dirichlet pressure for every other particle (zero but
+    /// for free-surface fluid). Dummy-wall entries are
     /// left untouched.
     ///
     /// Negative pressures are set to zero, as MPS-Basic does after its solve
@@ -332,7 +372,7 @@ impl PressureSystem {
         for i in 0..pressure.len() {
             if kind[i] != ParticleKind::DummyWall {
                 let row = self.row_of[i];
-                pressure[i] = if row == NOT_A_ROW { 0.0 } else { self.solution[row as usize].max(0.0) };
+                pressure[i] = if row == NOT_A_ROW { self.dirichlet[i] } else { self.solution[row as usize].max(0.0) };
             }
         }
         Ok(info)
@@ -355,7 +395,7 @@ pub(crate) mod tests {
         let mut list = NeighbourList::default();
         list.build(&pos, refv.re_laplacian);
         let mut sys = PressureSystem::default();
-        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv);
+        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv, 0.0);
         (sys, pos, kind)
     }
 

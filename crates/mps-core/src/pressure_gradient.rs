@@ -4,7 +4,7 @@
 
 use crate::kernel::weight;
 use crate::motion::frame::BodyForce;
-use crate::operators::{gradient, ReferenceValues};
+use crate::operators::{gradient, ReferenceValues, DIM};
 use crate::particles::ParticleKind;
 
 /// Pressure gradient at particle `i` by eq. (13): the gradient model with
@@ -62,5 +62,164 @@ pub fn interpolated_wall_pressure(
         sum / wsum
     } else {
         0.0
+    }
+}
+
+/// The pressure-gradient model of the correction step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PressureGradientModel {
+    /// Eq. (13) as the paper has it: P_i replaced by the neighbourhood
+    /// minimum, a repulsive prestress on every pair (see
+    /// [`modified_gradient`]).
+    Modified,
+    /// The consistent gradient of [`corrected_gradient`], with repulsion only
+    /// between pairs closer than the contact radius.
+    Corrected(ContactRepulsion),
+}
+
+/// The close-pair repulsion of [`corrected_gradient`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactRepulsion {
+    /// Pairs closer than this repel, ratio of the spacing. At 1 the start
+    /// lattice carries no prestress: its nearest pairs sit exactly there.
+    pub radius: f64,
+    /// kappa, the pair weight's multiple of W(r) - W(r_c) (dimensionless).
+    pub stiffness: f64,
+}
+
+impl Default for ContactRepulsion {
+    /// r_c = l0 and kappa = 5, measured (docs/stabilisation.md): kappa = 20
+    /// jams buoyant flow (Rayleigh-Taylor growth -38%) and a hard cut-off
+    /// that gives pairs inside l0 their full eq. (13) weight does too
+    /// (-64%); a kernel of radius l0 (about kappa = 0.7) is too soft, and
+    /// a swayed tank's surface runs away at its natural modes.
+    fn default() -> Self {
+        Self { radius: 1.0, stiffness: 5.0 }
+    }
+}
+
+/// Smallest determinant of the normalised moment matrix M for which the
+/// gradient is corrected; 1 on a full lattice, about 1/2 under a flat free
+/// surface. Below it (a splash, a corner with few neighbours) M cannot be
+/// trusted to invert and the plain gradient model (4) is used.
+const MIN_MOMENT_DETERMINANT: f64 = 0.25;
+
+/// Pressure gradient at particle `i`: the corrective-matrix gradient of
+/// Randles & Libersky (1996), in MPS form as in the gradient correction of
+/// Khayyer & Gotoh (2011), plus a contact repulsion:
+///
+///   grad p_i = M_i^-1 D/n0 sum_j (p_j - p_i) r_ij / |r_ij|^2 W_ij
+///            + (p_i - p_min) D/n0 sum_j kappa [W_ij - W(r_c)]_+ r_ij / |r_ij|^2,
+///   M_i = D/n0 sum_j W_ij r_ij r_ij^T / |r_ij|^2,
+///
+/// over the neighbours within the gradient radius. The first term is exact
+/// for a linear pressure field wherever M can be inverted, under a free
+/// surface too, and puts no prestress on the pairs: unlike eq. (13) it gives
+/// the lattice no negative shear stiffness, so still water stays still, and
+/// no elastic resistance to the flow's shear either. The second term is
+/// eq. (13)'s repulsion (p_i - p_min) times the gradient of the particle
+/// concentration, kept only for pairs closer than r_c, where it stops
+/// clumping; its weight rises continuously from zero at r_c.
+#[inline]
+pub fn corrected_gradient(
+    i: usize,
+    nbr: &[u32],
+    position: &[[f64; 2]],
+    pressure: &[f64],
+    refv: &ReferenceValues,
+    contact: &ContactRepulsion,
+) -> [f64; 2] {
+    let re = refv.re_gradient;
+    let w_contact = weight(contact.radius * refv.spacing, re);
+    let (p, p_i) = (position[i], pressure[i]);
+    let mut p_min = p_i;
+    let (mut g, mut m, mut repulsion) = ([0.0; 2], [0.0; 3], [0.0; 2]);
+    for &j in nbr {
+        let j = j as usize;
+        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let r2 = dx * dx + dy * dy;
+        let w = weight(r2.sqrt(), re);
+        if w > 0.0 {
+            p_min = p_min.min(pressure[j]);
+            let c = (pressure[j] - p_i) / r2 * w;
+            g[0] += c * dx;
+            g[1] += c * dy;
+            m[0] += w * dx * dx / r2;
+            m[1] += w * dx * dy / r2;
+            m[2] += w * dy * dy / r2;
+            let close = contact.stiffness * (w - w_contact).max(0.0) / r2;
+            repulsion[0] += close * dx;
+            repulsion[1] += close * dy;
+        }
+    }
+    let s = DIM / refv.n0_gradient;
+    let (a, b, d) = (m[0] * s, m[1] * s, m[2] * s);
+    let (gx, gy) = (g[0] * s, g[1] * s);
+    let det = a * d - b * b;
+    let consistent = if det >= MIN_MOMENT_DETERMINANT { [(d * gx - b * gy) / det, (a * gy - b * gx) / det] } else { [gx, gy] };
+    let q = (p_i - p_min) * s;
+    [consistent[0] + q * repulsion[0], consistent[1] + q * repulsion[1]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::NeighbourList;
+    use crate::operators::Radii;
+
+    const L0: f64 = 0.01;
+
+    /// The lattice points (i L0, j L0) with 0 <= i < n, 0 <= j < rows: a
+    /// block whose top row is a flat free surface.
+    fn block(n: usize, rows: usize) -> (Vec<[f64; 2]>, ReferenceValues, NeighbourList) {
+        let position: Vec<[f64; 2]> = (0..n * rows).map(|k| [(k % n) as f64 * L0, (k / n) as f64 * L0]).collect();
+        let refv = ReferenceValues::from_lattice(L0, &Radii::default());
+        let mut list = NeighbourList::default();
+        list.build(&position, refv.re_gradient);
+        (position, refv, list)
+    }
+
+    #[test]
+    fn corrected_gradient_of_a_linear_field_is_exact_at_the_free_surface() {
+        let (position, refv, list) = block(11, 6);
+        let pressure: Vec<f64> = position.iter().map(|q| 900.0 - 9810.0 * q[1] + 300.0 * q[0]).collect();
+        let surface = 5 * 11 + 5; // middle of the top row: no neighbour above
+        let contact = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
+        let g = corrected_gradient(surface, list.of(surface), &position, &pressure, &refv, &contact);
+        assert!((g[0] - 300.0).abs() < 1e-9 && (g[1] + 9810.0).abs() < 1e-9, "{g:?}");
+        // Eq. (13) there sees only half the hydrostatic gradient.
+        let m = modified_gradient(surface, list.of(surface), &position, &pressure, &refv);
+        assert!(m[1] > -0.8 * 9810.0, "{m:?}");
+    }
+
+    #[test]
+    fn the_start_lattice_carries_no_contact_prestress() {
+        // Pressure rising with depth: p_i - p_min > 0 everywhere below the top row.
+        let (position, refv, list) = block(11, 11);
+        let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.1 - q[1])).collect();
+        let centre = 5 * 11 + 5;
+        let with = corrected_gradient(centre, list.of(centre), &position, &pressure, &refv, &ContactRepulsion::default());
+        let without = corrected_gradient(centre, list.of(centre), &position, &pressure, &refv, &ContactRepulsion { stiffness: 0.0, radius: 1.0 });
+        // Equal up to the rounding of lattice distances a hair under l0.
+        assert!((with[0] - without[0]).abs() < 1e-9 && (with[1] - without[1]).abs() < 1e-9, "{with:?} vs {without:?}");
+    }
+
+    #[test]
+    fn a_close_pair_repels_and_the_repulsion_grows_as_it_closes() {
+        let (mut position, refv, mut list) = block(11, 11);
+        let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.2 - q[1])).collect();
+        let (centre, right) = (5 * 11 + 5, 5 * 11 + 6);
+        let push = |position: &[[f64; 2]], list: &NeighbourList| {
+            corrected_gradient(centre, list.of(centre), position, &pressure, &refv, &ContactRepulsion::default())[0]
+        };
+        let mut previous = push(&position, &list);
+        for gap in [0.95, 0.9, 0.8] {
+            position[right][0] = position[centre][0] + gap * L0;
+            list.build(&position, refv.re_gradient);
+            // A positive x gradient pushes the particle away from its right neighbour.
+            let now = push(&position, &list);
+            assert!(now > previous, "gap {gap}: {now} after {previous}");
+            previous = now;
+        }
     }
 }

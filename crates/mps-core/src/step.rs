@@ -26,9 +26,9 @@ use crate::motion::frame::BodyForce;
 use crate::operators::{divergence, number_density};
 use crate::particles::ParticleKind;
 use crate::ppe::mixed_source;
-use crate::pressure_gradient::{interpolated_wall_pressure, modified_gradient};
+use crate::pressure_gradient::{corrected_gradient, interpolated_wall_pressure, modified_gradient, PressureGradientModel};
 use crate::simulation::Simulation;
-use crate::velocity_smoothing;
+use crate::velocity_smoothing::{self, SmoothingScope};
 use crate::viscosity;
 use crate::{smoothing, surface_tension};
 
@@ -295,7 +295,7 @@ impl Simulation {
                 mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0)
             };
         });
-        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, body, refv);
+        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, body, refv, params.ppe.free_surface_depth);
     }
 
     /// Phase 5b: the pressure solve, then the interpolated pressure of wall
@@ -318,13 +318,19 @@ impl Simulation {
         Ok(info)
     }
 
-    /// Phase 6: u = u* - dt grad(p) / rho by eq. (13), the matching
-    /// position correction, then the velocity smoothing if it is on.
+    /// Phase 6: u = u* - dt grad(p) / rho by the case's gradient model
+    /// (eq. 13 or the corrected gradient), the matching position
+    /// correction, then the velocity smoothing if it is on.
     fn correct(&mut self, dt: f64) {
         let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
+        let model = params.pressure_gradient;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
             *du = if p.kind[i] == ParticleKind::Fluid {
-                let g = modified_gradient(i, neighbours.of(i), &p.position, &p.pressure, refv);
+                let nbr = neighbours.of(i);
+                let g = match &model {
+                    PressureGradientModel::Modified => modified_gradient(i, nbr, &p.position, &p.pressure, refv),
+                    PressureGradientModel::Corrected(contact) => corrected_gradient(i, nbr, &p.position, &p.pressure, refv, contact),
+                };
                 [-dt * g[0] / p.density[i], -dt * g[1] / p.density[i]]
             } else {
                 [0.0; 2]
@@ -336,8 +342,9 @@ impl Simulation {
             // changes come from the corrected velocities before any is
             // applied, so the result does not depend on particle order.
             let (re, n0) = (refv.re_number_density, refv.n0_number_density);
+            let surface_only = smoothing.scope == SmoothingScope::FreeSurface;
             scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
-                *du = if p.kind[i] == ParticleKind::Fluid {
+                *du = if p.kind[i] == ParticleKind::Fluid && (!surface_only || p.free_surface[i] != 0) {
                     velocity_smoothing::velocity_change(
                         i,
                         neighbours.of(i),

@@ -3,16 +3,21 @@
 //! written with the MPS kernel and number density. Not a model of Wen, Zhao &
 //! Wan (2021): a stabilisation of its pressure gradient eq. (13).
 //!
-//! Why it is needed: eq. (13) replaces P_i by the neighbourhood minimum, so
-//! in still water every pair repels with a force of order 2 rho g l0. Under
-//! that isotropic prestress the initial square lattice is unstable to rows
-//! sliding past each other (the alternating shear mode grows at ~28 1/s in a
-//! 0.3 m tank at l0 = 0.01 m). Row sliding changes neither the divergence nor
-//! the number density at first order, so the PPE cannot restore it, and the
-//! physical viscosity damps that wavelength at only nu (pi / l0)^2 ~ 0.1 1/s.
-//! Smoothing each velocity towards its neighbours' mean damps exactly the
-//! mode that differs from particle to particle, and is cheap: one pass over
-//! the number-density neighbours.
+//! Why it is needed: with eq. (13) every pair repels with a force of order
+//! 2 rho g l0 in still water (P_i is replaced by the neighbourhood minimum).
+//! Under that isotropic prestress the square start lattice is unstable to
+//! rows sliding past each other (about 28 1/s in a 0.3 m tank at l0 = 0.01
+//! m); row sliding changes neither the divergence nor the number density at
+//! first order, so the PPE cannot restore it. Smoothing each velocity towards
+//! its neighbours' mean damps exactly the mode that differs from particle to
+//! particle. With eq. (13) it must act on every particle
+//! ([`SmoothingScope::All`]), and then it damps every flow too.
+//!
+//! The default corrected gradient ([`crate::pressure_gradient`]) puts no
+//! prestress on the bulk, which stays still unsmoothed. What is left is the
+//! free surface, where the particles hold p = 0 and so feel no pressure
+//! force from their neighbours along the surface: there the smoothing acts
+//! alone ([`SmoothingScope::FreeSurface`]), and the bulk flow is untouched.
 
 use crate::kernel::weighted_fluid_neighbours;
 use crate::particles::ParticleKind;
@@ -32,11 +37,23 @@ pub struct VelocitySmoothing {
     /// ms), which vanishes on irrotational flow (grad^2 u = 0) but not near
     /// the free surface or in shear layers: set `None` to study its effect.
     pub epsilon: f64,
+    /// Which fluid particles are smoothed: the free surface by default (with
+    /// the corrected gradient), every particle for eq. (13).
+    pub scope: SmoothingScope,
+}
+
+/// The fluid particles the velocity smoothing acts on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SmoothingScope {
+    /// Every fluid particle.
+    All,
+    /// Only the particles flagged free surface by eqs. (10)-(12).
+    FreeSurface,
 }
 
 impl Default for VelocitySmoothing {
     fn default() -> Self {
-        Self { epsilon: 0.2 }
+        Self { epsilon: 0.2, scope: SmoothingScope::FreeSurface }
     }
 }
 

@@ -8,7 +8,8 @@ use mps_core::ppe::PpePreconditioner;
 use mps_core::step::StepPhase;
 use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
-use mps_core::velocity_smoothing::VelocitySmoothing;
+use mps_core::pressure_gradient::{ContactRepulsion, PressureGradientModel};
+use mps_core::velocity_smoothing::{SmoothingScope, VelocitySmoothing};
 use mps_core::viscosity::ViscosityMean;
 use mps_core::{Advance, Divergence, MpsError, ParticleKind, Particles, Phase, SimulationParams};
 use numpy::ndarray::{ArrayView1, ArrayView2};
@@ -70,6 +71,7 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("radius_laplacian", p.radii.laplacian)?;
     d.set_item("neighbour_skin", p.neighbour_skin)?;
     d.set_item("gamma", p.ppe.gamma)?;
+    d.set_item("free_surface_depth", p.ppe.free_surface_depth)?;
     d.set_item("surface_alpha", p.free_surface.alpha)?;
     d.set_item("surface_beta1", p.free_surface.beta1)?;
     d.set_item("surface_beta2", p.free_surface.beta2)?;
@@ -87,6 +89,20 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("collision_epsilon", c.epsilon)?;
     d.set_item("density_smoothing", p.density_smoothing)?;
     d.set_item("velocity_smoothing_epsilon", p.velocity_smoothing.map_or(0.0, |v| v.epsilon))?;
+    d.set_item(
+        "velocity_smoothing_scope",
+        match p.velocity_smoothing.map_or(SmoothingScope::All, |v| v.scope) {
+            SmoothingScope::All => "all",
+            SmoothingScope::FreeSurface => "free_surface",
+        },
+    )?;
+    let (gradient_model, contact) = match p.pressure_gradient {
+        PressureGradientModel::Modified => ("modified", ContactRepulsion::default()),
+        PressureGradientModel::Corrected(contact) => ("corrected", contact),
+    };
+    d.set_item("pressure_gradient", gradient_model)?;
+    d.set_item("pressure_repulsion_radius", contact.radius)?;
+    d.set_item("pressure_repulsion_stiffness", contact.stiffness)?;
     d.set_item("surface_tension", p.surface_tension.is_some())?;
     d.set_item("surface_tension_radius", p.surface_tension.as_ref().map_or(DEFAULT_SURFACE_TENSION_RADIUS, |s| s.radius))?;
     let table: Vec<Vec<f64>> = p.surface_tension.as_ref().map_or_else(Vec::new, |s| s.pair_tension.chunks(s.phases).map(<[f64]>::to_vec).collect());
@@ -129,6 +145,9 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
     let mut surface_tension_on = false;
     let mut surface_tension_radius = DEFAULT_SURFACE_TENSION_RADIUS;
     let mut pair_tension = vec![0.0; phases * phases];
+    let default_smoothing = VelocitySmoothing::default();
+    let (mut smoothing_epsilon, mut smoothing_scope) = (default_smoothing.epsilon, default_smoothing.scope);
+    let (mut gradient_model, mut contact) = (String::from("corrected"), ContactRepulsion::default());
     for (key, value) in d.iter() {
         let key: String = key.extract()?;
         let bad = |e: PyErr| input_error(format!("params.{key}: {e}"));
@@ -145,6 +164,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "radius_laplacian" => p.radii.laplacian = value.extract().map_err(bad)?,
             "neighbour_skin" => p.neighbour_skin = value.extract().map_err(bad)?,
             "gamma" => p.ppe.gamma = value.extract().map_err(bad)?,
+            "free_surface_depth" => p.ppe.free_surface_depth = value.extract().map_err(bad)?,
             "surface_alpha" => p.free_surface.alpha = value.extract().map_err(bad)?,
             "surface_beta1" => p.free_surface.beta1 = value.extract().map_err(bad)?,
             "surface_beta2" => p.free_surface.beta2 = value.extract().map_err(bad)?,
@@ -160,10 +180,17 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "collision_distance" => c.distance = value.extract().map_err(bad)?,
             "collision_epsilon" => c.epsilon = value.extract().map_err(bad)?,
             "density_smoothing" => p.density_smoothing = value.extract().map_err(bad)?,
-            "velocity_smoothing_epsilon" => {
-                let epsilon: f64 = value.extract().map_err(bad)?;
-                p.velocity_smoothing = (epsilon > 0.0).then_some(VelocitySmoothing { epsilon });
+            "velocity_smoothing_epsilon" => smoothing_epsilon = value.extract().map_err(bad)?,
+            "velocity_smoothing_scope" => {
+                smoothing_scope = match value.extract::<String>().map_err(bad)?.as_str() {
+                    "all" => SmoothingScope::All,
+                    "free_surface" => SmoothingScope::FreeSurface,
+                    other => return Err(input_error(format!("params.velocity_smoothing_scope: '{other}' is not all or free_surface"))),
+                }
             }
+            "pressure_gradient" => gradient_model = value.extract().map_err(bad)?,
+            "pressure_repulsion_radius" => contact.radius = value.extract().map_err(bad)?,
+            "pressure_repulsion_stiffness" => contact.stiffness = value.extract().map_err(bad)?,
             "surface_tension" => surface_tension_on = value.extract().map_err(bad)?,
             "surface_tension_radius" => surface_tension_radius = value.extract().map_err(bad)?,
             "interfacial_tension_n_m" => {
@@ -198,6 +225,12 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
     }
     p.viscosity = viscosity_on.then_some(mean);
     p.collision = collision_on.then_some(c);
+    p.velocity_smoothing = (smoothing_epsilon > 0.0).then_some(VelocitySmoothing { epsilon: smoothing_epsilon, scope: smoothing_scope });
+    p.pressure_gradient = match gradient_model.as_str() {
+        "modified" => PressureGradientModel::Modified,
+        "corrected" => PressureGradientModel::Corrected(contact),
+        other => return Err(input_error(format!("params.pressure_gradient: '{other}' is not modified or corrected"))),
+    };
     p.surface_tension = surface_tension_on.then(|| SurfaceTensionParams { radius: surface_tension_radius, pair_tension, phases });
     p.time_step = if dt > 0.0 { TimeStepRule::Fixed(dt) } else { TimeStepRule::Adaptive { courant, viscous_number, dt_max } };
     p.validate().map_err(CoreError)?;
