@@ -12,7 +12,8 @@ from slosh.validation.spec import Run
 SPACING_M = 0.001  # 20 particles across the drop
 
 
-@pytest.mark.xfail(reason="known failure, tolerance kept: measured jump 6.15 Pa against sigma/R = 4.43 Pa (+39%) at R/l0 = 11", strict=False)
+@pytest.mark.xfail(reason="known failure, tolerance kept: measured jump 2.71 Pa against sigma/R = 4.43 Pa (-39%) at R/l0 = 11 "
+    "with the default corrected pressure gradient (+39% with eq. 13 and smoothing everywhere)", strict=False)
 def test_pressure_jump_matches_sigma_over_r(tmp_path):
     case = laplace.case(Run("laplace", SPACING_M, "20/side", laplace.END_S))
     run(case, tmp_path / "out", progress=False)

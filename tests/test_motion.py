@@ -28,12 +28,6 @@ RHO_BOTTOM, G = 2000.0, 9.81  # the heavy liquid at the bottom
 X_LEFT, X_RIGHT = 0.04, 0.36
 SPACING = 0.01  # six particles across each 0.06 m layer
 RAMP_S, SETTLED_S, END_S = 4.0, 4.0, 7.0
-XSPH_JAM = (
-    "with the default XSPH velocity smoothing (epsilon 0.2) the layers creep towards the tilted "
-    "equilibrium so slowly that they stall short of it: rolled 0.2 rad, the interface ends at "
-    "-65% and the surface at +10% of the angle (measured at spacing 0.01 m)"
-)
-
 TILT_CASE = """\
 name: {name}
 tank: {{length_m: 0.4, height_m: 0.25}}
@@ -127,14 +121,9 @@ ACCELERATED_TABLE = "t_s,x_m\n" + "".join(
 )
 THETA = 0.2
 ROLLED_TABLE = f"t_s,theta_rad\n0,{THETA}\n100,{THETA}\n"
-ROLL_WITHOUT_SMOOTHING = (
-    "without smoothing the interface of the rolled tank ends 4.0% short of the angle (the "
-    "surface -2.3%, the accelerated tank -1.1% and -0.9%), measured at spacing 0.01 m"
-)
 
 
 def test_accelerated_tank_tilts_its_layers_to_a_over_g(tmp_path):
-    # Without XSPH smoothing: with it the layers stall short of equilibrium (see XSPH_JAM).
     record, probes, out = run_tilt(tmp_path, ACCELERATED_TABLE, "", "", epsilon=0.0)
     assert "table motion.csv:x_m" in record["motion"]
     check_tilt(record, probes, out, -ACCELERATION, -G)
@@ -143,8 +132,8 @@ def test_accelerated_tank_tilts_its_layers_to_a_over_g(tmp_path):
 @pytest.mark.parametrize(
     "epsilon",
     [
-        pytest.param(0.0, id="no_smoothing", marks=pytest.mark.xfail(strict=True, reason=ROLL_WITHOUT_SMOOTHING)),
-        pytest.param(0.2, id="default_smoothing", marks=pytest.mark.xfail(strict=True, reason=XSPH_JAM)),
+        pytest.param(0.0, id="no_smoothing"),
+        pytest.param(0.2, id="default_smoothing"),
     ],
 )
 def test_rolled_tank_keeps_its_layers_level(tmp_path, epsilon):

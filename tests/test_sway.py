@@ -16,11 +16,12 @@ SPACING_M = 0.01
 
 
 @pytest.mark.xfail(
-    strict=True,
-    reason="the default XSPH smoothing pulls free-surface velocities towards the interior's (a "
-    "first-order drag where the kernel is cut by the surface): the wall amplitudes come out "
-    "-56% and -61% of theory (without smoothing +5% and -21%, the latter with free oscillation "
-    "left over from the ramp)",
+    strict=False,
+    reason="known failure, tolerance kept: with the default models the right wall reads +14% of theory "
+    "(7.61 mm against 6.66 mm; the left wall within 10%); the figure moves by +-10% with the "
+    "contact-repulsion settings (+0.8% / +2.9% with p = 0 at the surface), a sign that the free "
+    "oscillation left by the 2-period ramp, undamped, is not separated from the forced response. "
+    "The previous defaults (eq. 13, smoothing everywhere) gave -56% / -61%",
 )
 def test_off_resonant_sway_amplitude_at_the_walls(tmp_path):
     case = tmp_path / "case.yaml"

@@ -26,7 +26,10 @@ from slosh.sweep.cluster import available_cores
 OMEGA = "motion.0.omega_rad_s"
 # Three coarse 6 cm layers (764 particles), about 4 s of wall time per point on one core. The
 # liquids are as viscous as syrup so that the transient dies within the ramp and the probes are
-# steady (to the analysis's 5%) from t = 0.9 to 1.4 s: the first harmonics have three periods.
+# steady from t = 0.9 to 1.4 s: the first harmonics have three periods. Steady to 10%, not the
+# analysis's default 5%: four particles across a layer read the free surface in steps that
+# scatter the one-period amplitudes at the wall by about 6%.
+STEADY = ("--steady-tolerance", "0.1")
 TINY_SWAY = """\
 name: tiny three-layer sway
 tank: {length_m: 0.4, height_m: 0.3}
@@ -61,7 +64,7 @@ def local_sweep(tmp_path_factory) -> Path:
     tmp_path = tmp_path_factory.mktemp("local")
     (tmp_path / "case.yaml").write_text(TINY_SWAY)
     result = run_slosh(
-        "sweep", "case.yaml", "--vary", f"{OMEGA}={','.join(OMEGAS)}", "--workers", "2", "--out", "sweep",
+        "sweep", "case.yaml", "--vary", f"{OMEGA}={','.join(OMEGAS)}", "--workers", "2", "--out", "sweep", *STEADY,
         cwd=tmp_path, timeout=300,
     )  # fmt: skip
     assert result.returncode == 0, result.stderr
@@ -84,7 +87,7 @@ def test_local_cluster_points_equal_serial_runs(local_sweep):
         assert result.returncode == 0, result.stderr
         point = local_sweep / "points" / row["point_id"]
         assert pq.read_table(point / "probes.parquet").equals(pq.read_table(serial / "probes.parquet"))
-        expected = analyze_run(serial)
+        expected = analyze_run(serial, steady_tolerance=float(STEADY[1]))
         assert sorted(expected["probes"]) == ["FS_left", "ML_left", "P_bottom"]
         for name, probe in expected["probes"].items():
             harmonic = probe["first_harmonic"]

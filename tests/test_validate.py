@@ -46,10 +46,16 @@ def test_each_run_has_a_finite_error_and_a_wall_time(quick):
 
 
 def test_hydrostatic_error_within_its_tolerance(quick):
+    """The stratified-rest requirement of the multiphase issue: the bottom pressure within 2% of
+    sum rho_i g h_i and the pressure at each interface within 3%, at every spacing of the set."""
     hydrostatic = [r for r in pq.read_table(quick / "results.parquet").to_pylist() if r["check"] == "hydrostatic"]
     assert len(hydrostatic) >= 2
     for r in hydrostatic:
-        assert r["abs_error"] < CHECKS["hydrostatic"].tolerance, f"{r['resolution']}: {r['error']:+.2%}"
+        probes = {name: v for name, v in json.loads(r["detail"]).items() if isinstance(v, dict)}
+        assert "P_bottom" in probes and len(probes) >= 2
+        for name, probe in probes.items():
+            limit = CHECKS["hydrostatic"].tolerance if name == "P_bottom" else 0.03
+            assert abs(probe["error"]) < limit, f"{r['resolution']} {name}: {probe['error']:+.2%}"
 
 
 def test_a_diverged_run_is_a_recorded_result(tmp_path):
