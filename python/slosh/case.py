@@ -276,7 +276,7 @@ class Physics(StrictModel):
     gamma: Annotated[Real, Field(ge=0, lt=1)] | None = None  # mixed-source blend, eq. (9)
     free_surface_depth: Annotated[Real, Field(ge=0, le=1)] | None = None  # surface particle's depth below the edge, l0; 0: p = 0
     velocity_smoothing_epsilon: Annotated[Real, Field(ge=0, le=0.5)] | None = None  # XSPH stabiliser; 0 turns it off
-    velocity_smoothing_scope: Literal["free_surface", "all"] | None = None  # which fluid particles XSPH smooths
+    velocity_smoothing_scope: Literal["auto", "free_surface", "all"] | None = None  # XSPH's particles; auto: the gradient's need
     pressure_gradient: Literal["corrected", "modified"] | None = None  # consistent gradient + contact repulsion, or eq. (13)
     pressure_repulsion_radius: Positive | None = None  # corrected: pairs closer than this ratio of l0 repel
     pressure_repulsion_stiffness: Annotated[Real, Field(ge=0)] | None = None  # corrected: kappa of the contact weight

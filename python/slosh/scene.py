@@ -211,10 +211,6 @@ def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], d
     put("viscous_number", step.viscous_number)
     put("dt_max_s", step.dt_max_s)
     put("viscosity_mean", physics.viscosity_mean)
-    if physics.pressure_gradient == "modified" and physics.velocity_smoothing_scope is None:
-        # Eq. (13)'s prestress makes the whole lattice unstable, not only its surface
-        # (docs/stabilisation.md): its stabiliser must reach every particle.
-        put("velocity_smoothing_scope", "all")
 
     phases = phase_names(case)
     gravity = math.hypot(*params["gravity_m_s2"])

@@ -2,10 +2,11 @@
 //! Koshizuka, Nobe & Oka (1998), and the interpolated pressure of wall
 //! particles of the second type (section 1.5).
 
-use crate::kernel::weight;
+use crate::kernel::{weight, weight_of_squared};
 use crate::motion::frame::BodyForce;
 use crate::operators::{gradient, ReferenceValues, DIM};
 use crate::particles::ParticleKind;
+use crate::velocity_smoothing::SmoothingScope;
 
 /// Pressure gradient at particle `i` by eq. (13): the gradient model with
 /// P_i replaced by the smallest pressure of the particle and its neighbours,
@@ -77,6 +78,19 @@ pub enum PressureGradientModel {
     Corrected(ContactRepulsion),
 }
 
+impl PressureGradientModel {
+    /// The fluid particles the velocity smoothing must reach with this model,
+    /// the default of a case that does not say: eq. (13)'s prestress makes
+    /// the whole lattice unstable, the corrected gradient leaves only the
+    /// free surface without a restoring force (see [`crate::velocity_smoothing`]).
+    pub fn smoothing_scope(&self) -> SmoothingScope {
+        match self {
+            PressureGradientModel::Modified => SmoothingScope::All,
+            PressureGradientModel::Corrected(_) => SmoothingScope::FreeSurface,
+        }
+    }
+}
+
 /// The close-pair repulsion of [`corrected_gradient`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactRepulsion {
@@ -138,7 +152,7 @@ pub fn corrected_gradient(
         let j = j as usize;
         let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
         let r2 = dx * dx + dy * dy;
-        let w = weight(r2.sqrt(), re);
+        let w = weight_of_squared(r2, re);
         if w > 0.0 {
             p_min = p_min.min(pressure[j]);
             let c = (pressure[j] - p_i) / r2 * w;
@@ -190,6 +204,13 @@ mod tests {
         // Eq. (13) there sees only half the hydrostatic gradient.
         let m = modified_gradient(surface, list.of(surface), &position, &pressure, &refv);
         assert!(m[1] > -0.8 * 9810.0, "{m:?}");
+    }
+
+    #[test]
+    fn eq_13_needs_smoothing_everywhere_the_corrected_gradient_at_the_surface() {
+        assert_eq!(PressureGradientModel::Modified.smoothing_scope(), SmoothingScope::All);
+        let corrected = PressureGradientModel::Corrected(ContactRepulsion::default());
+        assert_eq!(corrected.smoothing_scope(), SmoothingScope::FreeSurface);
     }
 
     #[test]

@@ -89,9 +89,12 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("collision_epsilon", c.epsilon)?;
     d.set_item("density_smoothing", p.density_smoothing)?;
     d.set_item("velocity_smoothing_epsilon", p.velocity_smoothing.map_or(0.0, |v| v.epsilon))?;
+    // "auto": the scope the gradient model needs (`smoothing_scope`), what a case gets unless it says.
+    let scope = p.velocity_smoothing.map_or(p.pressure_gradient.smoothing_scope(), |v| v.scope);
     d.set_item(
         "velocity_smoothing_scope",
-        match p.velocity_smoothing.map_or(SmoothingScope::All, |v| v.scope) {
+        match scope {
+            _ if scope == p.pressure_gradient.smoothing_scope() => "auto",
             SmoothingScope::All => "all",
             SmoothingScope::FreeSurface => "free_surface",
         },
@@ -145,8 +148,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
     let mut surface_tension_on = false;
     let mut surface_tension_radius = DEFAULT_SURFACE_TENSION_RADIUS;
     let mut pair_tension = vec![0.0; phases * phases];
-    let default_smoothing = VelocitySmoothing::default();
-    let (mut smoothing_epsilon, mut smoothing_scope) = (default_smoothing.epsilon, default_smoothing.scope);
+    let (mut smoothing_epsilon, mut smoothing_scope) = (VelocitySmoothing::default().epsilon, None);
     let (mut gradient_model, mut contact) = (String::from("corrected"), ContactRepulsion::default());
     for (key, value) in d.iter() {
         let key: String = key.extract()?;
@@ -183,9 +185,10 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "velocity_smoothing_epsilon" => smoothing_epsilon = value.extract().map_err(bad)?,
             "velocity_smoothing_scope" => {
                 smoothing_scope = match value.extract::<String>().map_err(bad)?.as_str() {
-                    "all" => SmoothingScope::All,
-                    "free_surface" => SmoothingScope::FreeSurface,
-                    other => return Err(input_error(format!("params.velocity_smoothing_scope: '{other}' is not all or free_surface"))),
+                    "auto" => None,
+                    "all" => Some(SmoothingScope::All),
+                    "free_surface" => Some(SmoothingScope::FreeSurface),
+                    other => return Err(input_error(format!("params.velocity_smoothing_scope: '{other}' is not auto, all or free_surface"))),
                 }
             }
             "pressure_gradient" => gradient_model = value.extract().map_err(bad)?,
@@ -225,12 +228,13 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
     }
     p.viscosity = viscosity_on.then_some(mean);
     p.collision = collision_on.then_some(c);
-    p.velocity_smoothing = (smoothing_epsilon > 0.0).then_some(VelocitySmoothing { epsilon: smoothing_epsilon, scope: smoothing_scope });
     p.pressure_gradient = match gradient_model.as_str() {
         "modified" => PressureGradientModel::Modified,
         "corrected" => PressureGradientModel::Corrected(contact),
         other => return Err(input_error(format!("params.pressure_gradient: '{other}' is not modified or corrected"))),
     };
+    let scope = smoothing_scope.unwrap_or(p.pressure_gradient.smoothing_scope());
+    p.velocity_smoothing = (smoothing_epsilon > 0.0).then_some(VelocitySmoothing { epsilon: smoothing_epsilon, scope });
     p.surface_tension = surface_tension_on.then(|| SurfaceTensionParams { radius: surface_tension_radius, pair_tension, phases });
     p.time_step = if dt > 0.0 { TimeStepRule::Fixed(dt) } else { TimeStepRule::Adaptive { courant, viscous_number, dt_max } };
     p.validate().map_err(CoreError)?;
