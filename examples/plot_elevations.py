@@ -26,7 +26,8 @@ elevations = [name for name, d in described.items() if d.get("kind") == "elevati
 
 fig, ax = plt.subplots(figsize=(8, 4), dpi=100)
 for name in elevations:
-    ax.plot(probes["t_s"], 1e3 * probes[name], label=name)
+    samples = probes[["t_s", name]].dropna()  # a probe with its own interval_s is null between its samples
+    ax.plot(samples["t_s"], 1e3 * samples[name], label=name)
 ax.set_xlabel("t (s)")
 ax.set_ylabel("elevation (mm)")
 ax.legend()

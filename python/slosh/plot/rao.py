@@ -15,9 +15,10 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
+from ..analysis import ANALYSED_KINDS
 from ..case import Case, ElevationProbe, PressureProbe
 from ..errors import OutputError
-from ..sweep.dataset import PROBE_UNITS, natural_column, probe_columns
+from ..sweep.dataset import natural_column, probe_columns
 from ..sweep.store import point_case
 from ..sweep.theory import THEORY_MODES, excitation, rao_curves, unit_amplitude
 from .canvas import new_figure, save
@@ -43,14 +44,16 @@ def plot_rao(results: pa.Table, record: dict[str, Any], title: str, out_dir: Pat
     panel_rows = math.ceil(len(probes) / columns)
     figure = new_figure(6.5 * columns, 0.6 + 3.6 * panel_rows)
     excitation_unit = "m" if component.dof == "sway" else "deg"
+    theories = {label: _family_theory(members) for label, members in families.items()}
     for k, probe in enumerate(probes):
         axes = figure.add_subplot(panel_rows, columns, k + 1)
         for k_family, (label, members) in enumerate(families.items()):
-            _draw_family(axes, probe, label, members, f"C{k_family % 10}")  # matplotlib's colour cycle
+            colour = f"C{k_family % 10}"  # matplotlib's colour cycle
+            _draw_family(axes, probe, label, members, theories[label], colour)
         where = f"{probe.interface}, " if isinstance(probe, ElevationProbe) else ""
         axes.set(
             xlabel="omega (rad/s)",
-            ylabel=f"amplitude per unit excitation ({PROBE_UNITS[probe.kind]}/{excitation_unit})",
+            ylabel=f"amplitude per unit excitation ({ANALYSED_KINDS[probe.kind]}/{excitation_unit})",
             title=f"{probe.name} ({where}x = {probe.x_m:g} m)",
             yscale="log",
         )
@@ -74,21 +77,32 @@ def _families(record: dict[str, Any], rows: list[dict[str, Any]], cases: list[Ca
     return families
 
 
-def _draw_family(
-    axes: Any, probe: ElevationProbe | PressureProbe, label: str, members: list[Member], colour: str
-) -> None:
-    """The family's simulated points, its linear-theory line and its natural frequencies in range."""
+FamilyTheory = tuple[np.ndarray, dict[str, np.ndarray]]
+"""A family's frequency grid and the linear-theory RAO of every probe on it."""
+
+
+def _family_theory(members: list[Member]) -> FamilyTheory:
+    """The frequency grid spanning the family's points with a margin, and the theory on it."""
     omegas = np.array([excitation(case).omega for _, case in members])
     width = max(omegas.max() - omegas.min(), 0.5 * omegas.mean())
-    low, high = max(omegas.min() - MARGIN * width, 1e-3), omegas.max() + MARGIN * width
-    case = members[0][1]
-    curve = rao_curves(case, np.linspace(low, high, THEORY_SAMPLES)).get(probe.name)
+    grid = np.linspace(max(omegas.min() - MARGIN * width, 1e-3), omegas.max() + MARGIN * width, THEORY_SAMPLES)
+    return grid, rao_curves(members[0][1], grid)
+
+
+def _draw_family(
+    axes: Any, probe: ElevationProbe | PressureProbe, label: str, members: list[Member], theory: FamilyTheory, colour: str
+) -> None:
+    """The family's simulated points, its linear-theory line and its natural frequencies in range."""
+    grid, curves = theory
+    low, high = grid[0], grid[-1]
+    curve = curves.get(probe.name)
     if curve is not None:
-        axes.plot(np.linspace(low, high, THEORY_SAMPLES), curve, color=colour, label=f"linear theory ({label})")
-    column = probe_columns(probe.name, PROBE_UNITS[probe.kind])["amplitude"]
+        axes.plot(grid, curve, color=colour, label=f"linear theory ({label})")
+    column = probe_columns(probe.name, ANALYSED_KINDS[probe.kind])["amplitude"]
+    components = [(row, excitation(c)) for row, c in members]
     simulated = [
-        (excitation(c).omega, row[column] / unit_amplitude(excitation(c)))
-        for row, c in members
+        (component.omega, row[column] / unit_amplitude(component))
+        for row, component in components
         if row["status"] == "completed" and row.get(column) is not None
     ]
     if simulated:

@@ -21,14 +21,13 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from ..analysis import ANALYSED_KINDS
 from ..case import Case, ElevationProbe, PressureProbe
 from ..errors import OutputError
 from .plan import Point
 from .store import RESULTS_FILE, point_dir, read_finished
 from .theory import Theory, linear_theory
 
-PROBE_UNITS = {"elevation": "m", "pressure": "Pa"}
-"""Unit of a probe's first harmonic, by the probe's kind (the analysis reads no other kinds)."""
 
 Column = tuple[str, pa.DataType | None, str | None]
 """A results column: its name, type (None: inferred from the values) and unit."""
@@ -79,7 +78,7 @@ def _columns(base: Case, keys: list[str], theory: Theory | None) -> list[Column]
     ]  # fmt: skip
     for probe in base.probes:
         if isinstance(probe, (ElevationProbe, PressureProbe)):
-            unit = PROBE_UNITS[probe.kind]
+            unit = ANALYSED_KINDS[probe.kind]
             names = probe_columns(probe.name, unit)
             columns += [(names["amplitude"], real, unit), (names["phase_rad"], real, "rad")]
             columns.append((names["steady_from_s"], real, "s"))

@@ -29,7 +29,8 @@ def plan_points(record: dict[str, Any], axes: list[Axis]) -> list[Point]:
             case = point_case(record, parameters)
         except CaseError as e:
             raise _blame_vary(e, parameters) from None
-        points.setdefault(point_id(parameters), Point(point_id(parameters), parameters, case))
+        key = point_id(parameters)
+        points.setdefault(key, Point(key, parameters, case))
     return list(points.values())
 
 
