@@ -297,8 +297,10 @@ class Physics(StrictModel):
     velocity_smoothing_epsilon: Annotated[Real, Field(ge=0, le=0.5)] | None = None  # XSPH stabiliser; 0 turns it off
     velocity_smoothing_scope: Literal["auto", "free_surface", "all"] | None = None  # XSPH's particles; auto: the gradient's need
     pressure_gradient: Literal["corrected", "modified"] | None = None  # consistent gradient + contact repulsion, or eq. (13)
+    ppe_density: Literal["pair", "particle"] | None = None  # 1/rho_ij per pair in the PPE and gradient, or eq. (9)'s rho_i
     pressure_repulsion_radius: Positive | None = None  # corrected: pairs closer than this ratio of l0 repel
     pressure_repulsion_stiffness: Annotated[Real, Field(ge=0)] | None = None  # corrected: kappa of the contact weight
+    pressure_repulsion_pressure: Literal["dynamic", "total"] | None = None  # corrected: excess over the local head, or p_i - p_min
     radius_number_density: Radius | None = None
     radius_gradient: Radius | None = None
     radius_laplacian: Radius | None = None

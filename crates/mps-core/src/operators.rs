@@ -110,7 +110,9 @@ impl ReferenceValues {
 
 /// Gradient model eq. (4) of a scalar field `phi` at particle `i`, over the
 /// neighbours `nbr` within the gradient radius, with `phi_ref` in place of
-/// phi_i (eq. (13) passes the neighbourhood minimum here).
+/// phi_i (eq. (13) passes the neighbourhood minimum here) and each pair's
+/// difference multiplied by `pair(j)` (1 for the plain model; the pressure
+/// gradient passes the density weighting of [`crate::ppe::DensityWeighting`]).
 #[inline]
 pub fn gradient(
     i: usize,
@@ -118,6 +120,7 @@ pub fn gradient(
     position: &[[f64; 2]],
     phi: &[f64],
     phi_ref: f64,
+    pair: impl Fn(usize) -> f64,
     refv: &ReferenceValues,
 ) -> [f64; 2] {
     let re = refv.re_gradient;
@@ -129,7 +132,7 @@ pub fn gradient(
         let r2 = dx * dx + dy * dy;
         let w = weight_of_squared(r2, re);
         if w > 0.0 {
-            let c = (phi[j] - phi_ref) / r2 * w;
+            let c = pair(j) * (phi[j] - phi_ref) / r2 * w;
             g[0] += c * dx;
             g[1] += c * dy;
         }
@@ -247,7 +250,7 @@ mod tests {
         for i in 0..pos.len() {
             let (cx, cy) = (i % 15, i / 15);
             if (4..11).contains(&cx) && (4..11).contains(&cy) {
-                let g = gradient(i, list.of(i), &pos, &phi, phi[i], &refv);
+                let g = gradient(i, list.of(i), &pos, &phi, phi[i], |_| 1.0, &refv);
                 assert!((g[0] - 3.0).abs() < 1e-9 && (g[1] + 2.0).abs() < 1e-9, "{g:?}");
             }
         }

@@ -39,6 +39,57 @@ pub enum PpePreconditioner {
     SmoothedAggregation,
 }
 
+/// How the density enters the pressure Poisson equation and the pressure
+/// gradient of the correction step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DensityWeighting {
+    /// Eq. (9) as the paper writes it: the constant-coefficient Laplacian
+    /// with the particle's own density on the source, lap(p) = rho_i / dt
+    /// div(u*), and u = u* - dt grad(p) / rho_i. Where the density jumps
+    /// this projection is not divergence free: the pressure's normal
+    /// gradient is continuous across the interface, so the normal
+    /// acceleration grad(p) / rho is not, and each step leaves the interface
+    /// compressed or stretched in proportion to the pressure gradient there
+    /// (a still two-layer column keeps its kink in p only through that
+    /// divergence).
+    #[default]
+    Particle,
+    /// The variable-coefficient projection div(grad(p) / rho) = div(u*) / dt:
+    /// eq. (6) with each pair weighted by 1 / rho_ij, rho_ij = (rho_i +
+    /// rho_j) / 2 (the matrix stays symmetric), and the gradient of the
+    /// correction with the same 1 / rho_ij per pair. A pressure that is
+    /// hydrostatic in each layer, with its kink at the interface, then gives
+    /// grad(p) / rho = g on both sides; with one density it is `Particle`.
+    /// Measured (docs/stabilisation.md): a still two-layer column's
+    /// interface opens at 0.05 mm/s in its first 0.1 s against 0.28 mm/s
+    /// with `Particle`; not the default, because with the default contact
+    /// repulsion an accelerated tank's interface then tilts 3.4% short of
+    /// atan(a / g) and the internal mode's frequency comes out 3.9% low.
+    Pair,
+}
+
+impl DensityWeighting {
+    /// The pair's weight relative to particle i's own density, rho_i /
+    /// rho_ij: 1 for `Particle`, 2 rho_i / (rho_i + rho_j) for `Pair`.
+    #[inline]
+    pub fn relative(self, rho_i: f64, rho_j: f64) -> f64 {
+        match self {
+            DensityWeighting::Particle => 1.0,
+            DensityWeighting::Pair => 2.0 * rho_i / (rho_i + rho_j),
+        }
+    }
+
+    /// The pair's coefficient in the PPE matrix: 1 for `Particle`, 1 /
+    /// rho_ij for `Pair` (symmetric in i and j).
+    #[inline]
+    fn coefficient(self, rho_i: f64, rho_j: f64) -> f64 {
+        match self {
+            DensityWeighting::Particle => 1.0,
+            DensityWeighting::Pair => 2.0 / (rho_i + rho_j),
+        }
+    }
+}
+
 /// Parameters of the pressure solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PpeParams {
@@ -64,6 +115,8 @@ pub struct PpeParams {
     /// paper's p = 0 at the particle, which leaves every pressure below short
     /// by rho g l0 / 2.
     pub free_surface_depth: f64,
+    /// How the density enters the equation and the gradient.
+    pub density_weighting: DensityWeighting,
 }
 
 impl Default for PpeParams {
@@ -74,6 +127,7 @@ impl Default for PpeParams {
             max_iterations: 2000,
             preconditioner: PpePreconditioner::default(),
             free_surface_depth: 0.5,
+            density_weighting: DensityWeighting::default(),
         }
     }
 }
@@ -166,10 +220,12 @@ impl PressureSystem {
         self.particle_of_row.len()
     }
 
-    /// The assembled matrix: A_ii = sum_j W_ij over PPE particles within the
-    /// Laplacian radius, A_ij = -W_ij for unknown j. It is -(n0 lambda / 2D)
-    /// times the Laplacian of eq. (6) restricted to the unknowns, so it is
-    /// symmetric with a positive diagonal.
+    /// The assembled matrix: A_ii = sum_j c_ij W_ij over PPE particles within
+    /// the Laplacian radius, A_ij = -c_ij W_ij for unknown j, c_ij the pair
+    /// coefficient of the [`DensityWeighting`] (1, or 1 / rho_ij). It is
+    /// -(n0 lambda / 2D) times the Laplacian of eq. (6) (of div(grad(p) /
+    /// rho) with `Pair`) restricted to the unknowns, so it is symmetric with
+    /// a positive diagonal.
     pub fn matrix(&self) -> &Csr {
         &self.matrix
     }
@@ -210,6 +266,7 @@ impl PressureSystem {
         body: &BodyForce,
         refv: &ReferenceValues,
         free_surface_depth: f64,
+        weighting: DensityWeighting,
         capillary: Option<&[f64]>,
     ) {
         let n = position.len();
@@ -276,13 +333,14 @@ impl PressureSystem {
             let mut wall_closure = 0.0;
             let mut known = 0.0;
             let f = body.at(position[i]);
+            let rho_i = density[i];
             for &j in neighbours.of(i) {
                 let j = j as usize;
                 let Some(r2) = within(i, j) else { continue };
-                let w = weight(r2.sqrt(), re);
+                let w = weighting.coefficient(rho_i, density[j]) * weight(r2.sqrt(), re);
                 if !in_laplacian(kind[j]) {
                     let (dx, dy) = (position[j][0] - position[i][0], position[j][1] - position[i][1]);
-                    wall_closure += w * density[i] * (f[0] * dx + f[1] * dy);
+                    wall_closure += w * rho_i * (f[0] * dx + f[1] * dy);
                     continue;
                 }
                 diag += w;
@@ -301,7 +359,8 @@ impl PressureSystem {
             let slot = diag_slot.unwrap_or(k);
             cols[slot] = row as u32;
             vals[slot] = diag;
-            (if diag > 0.0 { 1.0 / diag } else { 0.0 }, scale * source[i] + wall_closure + known)
+            let own_source = weighting.coefficient(rho_i, rho_i) * source[i];
+            (if diag > 0.0 { 1.0 / diag } else { 0.0 }, scale * own_source + wall_closure + known)
         };
         // One task per ROWS_PER_TASK rows, each filling its own contiguous
         // stretch of the column and value arrays.
@@ -398,7 +457,7 @@ pub(crate) mod tests {
         let mut list = NeighbourList::default();
         list.build(&pos, refv.re_laplacian);
         let mut sys = PressureSystem::default();
-        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv, 0.0, None);
+        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv, 0.0, DensityWeighting::Pair, None);
         (sys, pos, kind)
     }
 

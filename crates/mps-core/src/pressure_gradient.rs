@@ -11,8 +11,17 @@ use crate::velocity_smoothing::SmoothingScope;
 /// Pressure gradient at particle `i` by eq. (13): the gradient model with
 /// P_i replaced by the smallest pressure of the particle and its neighbours,
 /// so that every pair repels and the tensile instability cannot start.
+/// `pair(j)` weights each pair's difference (the density weighting, 1 for
+/// one fluid).
 #[inline]
-pub fn modified_gradient(i: usize, nbr: &[u32], position: &[[f64; 2]], pressure: &[f64], refv: &ReferenceValues) -> [f64; 2] {
+pub fn modified_gradient(
+    i: usize,
+    nbr: &[u32],
+    position: &[[f64; 2]],
+    pressure: &[f64],
+    pair: impl Fn(usize) -> f64,
+    refv: &ReferenceValues,
+) -> [f64; 2] {
     let p = position[i];
     let re2 = refv.re_gradient * refv.re_gradient;
     let p_min = nbr
@@ -23,7 +32,7 @@ pub fn modified_gradient(i: usize, nbr: &[u32], position: &[[f64; 2]], pressure:
         })
         .map(|&j| pressure[j as usize])
         .fold(pressure[i], f64::min);
-    gradient(i, nbr, position, pressure, p_min, refv)
+    gradient(i, nbr, position, pressure, p_min, pair, refv)
 }
 
 /// Pressure of a wall particle of the second type: the kernel-weighted mean
@@ -91,6 +100,27 @@ impl PressureGradientModel {
     }
 }
 
+/// The pressure that scales the close-pair repulsion of [`corrected_gradient`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RepulsionPressure {
+    /// p_i - min_j (p_j - rho_i f . r_ij): the excess of i's pressure over the
+    /// lowest neighbour's, each neighbour's first carried to i's level along
+    /// the hydrostatic gradient rho_i f of the body force. In still water it
+    /// is the pressure noise only; a clumping pair raises it. Measured
+    /// (docs/stabilisation.md): the internal-mode free decay keeps 0.73 of
+    /// its amplitude over the first half period against 0.48 with `Total`,
+    /// but still water is no longer kept still (0.11 m/s at the end of the
+    /// 2.5 s hydrostatic test, limit 0.05), so it is not the default.
+    Dynamic,
+    /// p_i - min_j p_j, as in eq. (13): under gravity it holds the head of
+    /// the gradient radius, rho g r_e, everywhere, and that confining
+    /// pressure makes every contact of a shear flow a friction: rows of
+    /// particles sliding past each other at an interface (an internal wave)
+    /// lose their energy to it (docs/stabilisation.md).
+    #[default]
+    Total,
+}
+
 /// The close-pair repulsion of [`corrected_gradient`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactRepulsion {
@@ -99,6 +129,8 @@ pub struct ContactRepulsion {
     pub radius: f64,
     /// kappa, the pair weight's multiple of W(r) - W(r_c) (dimensionless).
     pub stiffness: f64,
+    /// The pressure it scales with.
+    pub pressure: RepulsionPressure,
 }
 
 impl Default for ContactRepulsion {
@@ -108,7 +140,7 @@ impl Default for ContactRepulsion {
     /// (-64%); a kernel of radius l0 (about kappa = 0.7) is too soft, and
     /// a swayed tank's surface runs away at its natural modes.
     fn default() -> Self {
-        Self { radius: 1.0, stiffness: 5.0 }
+        Self { radius: 1.0, stiffness: 5.0, pressure: RepulsionPressure::default() }
     }
 }
 
@@ -126,22 +158,30 @@ const MIN_MOMENT_DETERMINANT: f64 = 0.25;
 ///            + (p_i - p_min) D/n0 sum_j kappa [W_ij - W(r_c)]_+ r_ij / |r_ij|^2,
 ///   M_i = D/n0 sum_j W_ij r_ij r_ij^T / |r_ij|^2,
 ///
-/// over the neighbours within the gradient radius. The first term is exact
-/// for a linear pressure field wherever M can be inverted, under a free
-/// surface too, and puts no prestress on the pairs: unlike eq. (13) it gives
-/// the lattice no negative shear stiffness, so still water stays still, and
-/// no elastic resistance to the flow's shear either. The second term is
-/// eq. (13)'s repulsion (p_i - p_min) times the gradient of the particle
-/// concentration, kept only for pairs closer than r_c, where it stops
-/// clumping; its weight rises continuously from zero at r_c.
+/// over the neighbours within the gradient radius, each difference p_j - p_i
+/// multiplied by `pair(j)` (the density weighting: rho_i / rho_ij, so that
+/// the result over rho_i is grad(p) / rho taken pair by pair; 1 for one
+/// fluid). The first term is exact for a linear pressure field wherever M
+/// can be inverted, under a free surface too, and puts no prestress on the
+/// pairs: unlike eq. (13) it gives the lattice no negative shear stiffness,
+/// so still water stays still, and no elastic resistance to the flow's shear
+/// either. The second term is eq. (13)'s repulsion (p_i - p_min) times the
+/// gradient of the particle concentration, kept only for pairs closer than
+/// r_c, where it stops clumping; its weight rises continuously from zero at
+/// r_c. p_min is the lowest neighbour pressure, by default each carried to
+/// i's level along `head` = rho_i f, the hydrostatic gradient at i (see
+/// [`RepulsionPressure`]).
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn corrected_gradient(
     i: usize,
     nbr: &[u32],
     position: &[[f64; 2]],
     pressure: &[f64],
+    pair: impl Fn(usize) -> f64,
     refv: &ReferenceValues,
     contact: &ContactRepulsion,
+    head: [f64; 2],
 ) -> [f64; 2] {
     let re = refv.re_gradient;
     let w_contact = weight(contact.radius * refv.spacing, re);
@@ -154,8 +194,12 @@ pub fn corrected_gradient(
         let r2 = dx * dx + dy * dy;
         let w = weight_of_squared(r2, re);
         if w > 0.0 {
-            p_min = p_min.min(pressure[j]);
-            let c = (pressure[j] - p_i) / r2 * w;
+            let level = match contact.pressure {
+                RepulsionPressure::Dynamic => head[0] * dx + head[1] * dy,
+                RepulsionPressure::Total => 0.0,
+            };
+            p_min = p_min.min(pressure[j] - level);
+            let c = pair(j) * (pressure[j] - p_i) / r2 * w;
             g[0] += c * dx;
             g[1] += c * dy;
             m[0] += w * dx * dx / r2;
@@ -192,10 +236,10 @@ mod tests {
         let pressure: Vec<f64> = position.iter().map(|q| 900.0 - 9810.0 * q[1] + 300.0 * q[0]).collect();
         let surface = 5 * 11 + 5; // middle of the top row: no neighbour above
         let contact = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
-        let g = corrected_gradient(surface, list.of(surface), &position, &pressure, &refv, &contact);
+        let g = corrected_gradient(surface, list.of(surface), &position, &pressure, |_| 1.0, &refv, &contact, [0.0; 2]);
         assert!((g[0] - 300.0).abs() < 1e-9 && (g[1] + 9810.0).abs() < 1e-9, "{g:?}");
         // Eq. (13) there sees only half the hydrostatic gradient.
-        let m = modified_gradient(surface, list.of(surface), &position, &pressure, &refv);
+        let m = modified_gradient(surface, list.of(surface), &position, &pressure, |_| 1.0, &refv);
         assert!(m[1] > -0.8 * 9810.0, "{m:?}");
     }
 
@@ -212,8 +256,8 @@ mod tests {
         let (position, refv, list) = block(11, 11);
         let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.1 - q[1])).collect();
         let centre = 5 * 11 + 5;
-        let with = corrected_gradient(centre, list.of(centre), &position, &pressure, &refv, &ContactRepulsion::default());
-        let without = corrected_gradient(centre, list.of(centre), &position, &pressure, &refv, &ContactRepulsion { stiffness: 0.0, radius: 1.0 });
+        let with = corrected_gradient(centre, list.of(centre), &position, &pressure, |_| 1.0, &refv, &ContactRepulsion::default(), [0.0; 2]);
+        let without = corrected_gradient(centre, list.of(centre), &position, &pressure, |_| 1.0, &refv, &ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() }, [0.0; 2]);
         // Equal up to the rounding of lattice distances a hair under l0.
         assert!((with[0] - without[0]).abs() < 1e-9 && (with[1] - without[1]).abs() < 1e-9, "{with:?} vs {without:?}");
     }
@@ -224,7 +268,7 @@ mod tests {
         let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.2 - q[1])).collect();
         let (centre, right) = (5 * 11 + 5, 5 * 11 + 6);
         let push = |position: &[[f64; 2]], list: &NeighbourList| {
-            corrected_gradient(centre, list.of(centre), position, &pressure, &refv, &ContactRepulsion::default())[0]
+            corrected_gradient(centre, list.of(centre), position, &pressure, |_| 1.0, &refv, &ContactRepulsion::default(), [0.0; 2])[0]
         };
         let mut previous = push(&position, &list);
         for gap in [0.95, 0.9, 0.8] {
@@ -235,5 +279,29 @@ mod tests {
             assert!(now > previous, "gap {gap}: {now} after {previous}");
             previous = now;
         }
+    }
+
+    #[test]
+    fn the_hydrostatic_head_alone_makes_no_contact_force() {
+        // A pair closed to 0.8 l0 in water at rest: p = rho g (h - y), rho f = (0, -rho g).
+        let (mut position, refv, mut list) = block(11, 11);
+        let (centre, right) = (5 * 11 + 5, 5 * 11 + 6);
+        position[right][0] = position[centre][0] + 0.8 * L0;
+        list.build(&position, refv.re_gradient);
+        let head = [0.0, -9810.0];
+        let mut pressure: Vec<f64> = position.iter().map(|q| 9810.0 * (0.2 - q[1])).collect();
+        let total = ContactRepulsion::default();
+        let dynamic = ContactRepulsion { pressure: RepulsionPressure::Dynamic, ..total };
+        let none = ContactRepulsion { stiffness: 0.0, ..dynamic };
+        let gradient = |pressure: &[f64], contact: &ContactRepulsion| {
+            corrected_gradient(centre, list.of(centre), &position, pressure, |_| 1.0, &refv, contact, head)
+        };
+        let still = gradient(&pressure, &dynamic);
+        assert!(still[0].abs() < 1e-6 && (still[1] + 9810.0).abs() < 1e-6, "{still:?}");
+        // Eq. (13)'s p_i - p_min holds the head of the gradient radius and pushes the pair apart.
+        assert!(gradient(&pressure, &total)[0] > 1000.0);
+        // A pressure excess at the particle, as a clumping pair raises it, does.
+        pressure[centre] += 100.0;
+        assert!(gradient(&pressure, &dynamic)[0] - gradient(&pressure, &none)[0] > 100.0);
     }
 }

@@ -165,7 +165,7 @@ impl Simulation {
         }
         timers.time(StepPhase::PpeAssembly, || self.assemble_pressure(dt, &body));
         let info = timers.time(StepPhase::PpeSolve, || self.solve_pressure(&body))?;
-        timers.time(StepPhase::Correction, || self.correct(dt));
+        timers.time(StepPhase::Correction, || self.correct(dt, &body));
         if let Some(smoothing) = self.params.velocity_smoothing {
             timers.time(StepPhase::Neighbours, || self.refresh_neighbours())?;
             timers.time(StepPhase::Correction, || self.smooth_velocity(&smoothing));
@@ -371,7 +371,7 @@ impl Simulation {
             };
         });
         let capillary = (!scratch.capillary.is_empty()).then_some(&scratch.capillary[..]);
-        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, body, refv, params.ppe.free_surface_depth, capillary);
+        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, body, refv, params.ppe.free_surface_depth, params.ppe.density_weighting, capillary);
     }
 
     /// Phase 5b: the pressure solve, then the interpolated pressure of wall
@@ -395,17 +395,21 @@ impl Simulation {
     }
 
     /// Phase 6a: u = u* - dt grad(p) / rho by the case's gradient model
-    /// (eq. 13 or the corrected gradient), and the matching position
-    /// correction.
-    fn correct(&mut self, dt: f64) {
+    /// (eq. 13 or the corrected gradient) with the density weighting of the
+    /// PPE, and the matching position correction.
+    fn correct(&mut self, dt: f64, body: &BodyForce) {
         let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
-        let model = params.pressure_gradient;
+        let (model, weighting) = (params.pressure_gradient, params.ppe.density_weighting);
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
             *du = if p.kind[i] == ParticleKind::Fluid {
                 let nbr = neighbours.of(i);
+                let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
                 let g = match &model {
-                    PressureGradientModel::Modified => modified_gradient(i, nbr, &p.position, &p.pressure, refv),
-                    PressureGradientModel::Corrected(contact) => corrected_gradient(i, nbr, &p.position, &p.pressure, refv, contact),
+                    PressureGradientModel::Modified => modified_gradient(i, nbr, &p.position, &p.pressure, pair, refv),
+                    PressureGradientModel::Corrected(contact) => {
+                        let f = body.at(p.position[i]);
+                        corrected_gradient(i, nbr, &p.position, &p.pressure, pair, refv, contact, [p.density[i] * f[0], p.density[i] * f[1]])
+                    }
                 };
                 [-dt * g[0] / p.density[i], -dt * g[1] / p.density[i]]
             } else {

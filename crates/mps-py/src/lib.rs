@@ -4,11 +4,11 @@
 use mps_core::collision::CollisionParams;
 use mps_core::geometry::{Baffle, FluidRegion, Tank, Wave};
 use mps_core::motion::{Dof, Harmonic, MotionTable, TankMotion};
-use mps_core::ppe::PpePreconditioner;
+use mps_core::ppe::{DensityWeighting, PpePreconditioner};
 use mps_core::step::StepPhase;
 use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
-use mps_core::pressure_gradient::{ContactRepulsion, PressureGradientModel};
+use mps_core::pressure_gradient::{ContactRepulsion, PressureGradientModel, RepulsionPressure};
 use mps_core::velocity_smoothing::{SmoothingScope, VelocitySmoothing};
 use mps_core::viscosity::ViscosityMean;
 use mps_core::{Advance, Divergence, MpsError, ParticleKind, Particles, Phase, SimulationParams};
@@ -72,6 +72,13 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("neighbour_skin", p.neighbour_skin)?;
     d.set_item("gamma", p.ppe.gamma)?;
     d.set_item("free_surface_depth", p.ppe.free_surface_depth)?;
+    d.set_item(
+        "ppe_density",
+        match p.ppe.density_weighting {
+            DensityWeighting::Pair => "pair",
+            DensityWeighting::Particle => "particle",
+        },
+    )?;
     d.set_item("surface_alpha", p.free_surface.alpha)?;
     d.set_item("surface_beta1", p.free_surface.beta1)?;
     d.set_item("surface_beta2", p.free_surface.beta2)?;
@@ -106,6 +113,13 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("pressure_gradient", gradient_model)?;
     d.set_item("pressure_repulsion_radius", contact.radius)?;
     d.set_item("pressure_repulsion_stiffness", contact.stiffness)?;
+    d.set_item(
+        "pressure_repulsion_pressure",
+        match contact.pressure {
+            RepulsionPressure::Dynamic => "dynamic",
+            RepulsionPressure::Total => "total",
+        },
+    )?;
     d.set_item("surface_tension", p.surface_tension.is_some())?;
     d.set_item("surface_tension_radius", p.surface_tension.as_ref().map_or(DEFAULT_SURFACE_TENSION_RADIUS, |s| s.radius))?;
     let table: Vec<Vec<f64>> = p.surface_tension.as_ref().map_or_else(Vec::new, |s| s.pair_tension.chunks(s.phases).map(<[f64]>::to_vec).collect());
@@ -169,6 +183,13 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "neighbour_skin" => p.neighbour_skin = value.extract().map_err(bad)?,
             "gamma" => p.ppe.gamma = value.extract().map_err(bad)?,
             "free_surface_depth" => p.ppe.free_surface_depth = value.extract().map_err(bad)?,
+            "ppe_density" => {
+                p.ppe.density_weighting = match value.extract::<String>().map_err(bad)?.as_str() {
+                    "pair" => DensityWeighting::Pair,
+                    "particle" => DensityWeighting::Particle,
+                    other => return Err(input_error(format!("params.ppe_density: '{other}' is not pair or particle"))),
+                }
+            }
             "surface_alpha" => p.free_surface.alpha = value.extract().map_err(bad)?,
             "surface_beta1" => p.free_surface.beta1 = value.extract().map_err(bad)?,
             "surface_beta2" => p.free_surface.beta2 = value.extract().map_err(bad)?,
@@ -196,6 +217,13 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "pressure_gradient" => gradient_model = value.extract().map_err(bad)?,
             "pressure_repulsion_radius" => contact.radius = value.extract().map_err(bad)?,
             "pressure_repulsion_stiffness" => contact.stiffness = value.extract().map_err(bad)?,
+            "pressure_repulsion_pressure" => {
+                contact.pressure = match value.extract::<String>().map_err(bad)?.as_str() {
+                    "dynamic" => RepulsionPressure::Dynamic,
+                    "total" => RepulsionPressure::Total,
+                    other => return Err(input_error(format!("params.pressure_repulsion_pressure: '{other}' is not dynamic or total"))),
+                }
+            }
             "surface_tension" => surface_tension_on = value.extract().map_err(bad)?,
             "surface_tension_radius" => surface_tension_radius = value.extract().map_err(bad)?,
             "interfacial_tension_n_m" => {

@@ -1,0 +1,49 @@
+"""The projection's two options beside the defaults, each against what it is for (docs/stabilisation.md):
+`physics.ppe_density: pair`, the variable-coefficient PPE, keeps a still two-layer column's interface
+closed; `physics.pressure_repulsion_pressure: dynamic` takes the friction of the contact repulsion
+off an internal wave."""
+
+from __future__ import annotations
+
+import numpy as np
+import pyarrow.parquet as pq
+from slosh import run
+from slosh.validation import free_decay as decay
+from slosh.validation.spec import build_case, probe_log
+
+LAYER_M = decay.INTERNAL_LAYER_M
+SPACING_M = LAYER_M / 8
+
+
+def interface_opening_m_s(tmp_path, ppe_density: str) -> float:
+    """Vertical speed of the first water row over that of the last dichloromethane row below it,
+    over the middle half of a still column 0.1 s after release, m/s (zero for a column at rest)."""
+    layers = [("dichloromethane", LAYER_M), ("water", LAYER_M)]
+    scene = decay.layers_scene("still column", decay.INTERNAL_LENGTH_M, layers, "water/dichloromethane", SPACING_M, 0.1)
+    scene["physics"] = {"ppe_density": ppe_density}
+    run(build_case(scene), tmp_path / ppe_density, progress=False)
+    frame = pq.read_table(sorted((tmp_path / ppe_density / "snapshots").glob("*.parquet"))[-1]).to_pydict()
+    x, y, v, kind = (np.asarray(frame[c]) for c in ("x_m", "y_m", "v_m_s", "kind"))
+    middle = (kind == 0) & (np.abs(x - decay.INTERNAL_LENGTH_M / 2) < decay.INTERNAL_LENGTH_M / 4)
+    row = lambda y0: v[middle & (y >= y0) & (y < y0 + SPACING_M)].mean()  # noqa: E731
+    return row(LAYER_M) - row(LAYER_M - SPACING_M)
+
+
+def test_pair_weighting_keeps_a_still_interface_closed(tmp_path):
+    # Measured: 0.05 mm/s with pair, 0.28 mm/s with the paper's particle density (eq. 9).
+    opening = interface_opening_m_s(tmp_path, "pair")
+    assert abs(opening) < 1.0e-4, f"interface opens at {opening * 1e3:.3f} mm/s"
+
+
+def test_dynamic_repulsion_leaves_an_internal_wave_its_energy(tmp_path):
+    # The interface released in its mode-1 shape; laminar damping (zeta about 0.01-0.02) keeps about
+    # 0.95 of the amplitude over a half period. Measured: 0.73 with dynamic, 0.48 with total (the default).
+    scene = decay.internal_scene(SPACING_M, 1.2)
+    scene["physics"] = {"pressure_repulsion_pressure": "dynamic"}
+    case = build_case(scene)
+    run(case, tmp_path / "out", progress=False)
+    log = probe_log(tmp_path / "out")
+    t, eta = np.asarray(log["t_s"]), np.asarray(log["eta"])
+    half_period = np.pi / decay.mode_of(case, 1).omega_rad_s
+    trough = -eta[(t > 0.5 * half_period) & (t < 1.5 * half_period)].min()
+    assert trough / eta[0] > 0.65, f"{trough / eta[0]:.2f} of the amplitude left after half a period"
