@@ -31,6 +31,13 @@ PLOTS_DIR = "plots"
 FRAME = "tank-fixed: origin at the bottom-left inner corner, x along the bottom, y up the tank's vertical"
 
 
+def read_parquet(path: Path) -> pa.Table:
+    """One Parquet file as a table, its schema's metadata kept. `pq.ParquetFile` rather than
+    `pq.read_table`, whose dataset machinery a run would otherwise load for its merge: 14 MB more
+    peak memory on every run (measured on a 604-particle tank)."""
+    return pq.ParquetFile(path).read()
+
+
 def prepare_output(out_dir: Path) -> None:
     """Create `out_dir`, removing only the outputs of an earlier run there (its VTK files and plots too)."""
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -95,7 +102,7 @@ class ProbeLog:
         from the parts a killed run left) become the first part, later ones are dropped."""
         merged = self._merged
         sources = sorted(self._parts_dir.glob("part-*.parquet")) + ([merged] if merged.exists() else [])
-        tables = [pq.read_table(p) for p in sources]
+        tables = [read_parquet(p) for p in sources]
         table = pa.concat_tables(tables) if tables else self._schema.empty_table()
         times = table.column("t_s").to_numpy()
         table = table.filter(pa.array(times <= t_s + 1e-12 * max(1.0, t_s)))
@@ -127,9 +134,10 @@ class ProbeLog:
         """Flush, join every part into the merged file (schema metadata kept), remove the parts."""
         self.flush()
         parts = sorted(self._parts_dir.glob("part-*.parquet"))
-        table = pa.concat_tables([pq.read_table(p) for p in parts]) if parts else self._schema.empty_table()
+        table = pa.concat_tables([read_parquet(p) for p in parts]) if parts else self._schema.empty_table()
         path = self._merged
-        pq.write_table(table.cast(self._schema), path)
+        # Every part has this log's columns; the metadata is the current run's (a resumed run's too).
+        pq.write_table(table.replace_schema_metadata(self._schema.metadata), path)
         shutil.rmtree(self._parts_dir)
         return path
 

@@ -12,10 +12,9 @@ from pathlib import Path
 from typing import Any
 
 import pyarrow as pa
-import pyarrow.parquet as pq
 
 from .errors import OutputError
-from .output import PARTS_DIR, PROBES_FILE, RUN_FILE, SNAPSHOTS_DIR
+from .output import PARTS_DIR, PROBES_FILE, RUN_FILE, SNAPSHOTS_DIR, read_parquet
 
 
 @dataclass(frozen=True)
@@ -53,7 +52,7 @@ def open_run(path: Path) -> RunDir:
 
 def _read_probes(path: Path) -> pa.Table | None:
     if (path / PROBES_FILE).is_file():
-        return pq.read_table(path / PROBES_FILE)
+        return read_parquet(path / PROBES_FILE)
     # Each part is a closed file with the full schema and its metadata; a `.partial` one is skipped.
     parts = sorted((path / PARTS_DIR).glob("part-*.parquet"))
-    return pa.concat_tables([pq.read_table(p) for p in parts]) if parts else None
+    return pa.concat_tables([read_parquet(p) for p in parts]) if parts else None
