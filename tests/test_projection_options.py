@@ -1,7 +1,7 @@
 """The projection's two options beside the defaults, each against what it is for (docs/stabilisation.md):
 `physics.ppe_density: pair`, the variable-coefficient PPE, keeps a still two-layer column's interface
-closed; `physics.pressure_repulsion_pressure: dynamic` takes the friction of the contact repulsion
-off an internal wave."""
+closed; `physics.pressure_repulsion_head: 0` takes the friction of the contact repulsion off an
+internal wave."""
 
 from __future__ import annotations
 
@@ -35,11 +35,11 @@ def test_pair_weighting_keeps_a_still_interface_closed(tmp_path):
     assert abs(opening) < 1.0e-4, f"interface opens at {opening * 1e3:.3f} mm/s"
 
 
-def test_dynamic_repulsion_leaves_an_internal_wave_its_energy(tmp_path):
+def test_repulsion_without_the_head_leaves_an_internal_wave_its_energy(tmp_path):
     # The interface released in its mode-1 shape; laminar damping (zeta about 0.01-0.02) keeps about
-    # 0.95 of the amplitude over a half period. Measured: 0.73 with dynamic, 0.48 with total (the default).
+    # 0.95 of the amplitude over a half period. Measured: 0.73 with head 0, 0.48 with head 1 (the default).
     scene = decay.internal_scene(SPACING_M, 1.2)
-    scene["physics"] = {"pressure_repulsion_pressure": "dynamic"}
+    scene["physics"] = {"pressure_repulsion_head": 0.0}
     case = build_case(scene)
     run(case, tmp_path / "out", progress=False)
     log = probe_log(tmp_path / "out")

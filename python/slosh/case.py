@@ -300,7 +300,7 @@ class Physics(StrictModel):
     ppe_density: Literal["pair", "particle"] | None = None  # 1/rho_ij per pair in the PPE and gradient, or eq. (9)'s rho_i
     pressure_repulsion_radius: Positive | None = None  # corrected: pairs closer than this ratio of l0 repel
     pressure_repulsion_stiffness: Annotated[Real, Field(ge=0)] | None = None  # corrected: kappa of the contact weight
-    pressure_repulsion_pressure: Literal["dynamic", "total"] | None = None  # corrected: excess over the local head, or p_i - p_min
+    pressure_repulsion_head: Annotated[Real, Field(ge=0, le=1)] | None = None  # corrected: share of the hydrostatic head in the repulsion's pressure
     radius_number_density: Radius | None = None
     radius_gradient: Radius | None = None
     radius_laplacian: Radius | None = None

@@ -27,7 +27,7 @@ _PHYSICS_PARAMS = (
     "ppe_density",
     "pressure_repulsion_radius",
     "pressure_repulsion_stiffness",
-    "pressure_repulsion_pressure",
+    "pressure_repulsion_head",
     "radius_number_density",
     "radius_gradient",
     "radius_laplacian",

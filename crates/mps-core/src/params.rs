@@ -135,6 +135,7 @@ impl SimulationParams {
         if let PressureGradientModel::Corrected(c) = &self.pressure_gradient {
             require(c.radius > 0.0 && c.radius <= self.radii.gradient, "pressure_repulsion_radius", "must be a ratio of the spacing in (0, radius_gradient]")?;
             require(c.stiffness.is_finite() && c.stiffness >= 0.0, "pressure_repulsion_stiffness", "must be finite and >= 0")?;
+            require((0.0..=1.0).contains(&c.head), "pressure_repulsion_head", "must be a share in [0, 1]")?;
         }
         if let Some(s) = &self.velocity_smoothing {
             require((0.0..=0.5).contains(&s.epsilon), "velocity_smoothing_epsilon", "must be in [0, 0.5]")?;

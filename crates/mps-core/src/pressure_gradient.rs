@@ -100,27 +100,6 @@ impl PressureGradientModel {
     }
 }
 
-/// The pressure that scales the close-pair repulsion of [`corrected_gradient`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum RepulsionPressure {
-    /// p_i - min_j (p_j - rho_i f . r_ij): the excess of i's pressure over the
-    /// lowest neighbour's, each neighbour's first carried to i's level along
-    /// the hydrostatic gradient rho_i f of the body force. In still water it
-    /// is the pressure noise only; a clumping pair raises it. Measured
-    /// (docs/stabilisation.md): the internal-mode free decay keeps 0.73 of
-    /// its amplitude over the first half period against 0.48 with `Total`,
-    /// but still water is no longer kept still (0.11 m/s at the end of the
-    /// 2.5 s hydrostatic test, limit 0.05), so it is not the default.
-    Dynamic,
-    /// p_i - min_j p_j, as in eq. (13): under gravity it holds the head of
-    /// the gradient radius, rho g r_e, everywhere, and that confining
-    /// pressure makes every contact of a shear flow a friction: rows of
-    /// particles sliding past each other at an interface (an internal wave)
-    /// lose their energy to it (docs/stabilisation.md).
-    #[default]
-    Total,
-}
-
 /// The close-pair repulsion of [`corrected_gradient`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactRepulsion {
@@ -129,8 +108,19 @@ pub struct ContactRepulsion {
     pub radius: f64,
     /// kappa, the pair weight's multiple of W(r) - W(r_c) (dimensionless).
     pub stiffness: f64,
-    /// The pressure it scales with.
-    pub pressure: RepulsionPressure,
+    /// beta, the share of the hydrostatic head that the repulsion's pressure
+    /// keeps: p_i - min_j (p_j - (1 - beta) rho_i f . r_ij), each neighbour's
+    /// pressure carried that far towards i's level (see [`corrected_gradient`]).
+    /// 1 is eq. (13)'s p_i - p_min, which under gravity holds the head of the
+    /// gradient radius, rho g r_e, everywhere: a confining pressure that makes
+    /// every contact of a shear flow a friction, so that rows of particles
+    /// sliding past each other in an internal wave lose half its amplitude
+    /// in half a period. 0 leaves the pressure noise only, and still water
+    /// does not stay still. 1 by default: at 0.2 the internal wave keeps 0.68
+    /// of its amplitude and still water stays about as still as at 1, but the
+    /// internal mode's fitted frequency is then 8% low and a density-smoothed
+    /// heavy layer's pressure 2.3% off. All measured in docs/stabilisation.md.
+    pub head: f64,
 }
 
 impl Default for ContactRepulsion {
@@ -140,7 +130,7 @@ impl Default for ContactRepulsion {
     /// (-64%); a kernel of radius l0 (about kappa = 0.7) is too soft, and
     /// a swayed tank's surface runs away at its natural modes.
     fn default() -> Self {
-        Self { radius: 1.0, stiffness: 5.0, pressure: RepulsionPressure::default() }
+        Self { radius: 1.0, stiffness: 5.0, head: 1.0 }
     }
 }
 
@@ -168,9 +158,9 @@ const MIN_MOMENT_DETERMINANT: f64 = 0.25;
 /// either. The second term is eq. (13)'s repulsion (p_i - p_min) times the
 /// gradient of the particle concentration, kept only for pairs closer than
 /// r_c, where it stops clumping; its weight rises continuously from zero at
-/// r_c. p_min is the lowest neighbour pressure, by default each carried to
-/// i's level along `head` = rho_i f, the hydrostatic gradient at i (see
-/// [`RepulsionPressure`]).
+/// r_c. p_min is the lowest neighbour pressure, each carried the share 1 -
+/// beta of the way to i's level along `head` = rho_i f, the hydrostatic
+/// gradient at i (see [`ContactRepulsion::head`]).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn corrected_gradient(
@@ -185,6 +175,7 @@ pub fn corrected_gradient(
 ) -> [f64; 2] {
     let re = refv.re_gradient;
     let w_contact = weight(contact.radius * refv.spacing, re);
+    let carried = 1.0 - contact.head;
     let (p, p_i) = (position[i], pressure[i]);
     let mut p_min = p_i;
     let (mut g, mut m, mut repulsion) = ([0.0; 2], [0.0; 3], [0.0; 2]);
@@ -194,11 +185,7 @@ pub fn corrected_gradient(
         let r2 = dx * dx + dy * dy;
         let w = weight_of_squared(r2, re);
         if w > 0.0 {
-            let level = match contact.pressure {
-                RepulsionPressure::Dynamic => head[0] * dx + head[1] * dy,
-                RepulsionPressure::Total => 0.0,
-            };
-            p_min = p_min.min(pressure[j] - level);
+            p_min = p_min.min(pressure[j] - carried * (head[0] * dx + head[1] * dy));
             let c = pair(j) * (pressure[j] - p_i) / r2 * w;
             g[0] += c * dx;
             g[1] += c * dy;
@@ -288,20 +275,21 @@ mod tests {
         let (centre, right) = (5 * 11 + 5, 5 * 11 + 6);
         position[right][0] = position[centre][0] + 0.8 * L0;
         list.build(&position, refv.re_gradient);
-        let head = [0.0, -9810.0];
+        let rho_f = [0.0, -9810.0];
         let mut pressure: Vec<f64> = position.iter().map(|q| 9810.0 * (0.2 - q[1])).collect();
-        let total = ContactRepulsion::default();
-        let dynamic = ContactRepulsion { pressure: RepulsionPressure::Dynamic, ..total };
-        let none = ContactRepulsion { stiffness: 0.0, ..dynamic };
+        let with_head = |head: f64| ContactRepulsion { head, ..ContactRepulsion::default() };
+        let none = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
         let gradient = |pressure: &[f64], contact: &ContactRepulsion| {
-            corrected_gradient(centre, list.of(centre), &position, pressure, |_| 1.0, &refv, contact, head)
+            corrected_gradient(centre, list.of(centre), &position, pressure, |_| 1.0, &refv, contact, rho_f)
         };
-        let still = gradient(&pressure, &dynamic);
+        let still = gradient(&pressure, &with_head(0.0));
         assert!(still[0].abs() < 1e-6 && (still[1] + 9810.0).abs() < 1e-6, "{still:?}");
-        // Eq. (13)'s p_i - p_min holds the head of the gradient radius and pushes the pair apart.
-        assert!(gradient(&pressure, &total)[0] > 1000.0);
+        // Eq. (13)'s p_i - p_min holds the head of the gradient radius and pushes the pair apart;
+        // a share of the head gives that share of the push.
+        let (total, fifth) = (gradient(&pressure, &with_head(1.0))[0], gradient(&pressure, &with_head(0.2))[0]);
+        assert!(total > 1000.0 && (fifth - 0.2 * total).abs() < 1e-6 * total, "{total} {fifth}");
         // A pressure excess at the particle, as a clumping pair raises it, does.
         pressure[centre] += 100.0;
-        assert!(gradient(&pressure, &dynamic)[0] - gradient(&pressure, &none)[0] > 100.0);
+        assert!(gradient(&pressure, &with_head(0.0))[0] - gradient(&pressure, &none)[0] > 100.0);
     }
 }

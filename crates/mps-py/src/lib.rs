@@ -8,7 +8,7 @@ use mps_core::ppe::{DensityWeighting, PpePreconditioner};
 use mps_core::step::StepPhase;
 use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
-use mps_core::pressure_gradient::{ContactRepulsion, PressureGradientModel, RepulsionPressure};
+use mps_core::pressure_gradient::{ContactRepulsion, PressureGradientModel};
 use mps_core::velocity_smoothing::{SmoothingScope, VelocitySmoothing};
 use mps_core::viscosity::ViscosityMean;
 use mps_core::{Advance, Divergence, MpsError, ParticleKind, Particles, Phase, SimulationParams};
@@ -113,13 +113,7 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("pressure_gradient", gradient_model)?;
     d.set_item("pressure_repulsion_radius", contact.radius)?;
     d.set_item("pressure_repulsion_stiffness", contact.stiffness)?;
-    d.set_item(
-        "pressure_repulsion_pressure",
-        match contact.pressure {
-            RepulsionPressure::Dynamic => "dynamic",
-            RepulsionPressure::Total => "total",
-        },
-    )?;
+    d.set_item("pressure_repulsion_head", contact.head)?;
     d.set_item("surface_tension", p.surface_tension.is_some())?;
     d.set_item("surface_tension_radius", p.surface_tension.as_ref().map_or(DEFAULT_SURFACE_TENSION_RADIUS, |s| s.radius))?;
     let table: Vec<Vec<f64>> = p.surface_tension.as_ref().map_or_else(Vec::new, |s| s.pair_tension.chunks(s.phases).map(<[f64]>::to_vec).collect());
@@ -217,13 +211,8 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "pressure_gradient" => gradient_model = value.extract().map_err(bad)?,
             "pressure_repulsion_radius" => contact.radius = value.extract().map_err(bad)?,
             "pressure_repulsion_stiffness" => contact.stiffness = value.extract().map_err(bad)?,
-            "pressure_repulsion_pressure" => {
-                contact.pressure = match value.extract::<String>().map_err(bad)?.as_str() {
-                    "dynamic" => RepulsionPressure::Dynamic,
-                    "total" => RepulsionPressure::Total,
-                    other => return Err(input_error(format!("params.pressure_repulsion_pressure: '{other}' is not dynamic or total"))),
-                }
-            }
+            "pressure_repulsion_head" => contact.head = value.extract().map_err(bad)?,
+
             "surface_tension" => surface_tension_on = value.extract().map_err(bad)?,
             "surface_tension_radius" => surface_tension_radius = value.extract().map_err(bad)?,
             "interfacial_tension_n_m" => {
