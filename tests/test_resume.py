@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 from conftest import MINIMAL_CASE, run_slosh
+from slosh.checkpoint import read_checkpoint
 
 # FS_slow samples at its own interval: its column is null between its times, and must resume so.
 LONG_CASE = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 4.0, snapshot_interval_s: 0.2}") + (
@@ -41,15 +42,16 @@ def test_killed_run_keeps_its_probe_log_and_resumes_bitwise(write_case, tmp_path
     assert run_slosh("run", str(case), "--out", str(reference), "--threads", "2", cwd=tmp_path).returncode == 0
 
     killed = tmp_path / "killed"
-    snapshots = lambda out: len(list((out / "snapshots").glob("*.parquet"))) >= 6  # noqa: E731
-    parts = lambda out: len(list((out / "probes.parts").glob("part-*.parquet"))) >= 1  # noqa: E731
-    kill_when(killed, case, tmp_path, lambda out: snapshots(out) and parts(out))
+    # Killed at its sixth snapshot, well inside the 2 s of wall time between flushes by time.
+    kill_when(killed, case, tmp_path, lambda out: len(list((out / "snapshots").glob("*.parquet"))) >= 6)
 
-    # Every closed part reads back, in time order, up to the last flush.
+    # Every closed part reads back, in time order, up to the last flush, and that reaches the
+    # last checkpoint: the logs flush before each one.
     logged = [pq.read_table(p).to_pydict() for p in sorted((killed / "probes.parts").glob("part-*.parquet"))]
     times = np.concatenate([part["t_s"] for part in logged])
     assert times.size > 0 and np.all(np.diff(times) > 0)
     assert not (killed / "probes.parquet").exists()
+    assert times[-1] >= read_checkpoint(killed).time_s
 
     result = run_slosh("run", "--resume", str(killed), cwd=tmp_path)
     assert result.returncode == 0, result.stderr

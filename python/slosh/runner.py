@@ -110,6 +110,10 @@ def run(
         if series is not None:
             series.add(path)
         frames += 1
+        # Every sample up to the checkpoint is on disk before it: a run killed later resumes
+        # from it with nothing missing (the logs otherwise flush by wall time only).
+        log.flush()
+        health_log.flush()
         write_checkpoint(out_dir, sim, frames, earlier_wall_s + time.monotonic() - started)
 
     def sample(probes_due: list[bool], diagnostics_due: bool) -> None:
