@@ -457,7 +457,7 @@ pub(crate) mod tests {
         let mut list = NeighbourList::default();
         list.build(&pos, refv.re_laplacian);
         let mut sys = PressureSystem::default();
-        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv, 0.0, DensityWeighting::Pair, None);
+        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv, 0.0, DensityWeighting::default(), None);
         (sys, pos, kind)
     }
 

@@ -175,7 +175,8 @@ pub fn corrected_gradient(
 ) -> [f64; 2] {
     let re = refv.re_gradient;
     let w_contact = weight(contact.radius * refv.spacing, re);
-    let carried = 1.0 - contact.head;
+    // The share 1 - beta of the hydrostatic gradient along which neighbours' pressures are carried.
+    let carry = [(1.0 - contact.head) * head[0], (1.0 - contact.head) * head[1]];
     let (p, p_i) = (position[i], pressure[i]);
     let mut p_min = p_i;
     let (mut g, mut m, mut repulsion) = ([0.0; 2], [0.0; 3], [0.0; 2]);
@@ -185,7 +186,7 @@ pub fn corrected_gradient(
         let r2 = dx * dx + dy * dy;
         let w = weight_of_squared(r2, re);
         if w > 0.0 {
-            p_min = p_min.min(pressure[j] - carried * (head[0] * dx + head[1] * dy));
+            p_min = p_min.min(pressure[j] - (carry[0] * dx + carry[1] * dy));
             let c = pair(j) * (pressure[j] - p_i) / r2 * w;
             g[0] += c * dx;
             g[1] += c * dy;

@@ -212,7 +212,6 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "pressure_repulsion_radius" => contact.radius = value.extract().map_err(bad)?,
             "pressure_repulsion_stiffness" => contact.stiffness = value.extract().map_err(bad)?,
             "pressure_repulsion_head" => contact.head = value.extract().map_err(bad)?,
-
             "surface_tension" => surface_tension_on = value.extract().map_err(bad)?,
             "surface_tension_radius" => surface_tension_radius = value.extract().map_err(bad)?,
             "interfacial_tension_n_m" => {
