@@ -59,10 +59,11 @@ def test_hydrostatic_tank_stays_at_rest(hydrostatic):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="known failure, tolerance kept: the front leads Martin & Moyce by +20.3% at T = 1.22, its speed within 5% "
+    reason="known failure, tolerance kept: the front leads Martin & Moyce by +18.1% at T = 1.10 (a/20), its speed within 5% "
     "(crates/mps-core/tests/dam_break.rs). Part of the lead is the experiment's slow start (+8.0% with the common "
     "0.175 shift in T), part the solver's: the corrected gradient adds up to 8.7% of the released energy where the "
-    "free surface cuts the kernel (docs/stabilisation.md). The previous defaults passed through the drag of smoothing every particle",
+    "free surface cuts the kernel; `free_surface_head: pressure_gradient` halves that and reads +13.2%, and no setting "
+    "tried passes at a/30 while keeping still water still and sloshing undamped (docs/stabilisation.md)",
 )
 def test_dam_break_front_follows_martin_and_moyce(tmp_path):
     record, probes = run_case(tmp_path / "out", CASES / "dam_break.yaml", "--end-time", "0.25")

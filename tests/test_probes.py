@@ -79,6 +79,11 @@ def test_front_is_the_leading_edge_on_the_floor():
     kind = np.full(len(position), FLUID, dtype=np.uint8)
     assert front_position(position, kind, s) == pytest.approx(20 * s)
     assert math.isnan(front_position(position[:0], kind[:0], s))
+    # A lone particle ahead on the floor is spray; a second one beside it makes a tongue of the surge.
+    spray = np.vstack([position, [[20 * s + 2 * s, s / 2]]])
+    assert front_position(spray, np.full(len(spray), FLUID, dtype=np.uint8), s) == pytest.approx(20 * s)
+    tongue = np.vstack([column, [[19.5 * s + 1.2 * s, s / 2], [19.5 * s + 2.4 * s, s / 2]]])
+    assert front_position(tongue, np.full(len(tongue), FLUID, dtype=np.uint8), s) == pytest.approx(19.5 * s + 2.9 * s)
 
 
 def test_probe_set_reports_elevation_from_rest_and_describes_columns():

@@ -294,6 +294,7 @@ class Physics(StrictModel):
     collision_epsilon: Annotated[Real, Field(ge=0, le=1)] | None = None  # restitution-like coefficient
     gamma: Annotated[Real, Field(ge=0, lt=1)] | None = None  # mixed-source blend, eq. (9)
     free_surface_depth: Annotated[Real, Field(ge=0, le=1)] | None = None  # surface particle's depth below the edge, l0; 0: p = 0
+    free_surface_head: Literal["pressure_gradient", "body_force"] | None = None  # gradient that depth's head is taken along
     velocity_smoothing_epsilon: Annotated[Real, Field(ge=0, le=0.5)] | None = None  # XSPH stabiliser; 0 turns it off
     velocity_smoothing_scope: Literal["auto", "free_surface", "all"] | None = None  # XSPH's particles; auto: the gradient's need
     particle_shifting: Annotated[Real, Field(ge=0, le=1)] | None = None  # Lind et al. (2012) shifting, A of D = A l0^2; 0 turns it off

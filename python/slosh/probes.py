@@ -52,9 +52,12 @@ PRESSURE_METHOD = (
     "(x_m, y_m), weighted by 1 - r / radius_m; NaN when no such particle"
 )
 FRONT_METHOD = (
-    "leading edge on the floor: largest x of fluid particles with y < 2 spacings, plus half "
+    "leading edge on the floor: largest x of fluid particles with y < 2 spacings that have another "
+    "fluid particle within 1.5 spacings (a lone particle ahead is spray, not the surge), plus half "
     "a spacing (a particle stands for a square one spacing wide); NaN when none"
 )
+FRONT_CONTACT_SPACINGS = 1.5
+"""A floor particle belongs to the surge when another fluid particle is this close (spacings)."""
 
 SAMPLING_METHOD = (
     "a row at every multiple of the case's time.probe_interval_s (the times of the diagnostics "
@@ -145,10 +148,13 @@ def probe_pressure(
 
 def front_position(position: np.ndarray, kind: np.ndarray, spacing_m: float) -> float:
     """Leading edge (m) of the fluid on the floor, see FRONT_METHOD."""
-    on_floor = (kind == FLUID) & (position[:, 1] < 2 * spacing_m)
-    if not on_floor.any():
-        return math.nan
-    return float(position[on_floor, 0].max() + spacing_m / 2)
+    fluid = position[kind == FLUID]
+    on_floor = fluid[fluid[:, 1] < 2 * spacing_m]
+    reach2 = (FRONT_CONTACT_SPACINGS * spacing_m) ** 2
+    for x, y in on_floor[np.argsort(-on_floor[:, 0])]:
+        if np.count_nonzero((fluid[:, 0] - x) ** 2 + (fluid[:, 1] - y) ** 2 < reach2) > 1:
+            return float(x + spacing_m / 2)
+    return math.nan
 
 
 @dataclass(frozen=True)

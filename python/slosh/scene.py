@@ -21,6 +21,7 @@ _PHYSICS_PARAMS = (
     "collision_epsilon",
     "gamma",
     "free_surface_depth",
+    "free_surface_head",
     "velocity_smoothing_epsilon",
     "velocity_smoothing_scope",
     "particle_shifting",

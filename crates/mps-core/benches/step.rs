@@ -38,7 +38,7 @@ fn benches(c: &mut Criterion) {
             group.bench_with_input(BenchmarkId::new(format!("ppe_assembly_and_solve_{name}"), count), &(), |b, _| {
                 b.iter(|| {
                     pressure.copy_from_slice(&p.pressure);
-                    system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, &BodyForce::still([0.0, -9.81]), &refv, PpeParams::default().free_surface_depth, PpeParams::default().density_weighting, None);
+                    system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, &BodyForce::still([0.0, -9.81]), &refv, PpeParams::default().free_surface_depth, PpeParams::default().density_weighting, None, None);
                     system.solve(&mut pressure, &p.kind, &params).expect("converges")
                 })
             });

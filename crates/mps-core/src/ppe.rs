@@ -90,6 +90,32 @@ impl DensityWeighting {
     }
 }
 
+/// The gradient along which a free-surface particle's Dirichlet head is
+/// taken over the depth of its centre below the liquid's edge.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SurfaceHead {
+    /// The hydrostatic gradient rho |f| of the body force: exact in a still
+    /// or uniformly accelerated tank and close to it under sloshing, but
+    /// where the flow itself sets the pressure gradient at the edge (the
+    /// face of a collapsing column, a jet) it gives the wrong head, and the
+    /// surface particle's gradient, fitted through that head, the wrong
+    /// strength.
+    #[default]
+    BodyForce,
+    /// The magnitude of the particle's pressure gradient, taken from the
+    /// pressure of the previous step at the current positions (the body
+    /// force's on the first step, when the liquid is at rest): in a still
+    /// tank the same head as `BodyForce`, and in a flow the head the flow
+    /// gives. Measured (docs/stabilisation.md): on the dam break of
+    /// `cases/dam_break.yaml` at a / 20 the kinetic energy's excess over the
+    /// potential energy released falls from 8.7% to 4.3% and the front's
+    /// lead over Martin & Moyce from 18.1% to 13.2%; but the free-surface
+    /// mode of a 13-per-depth tank then decays at a damping ratio of 0.046
+    /// instead of 0.010 and its frequency reads 3.5% low instead of 0.4%,
+    /// so it is not the default.
+    PressureGradient,
+}
+
 /// Parameters of the pressure solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PpeParams {
@@ -115,6 +141,8 @@ pub struct PpeParams {
     /// paper's p = 0 at the particle, which leaves every pressure below short
     /// by rho g l0 / 2.
     pub free_surface_depth: f64,
+    /// Which pressure gradient the head of that depth is taken along.
+    pub free_surface_head: SurfaceHead,
     /// How the density enters the equation and the gradient.
     pub density_weighting: DensityWeighting,
 }
@@ -127,6 +155,7 @@ impl Default for PpeParams {
             max_iterations: 2000,
             preconditioner: PpePreconditioner::default(),
             free_surface_depth: 0.5,
+            free_surface_head: SurfaceHead::default(),
             density_weighting: DensityWeighting::default(),
         }
     }
@@ -238,7 +267,10 @@ impl PressureSystem {
     /// Assembles the system for the particle state. `source` is eq. (9)'s
     /// right-hand side per particle (only read for unknowns); `capillary`,
     /// where tension at the free surface is on, the Young-Laplace pressure
-    /// (Pa) each free-surface fluid particle adds to its surface head.
+    /// (Pa) each free-surface fluid particle adds to its surface head;
+    /// `head_gradient`, for [`SurfaceHead::PressureGradient`], the magnitude
+    /// of each particle's pressure gradient (Pa/m) the head is taken along
+    /// (`None`: the body force's, [`surface_pressure`]).
     ///
     /// A wall particle of the second type j inside the Laplacian radius of
     /// row i enters with the hydrostatic difference p_j - p_i =
@@ -268,6 +300,7 @@ impl PressureSystem {
         free_surface_depth: f64,
         weighting: DensityWeighting,
         capillary: Option<&[f64]>,
+        head_gradient: Option<&[f64]>,
     ) {
         let n = position.len();
         let depth = free_surface_depth * refv.spacing;
@@ -275,7 +308,11 @@ impl PressureSystem {
         self.dirichlet.resize(n, 0.0);
         self.dirichlet.par_iter_mut().enumerate().for_each(|(i, p)| {
             if kind[i] == ParticleKind::Fluid && free_surface[i] != 0 {
-                *p = surface_pressure(density[i], body.at(position[i]), depth) + capillary.map_or(0.0, |c| c[i]);
+                let head = match head_gradient {
+                    Some(g) => g[i] * depth,
+                    None => surface_pressure(density[i], body.at(position[i]), depth),
+                };
+                *p = head + capillary.map_or(0.0, |c| c[i]);
             }
         });
         self.row_of.clear();
@@ -457,7 +494,7 @@ pub(crate) mod tests {
         let mut list = NeighbourList::default();
         list.build(&pos, refv.re_laplacian);
         let mut sys = PressureSystem::default();
-        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv, 0.0, DensityWeighting::default(), None);
+        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv, 0.0, DensityWeighting::default(), None, None);
         (sys, pos, kind)
     }
 

@@ -36,6 +36,11 @@ pub(crate) struct Scratch {
     /// Concentration gradient, interface normal and nearness to the free
     /// surface of each particle; empty where particle shifting is off.
     pub concentration: Vec<crate::particle_shifting::Concentration>,
+    /// Magnitude of the previous pressure's gradient at each free-surface
+    /// fluid particle, Pa/m, zero elsewhere: the gradient its Dirichlet head
+    /// is taken along; empty unless that head is
+    /// [`crate::ppe::SurfaceHead::PressureGradient`].
+    pub head_gradient: Vec<f64>,
     saved_position: Vec<[f64; 2]>,
     saved_velocity: Vec<[f64; 2]>,
     saved_pressure: Vec<f64>,
@@ -54,6 +59,7 @@ impl Scratch {
             capillary: if free_surface_tension { vec![0.0; n] } else { Vec::new() },
             surface_normal: if free_surface_tension { vec![[0.0; 2]; n] } else { Vec::new() },
             concentration: if params.particle_shifting.is_some() { vec![Default::default(); n] } else { Vec::new() },
+            head_gradient: if params.ppe.free_surface_head == crate::ppe::SurfaceHead::PressureGradient { vec![0.0; n] } else { Vec::new() },
             saved_position: vec![[0.0; 2]; n],
             saved_velocity: vec![[0.0; 2]; n],
             saved_pressure: vec![0.0; n],

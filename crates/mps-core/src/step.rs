@@ -35,8 +35,8 @@ use crate::motion::frame::BodyForce;
 use crate::operators::{divergence, number_density};
 use crate::particles::ParticleKind;
 use crate::particle_shifting::{self, ParticleShifting};
-use crate::ppe::mixed_source;
-use crate::pressure_gradient::{corrected_gradient, interpolated_wall_pressure, modified_gradient, PressureGradientModel};
+use crate::ppe::{mixed_source, SurfaceHead};
+use crate::pressure_gradient::{corrected_gradient, interpolated_wall_pressure, modified_gradient, ContactRepulsion, PressureGradientModel};
 use crate::simulation::Simulation;
 use crate::velocity_smoothing::{self, SmoothingScope, VelocitySmoothing};
 use crate::viscosity;
@@ -354,6 +354,7 @@ impl Simulation {
 
     /// Phase 5a: the source term (9) and the PPE matrix.
     fn assemble_pressure(&mut self, dt: f64, body: &BodyForce) {
+        let head_gradient = self.surface_head_gradient();
         let Simulation { particles: p, neighbours, refv, params, scratch, ppe, .. } = self;
         let gamma = params.ppe.gamma;
         let n0 = refv.n0_number_density;
@@ -382,7 +383,33 @@ impl Simulation {
             };
         });
         let capillary = (!scratch.capillary.is_empty()).then_some(&scratch.capillary[..]);
-        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, body, refv, params.ppe.free_surface_depth, params.ppe.density_weighting, capillary);
+        let head_gradient = head_gradient.then_some(&scratch.head_gradient[..]);
+        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, body, refv, params.ppe.free_surface_depth, params.ppe.density_weighting, capillary, head_gradient);
+    }
+
+    /// For [`SurfaceHead::PressureGradient`] after the first step: the
+    /// magnitude of the consistent gradient (the corrected gradient without
+    /// contact repulsion) of the previous step's pressure at each
+    /// free-surface fluid particle's current position, into
+    /// `scratch.head_gradient`; whether it was filled. On the first step the
+    /// liquid starts at rest and its head is the body force's.
+    fn surface_head_gradient(&mut self) -> bool {
+        let Simulation { particles: p, neighbours, refv, params, scratch, steps, .. } = self;
+        if params.ppe.free_surface_head != SurfaceHead::PressureGradient || *steps == 0 {
+            return false;
+        }
+        let consistent = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
+        let weighting = params.ppe.density_weighting;
+        scratch.head_gradient.par_iter_mut().enumerate().for_each(|(i, g)| {
+            *g = if p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0 {
+                let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
+                let v = corrected_gradient(i, neighbours.of(i), &p.position, &p.pressure, pair, refv, &consistent, [0.0; 2]);
+                v[0].hypot(v[1])
+            } else {
+                0.0
+            };
+        });
+        true
     }
 
     /// Phase 5b: the pressure solve, then the interpolated pressure of wall

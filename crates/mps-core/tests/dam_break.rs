@@ -26,13 +26,15 @@ fn collapsing_column(spacing: f64) -> Simulation {
     Simulation::new(particles, phases, spacing, params, [0.0, 4.0 * A, 0.0, 3.0 * A]).expect("valid scene")
 }
 
-/// Largest x of the fluid particles within two spacings of the bottom, m.
+/// Largest x of the fluid particles within two spacings of the bottom that
+/// have another fluid particle within 1.5 spacings (a lone particle ahead is
+/// spray, not the surge; the rule of the Python `front` probe), m.
 fn front(sim: &Simulation, spacing: f64) -> f64 {
     let p = sim.particles();
-    (0..p.len())
-        .filter(|&i| p.kind[i] == ParticleKind::Fluid && p.position[i][1] < 2.0 * spacing)
-        .map(|i| p.position[i][0])
-        .fold(0.0, f64::max)
+    let fluid: Vec<[f64; 2]> = (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).map(|i| p.position[i]).collect();
+    let reach = 1.5 * spacing;
+    let in_contact = |q: &[f64; 2]| fluid.iter().filter(|o| (o[0] - q[0]).hypot(o[1] - q[1]) < reach).count() > 1;
+    fluid.iter().filter(|q| q[1] < 2.0 * spacing && in_contact(q)).map(|q| q[0]).fold(0.0, f64::max)
 }
 
 /// x/a at each time of the table, from one run at the coarse spacing a / 20.
@@ -79,19 +81,18 @@ fn surge_front_speed_follows_martin_and_moyce() {
 
 /// The requirement: x/a within 10% of Martin & Moyce for T in
 /// [1, 2.5]. Not met at the default models: measured at a / 20, the front
-/// leads by +18.8% at T = 1.19 and by +6.8% at T = 2.51 (+14.6% at
-/// T = 1.19 with p = 0 at the surface particles), and refining to a / 30 and
-/// a / 40 makes the lead larger (+18.5%, +20.9% with p = 0), so it is not a
-/// resolution error. Part of it is the start-up lag of the experiment, part
-/// the solver's: the corrected gradient adds up to 8.7% of the released
-/// energy where the free surface cuts the kernel (docs/stabilisation.md,
-/// with the correction kept to near-full supports the front is within
-/// 10.4%, but still water then drifts). The previous
-/// defaults met it (+7.8%) through the drag of velocity smoothing on every
-/// particle, which cost the sloshing cases 56-65% of their amplitude
-/// (docs/stabilisation.md).
+/// leads by +13.4% at T = 1.19, +15.6% at T = 1.63 and +6.8% at T = 2.51,
+/// and refining makes the lead larger, so it is not a resolution error.
+/// Part of it is the start-up lag of the experiment, part the solver's: the
+/// corrected gradient adds up to 8.7% of the released energy where the free
+/// surface cuts the kernel (docs/stabilisation.md, which also gives what
+/// each alternative tried costs: the head along the pressure gradient
+/// halves the energy but damps sloshing, the correction kept to near-full
+/// supports lets still water drift). The previous defaults met it (+7.8%)
+/// through the drag of velocity smoothing on every particle, which cost the
+/// sloshing cases 56-65% of their amplitude.
 #[test]
-#[ignore = "known failure, tolerance kept: the front leads Martin & Moyce by +18.8% at T = 1.19 (a / 20)"]
+#[ignore = "known failure, tolerance kept: the front leads Martin & Moyce by +15.6% at T = 1.63 (a / 20)"]
 fn surge_front_follows_martin_and_moyce() {
     let worst = fronts().iter().map(|&(_, z, expected)| (z / expected - 1.0).abs()).fold(0.0, f64::max);
     assert!(worst < 0.10, "front off Martin & Moyce by {:.1} %", 100.0 * worst);

@@ -71,3 +71,35 @@ fn first_solve_is_hydrostatic_along_the_bottom() {
         assert!((p - expected).abs() < 0.02 * expected, "p({x}, 0.005) = {p:.1} Pa, hydrostatic {expected:.1} Pa");
     }
 }
+
+/// The free-surface head taken along the pressure's own gradient
+/// (`SurfaceHead::PressureGradient`) must in still water be the body force's,
+/// rho g l0 / 2 for a centre half a spacing below the edge: it differs from
+/// it only where the flow sets the gradient.
+#[test]
+fn pressure_gradient_head_of_still_water_is_the_hydrostatic_head() {
+    let (spacing, depth) = (0.01, 0.3);
+    let mut params = SimulationParams::default();
+    params.ppe.free_surface_head = mps_core::ppe::SurfaceHead::PressureGradient;
+    let tank = Tank { length: 0.4, height: 0.5, baffles: vec![] };
+    let layers = params.radii.max().ceil() as usize;
+    let built = tank.particles(spacing, layers, &[FluidRegion::rectangle([0.0, 0.4], [0.0, depth], 0)]);
+    let n = built.position.len();
+    let phases = vec![Phase { density: RHO, viscosity: 1.0e-3 }];
+    let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);
+    let mut sim = Simulation::new(particles, phases, spacing, params, [0.0, 0.4, 0.0, 0.5]).expect("valid scene");
+    sim.advance(Advance::Steps(20)).expect("stable");
+    let p = sim.particles();
+    let heads: Vec<f64> = (0..p.len())
+        .filter(|&i| p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0)
+        .filter(|&i| (0.05..0.35).contains(&p.position[i][0]) && p.position[i][1] > depth - spacing)
+        .map(|i| p.pressure[i])
+        .collect();
+    let expected = RHO * G * spacing / 2.0;
+    assert!(heads.len() >= 25, "{} surface particles in the middle", heads.len());
+    let mean = heads.iter().sum::<f64>() / heads.len() as f64;
+    let worst = heads.iter().map(|h| (h - expected).abs()).fold(0.0, f64::max);
+    eprintln!("{} surface heads: mean {mean:.2} Pa, worst off by {worst:.2} Pa, hydrostatic {expected:.2} Pa", heads.len());
+    assert!((mean - expected).abs() < 0.02 * expected, "mean head {mean:.2} Pa against {expected:.2} Pa");
+    assert!(worst < 0.10 * expected, "worst head off by {worst:.2} Pa of {expected:.2} Pa");
+}

@@ -4,7 +4,7 @@
 use mps_core::collision::CollisionParams;
 use mps_core::geometry::{Baffle, FluidRegion, Tank, Wave};
 use mps_core::motion::{Dof, Harmonic, MotionTable, TankMotion};
-use mps_core::ppe::{DensityWeighting, PpePreconditioner};
+use mps_core::ppe::{DensityWeighting, PpePreconditioner, SurfaceHead};
 use mps_core::step::StepPhase;
 use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
@@ -73,6 +73,13 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("neighbour_skin", p.neighbour_skin)?;
     d.set_item("gamma", p.ppe.gamma)?;
     d.set_item("free_surface_depth", p.ppe.free_surface_depth)?;
+    d.set_item(
+        "free_surface_head",
+        match p.ppe.free_surface_head {
+            SurfaceHead::BodyForce => "body_force",
+            SurfaceHead::PressureGradient => "pressure_gradient",
+        },
+    )?;
     d.set_item(
         "ppe_density",
         match p.ppe.density_weighting {
@@ -179,6 +186,13 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "neighbour_skin" => p.neighbour_skin = value.extract().map_err(bad)?,
             "gamma" => p.ppe.gamma = value.extract().map_err(bad)?,
             "free_surface_depth" => p.ppe.free_surface_depth = value.extract().map_err(bad)?,
+            "free_surface_head" => {
+                p.ppe.free_surface_head = match value.extract::<String>().map_err(bad)?.as_str() {
+                    "body_force" => SurfaceHead::BodyForce,
+                    "pressure_gradient" => SurfaceHead::PressureGradient,
+                    other => return Err(input_error(format!("params.free_surface_head: '{other}' is not body_force or pressure_gradient"))),
+                }
+            }
             "ppe_density" => {
                 p.ppe.density_weighting = match value.extract::<String>().map_err(bad)?.as_str() {
                     "pair" => DensityWeighting::Pair,

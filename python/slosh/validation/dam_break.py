@@ -13,6 +13,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pyarrow.parquet as pq
 
 from ..case import GRAVITY_M_S2, Case, gravity_or_default
 from .spec import Check, Measurement, Run, probe_log
@@ -47,6 +48,29 @@ def front_errors(t_s: np.ndarray, front_m: np.ndarray, column_m: float, g: float
     inside = (T >= WINDOW_T[0]) & (T <= WINDOW_T[1])
     expected = np.interp(T[inside], MARTIN_MOYCE_T, MARTIN_MOYCE_Z)
     return {"T": T[inside], "Z": Z[inside], "expected": expected, "error": Z[inside] / expected - 1}
+
+
+def energy_ratio(out_dir: Path, column_m: float = COLUMN_M, g: float = GRAVITY_M_S2) -> dict[str, np.ndarray]:
+    """T and the fluid's kinetic energy over the potential energy it has released, frame by frame.
+
+    Before the surge meets the far wall nothing but viscosity should take energy out, and nothing
+    puts any in, so the ratio of an incompressible inviscid column stays at or below 1. Every
+    particle of one fluid has the same mass, which cancels. Frames before any release are left out.
+    """
+    t, kinetic, released = [], [], []
+    first_y = None
+    for path in sorted((out_dir / "snapshots").glob("*.parquet")):
+        frame = pq.read_table(path, columns=["t_s", "kind", "y_m", "u_m_s", "v_m_s"]).to_pydict()
+        fluid = np.asarray(frame["kind"]) == 0
+        y = np.asarray(frame["y_m"])[fluid]
+        u, v = np.asarray(frame["u_m_s"])[fluid], np.asarray(frame["v_m_s"])[fluid]
+        first_y = y.sum() if first_y is None else first_y
+        t.append(frame["t_s"][0])
+        kinetic.append(0.5 * np.sum(u * u + v * v))
+        released.append(g * (first_y - y.sum()))
+    t, kinetic, released = np.array(t), np.array(kinetic), np.array(released)
+    moving = released > 0
+    return {"T": t[moving] * math.sqrt(2 * g / column_m), "ratio": kinetic[moving] / released[moving]}
 
 
 def runs(quick: bool) -> list[Run]:
