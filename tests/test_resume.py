@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pyarrow.parquet as pq
+import pytest
 from conftest import MINIMAL_CASE, run_slosh
 from slosh.checkpoint import read_checkpoint
 
@@ -36,8 +37,10 @@ def kill_when(out: Path, case: Path, cwd: Path, ready) -> None:
     proc.wait()
 
 
-def test_killed_run_keeps_its_probe_log_and_resumes_bitwise(write_case, tmp_path):
-    case = write_case(LONG_CASE)
+# The pressure-gradient surface head reads the previous step's pressure, which the checkpoint holds.
+@pytest.mark.parametrize("physics", ["", "physics: {free_surface_head: pressure_gradient}\n"], ids=["defaults", "gradient_head"])
+def test_killed_run_keeps_its_probe_log_and_resumes_bitwise(write_case, tmp_path, physics):
+    case = write_case(LONG_CASE + physics)
     reference = tmp_path / "reference"
     assert run_slosh("run", str(case), "--out", str(reference), "--threads", "2", cwd=tmp_path).returncode == 0
 
