@@ -8,9 +8,8 @@ use mps_core::{Advance, ParticleKind, Particles, Phase, Simulation, SimulationPa
 const RHO: f64 = 1000.0;
 const G: f64 = 9.81;
 
-fn still_tank(spacing: f64, depth: f64) -> Simulation {
+fn still_tank(spacing: f64, depth: f64, params: SimulationParams) -> Simulation {
     let tank = Tank { length: 0.4, height: 0.5, baffles: vec![] };
-    let params = SimulationParams::default();
     let layers = params.radii.max().ceil() as usize;
     let built = tank.particles(spacing, layers, &[FluidRegion::rectangle([0.0, 0.4], [0.0, depth], 0)]);
     let n = built.position.len();
@@ -33,7 +32,7 @@ fn probe(sim: &Simulation, point: [f64; 2], radius: f64) -> f64 {
 #[cfg_attr(debug_assertions, ignore = "physics regression: run with --release")]
 fn bottom_pressure_is_hydrostatic_and_water_stays_still() {
     let (spacing, depth) = (0.01, 0.3);
-    let mut sim = still_tank(spacing, depth);
+    let mut sim = still_tank(spacing, depth, SimulationParams::default());
     let probe_at = [0.2, 0.02];
     let expected = RHO * G * (depth - probe_at[1]);
     sim.advance(Advance::Until(1.0)).expect("stable");
@@ -62,7 +61,7 @@ fn bottom_pressure_is_hydrostatic_and_water_stays_still() {
 #[test]
 fn first_solve_is_hydrostatic_along_the_bottom() {
     let (spacing, depth) = (0.01, 0.3);
-    let mut sim = still_tank(spacing, depth);
+    let mut sim = still_tank(spacing, depth, SimulationParams::default());
     sim.advance(Advance::Steps(1)).expect("stable");
     for x in [0.005, 0.025, 0.105, 0.205, 0.395] {
         let point = [x, 0.005];
@@ -81,13 +80,7 @@ fn pressure_gradient_head_of_still_water_is_the_hydrostatic_head() {
     let (spacing, depth) = (0.01, 0.3);
     let mut params = SimulationParams::default();
     params.ppe.free_surface_head = mps_core::ppe::SurfaceHead::PressureGradient;
-    let tank = Tank { length: 0.4, height: 0.5, baffles: vec![] };
-    let layers = params.radii.max().ceil() as usize;
-    let built = tank.particles(spacing, layers, &[FluidRegion::rectangle([0.0, 0.4], [0.0, depth], 0)]);
-    let n = built.position.len();
-    let phases = vec![Phase { density: RHO, viscosity: 1.0e-3 }];
-    let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);
-    let mut sim = Simulation::new(particles, phases, spacing, params, [0.0, 0.4, 0.0, 0.5]).expect("valid scene");
+    let mut sim = still_tank(spacing, depth, params);
     sim.advance(Advance::Steps(20)).expect("stable");
     let p = sim.particles();
     let heads: Vec<f64> = (0..p.len())

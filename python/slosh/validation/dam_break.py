@@ -13,10 +13,9 @@ import math
 from pathlib import Path
 
 import numpy as np
-import pyarrow.parquet as pq
 
 from ..case import GRAVITY_M_S2, Case, gravity_or_default
-from .spec import Check, Measurement, Run, probe_log
+from .spec import Check, Measurement, Run, probe_log, snapshots
 
 COLUMN_M = 0.146
 """Column width a, m."""
@@ -59,11 +58,9 @@ def energy_ratio(out_dir: Path, column_m: float = COLUMN_M, g: float = GRAVITY_M
     """
     t, kinetic, released = [], [], []
     first_y = None
-    for path in sorted((out_dir / "snapshots").glob("*.parquet")):
-        frame = pq.read_table(path, columns=["t_s", "kind", "y_m", "u_m_s", "v_m_s"]).to_pydict()
-        fluid = np.asarray(frame["kind"]) == 0
-        y = np.asarray(frame["y_m"])[fluid]
-        u, v = np.asarray(frame["u_m_s"])[fluid], np.asarray(frame["v_m_s"])[fluid]
+    for frame in snapshots(out_dir):
+        fluid = frame["kind"] == 0
+        y, u, v = frame["y_m"][fluid], frame["u_m_s"][fluid], frame["v_m_s"][fluid]
         first_y = y.sum() if first_y is None else first_y
         t.append(frame["t_s"][0])
         kinetic.append(0.5 * np.sum(u * u + v * v))
