@@ -139,3 +139,33 @@ def test_still_water_is_as_still_at_any_step(tmp_path):
     (fine, fine_max), (coarse, coarse_max) = still_stack_speeds(tmp_path, 0.00125), still_stack_speeds(tmp_path, 0.005)
     assert fine < 1.5 * coarse and coarse < 1.5 * fine, f"RMS {fine * 1e3:.2f} mm/s at 1.25 ms, {coarse * 1e3:.2f} at 5 ms"
     assert max(fine_max, coarse_max) < STILL_FASTEST_M_S, f"fastest {fine_max:.3f} and {coarse_max:.3f} m/s"
+
+
+def test_a_still_two_layer_column_keeps_its_interface_and_surface(tmp_path):
+    # Issue 16's rest check: over 10 s at rest the interface and the free surface stay within half a
+    # spacing of their start. The pair-weighted gradient is exact for the hydrostatic kink only on
+    # pairs that the interface halves, so the scheme's interface opens at first (1.6 mm/s at 0.1 s,
+    # where the per-step scheme's gamma holds it to 0.05, tests/test_projection_options.py) until the
+    # relaxation balances it, the facing rows 0.16 l0 further apart. Measured: the interface within
+    # 0.015 l0 of its start and the free surface within 0.063 l0.
+    spacing = decay.INTERNAL_LAYER_M / PER_LAYER
+    layers = [("dichloromethane", decay.INTERNAL_LAYER_M), ("water", decay.INTERNAL_LAYER_M)]
+    scene = decay.layers_scene("still column", decay.INTERNAL_LENGTH_M, layers, "water/dichloromethane", spacing, 10.0)
+    scene["time"]["snapshot_interval_s"] = 1.0
+    run(build_case(scene, Run("still column", spacing, "8/layer", 10.0, overrides=PER_UNIT_TIME)), tmp_path / "out", progress=False)
+    frames = snapshots(tmp_path / "out")
+
+    def levels(frame):
+        """The interface (midway between the facing rows of the two layers) and the free surface
+        (the top row), m, over the middle half of the column."""
+        x, y, phase = frame["x_m"], frame["y_m"], frame["phase"]
+        middle = (frame["kind"] == FLUID) & (np.abs(x - decay.INTERNAL_LENGTH_M / 2) < decay.INTERNAL_LENGTH_M / 4)
+        lower, upper = middle & (phase == phase[middle].min()), middle & (phase == phase[middle].max())
+        row = lambda ys, top: np.sort(ys)[-len(ys) // PER_LAYER:] if top else np.sort(ys)[: len(ys) // PER_LAYER]  # noqa: E731
+        interface = 0.5 * (row(y[lower], True).mean() + row(y[upper], False).mean())
+        return interface, row(y[upper], True).mean()
+
+    start = np.array(levels(frames[0]))
+    drift = np.array([levels(f) for f in frames]) - start
+    worst = np.abs(drift).max(axis=0) / spacing
+    assert worst.max() < 0.5, f"interface {worst[0]:.3f} l0, surface {worst[1]:.3f} l0 from their start"

@@ -1,13 +1,25 @@
-//! The time-step rule: fixed, or adaptive from a Courant number and the
-//! viscous diffusion limit, with a cap, and optionally an acceleration limit
-//! in place of the free-fall floor.
+//! The time-step rule: fixed, or adaptive from a Courant number, the viscous
+//! diffusion limit and the capillary-wave limit, with a cap, and optionally an
+//! acceleration limit in place of the free-fall floor.
+
+/// C_s of the capillary limit `dt <= C_s sqrt(rho_ab l0^3 / (2 pi sigma_ab))`
+/// (Brackbill, Kothe & Zemach 1992, with Morris's 2000 factor 0.25 for
+/// particles), rho_ab the mean density of the pair (half the liquid's against
+/// air): the explicit surface force resolves the shortest capillary wave of
+/// the lattice only on steps below it. Measured (docs/stabilisation.md): the
+/// Laplace drop of `slosh.validation.laplace` at 20 per side under the
+/// per-unit-time scheme, whose acceleration limit alone gave 1.3 ms steps,
+/// read its jump with a snapshot scatter of 19 Pa against sigma / R = 4.4 Pa;
+/// on 0.5 ms (this limit: 0.45 ms) 6.9 Pa and the mean within 2%.
+pub const CAPILLARY_NUMBER: f64 = 0.25;
 
 /// How the time step is chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TimeStepRule {
     /// A constant step, s.
     Fixed(f64),
-    /// `dt = min(C l0 / U, K l0^2 / nu_max, dt_max)`, and with an
+    /// `dt = min(C l0 / U, K l0^2 / nu_max, dt_max)`, under surface tension
+    /// also the capillary limit of [`CAPILLARY_NUMBER`], and with an
     /// acceleration number C_a also `C_a sqrt(l0 / |a|_max)`.
     Adaptive {
         /// Courant number C. 0.15: the 2-D dam break of `tests/dam_break.rs`
@@ -43,7 +55,12 @@ impl TimeStepRule {
 impl Default for TimeStepRule {
     fn default() -> Self {
         let (courant, viscous_number, dt_max) = Self::DEFAULT_ADAPTIVE;
-        TimeStepRule::Adaptive { courant, viscous_number, dt_max, acceleration_number: None }
+        TimeStepRule::Adaptive {
+            courant,
+            viscous_number,
+            dt_max,
+            acceleration_number: None,
+        }
     }
 }
 
@@ -51,25 +68,51 @@ impl TimeStepRule {
     /// Whether the step is limited by the fluid's acceleration (an adaptive
     /// rule with an acceleration number), which then has to be computed.
     pub fn limits_acceleration(&self) -> bool {
-        matches!(self, TimeStepRule::Adaptive { acceleration_number: Some(_), .. })
+        matches!(
+            self,
+            TimeStepRule::Adaptive {
+                acceleration_number: Some(_),
+                ..
+            }
+        )
     }
 
     /// Whether the speed scale is floored by the column's free-fall speed:
     /// for the adaptive rule without an acceleration limit.
     pub fn floors_speed(&self) -> bool {
-        matches!(self, TimeStepRule::Adaptive { acceleration_number: None, .. })
+        matches!(
+            self,
+            TimeStepRule::Adaptive {
+                acceleration_number: None,
+                ..
+            }
+        )
     }
 
     /// The step for the current state. `speed` is the velocity scale U: the
     /// largest fluid speed, floored by the caller with the free-fall speed of
     /// the fluid column where [`Self::floors_speed`] says so, so that a fluid
     /// at rest does not get a step too long to start moving.
-    /// `kinematic_viscosity` is the largest nu = mu / rho, m^2/s, and
-    /// `acceleration` the largest acceleration |a| of the fluid, m/s^2.
-    pub fn step(&self, spacing: f64, speed: f64, kinematic_viscosity: f64, acceleration: f64) -> f64 {
+    /// `kinematic_viscosity` is the largest nu = mu / rho, m^2/s,
+    /// `acceleration` the largest acceleration |a| of the fluid, m/s^2, and
+    /// `tension_per_density` the largest sigma_ab / rho_ab of the surface
+    /// tension, m^3/s^2 (0 without it; see [`CAPILLARY_NUMBER`]).
+    pub fn step(
+        &self,
+        spacing: f64,
+        speed: f64,
+        kinematic_viscosity: f64,
+        acceleration: f64,
+        tension_per_density: f64,
+    ) -> f64 {
         match *self {
             TimeStepRule::Fixed(dt) => dt,
-            TimeStepRule::Adaptive { courant, viscous_number, dt_max, acceleration_number } => {
+            TimeStepRule::Adaptive {
+                courant,
+                viscous_number,
+                dt_max,
+                acceleration_number,
+            } => {
                 let mut dt = dt_max;
                 if let Some(c_a) = acceleration_number.filter(|_| acceleration > 0.0) {
                     dt = dt.min(c_a * (spacing / acceleration).sqrt());
@@ -79,6 +122,14 @@ impl TimeStepRule {
                 }
                 if kinematic_viscosity > 0.0 {
                     dt = dt.min(viscous_number * spacing * spacing / kinematic_viscosity);
+                }
+                if tension_per_density > 0.0 {
+                    dt = dt.min(
+                        CAPILLARY_NUMBER
+                            * (spacing.powi(3)
+                                / (2.0 * std::f64::consts::PI * tension_per_density))
+                                .sqrt(),
+                    );
                 }
                 dt
             }
@@ -92,25 +143,57 @@ mod tests {
 
     #[test]
     fn adaptive_step_takes_the_tightest_limit() {
-        let rule = TimeStepRule::Adaptive { courant: 0.2, viscous_number: 0.125, dt_max: 1e-3, acceleration_number: None };
-        assert!((rule.step(0.01, 2.0, 1e-6, 9.81) - 1e-3).abs() < 1e-15);
-        assert!((rule.step(0.01, 10.0, 1e-6, 9.81) - 2e-4).abs() < 1e-15);
-        assert!((rule.step(0.01, 1.0, 1.0, 9.81) - 1.25e-5).abs() < 1e-15);
-        assert_eq!(TimeStepRule::Fixed(1e-4).step(0.01, 100.0, 1.0, 9.81), 1e-4);
+        let rule = TimeStepRule::Adaptive {
+            courant: 0.2,
+            viscous_number: 0.125,
+            dt_max: 1e-3,
+            acceleration_number: None,
+        };
+        assert!((rule.step(0.01, 2.0, 1e-6, 9.81, 0.0) - 1e-3).abs() < 1e-15);
+        assert!((rule.step(0.01, 10.0, 1e-6, 9.81, 0.0) - 2e-4).abs() < 1e-15);
+        assert!((rule.step(0.01, 1.0, 1.0, 9.81, 0.0) - 1.25e-5).abs() < 1e-15);
+        assert_eq!(
+            TimeStepRule::Fixed(1e-4).step(0.01, 100.0, 1.0, 9.81, 1.0),
+            1e-4
+        );
         assert!(rule.floors_speed() && !rule.limits_acceleration());
         assert!(!TimeStepRule::Fixed(1e-4).limits_acceleration());
     }
 
     #[test]
     fn the_acceleration_limit_lets_a_slow_flow_take_the_step_its_waves_allow() {
-        let rule = TimeStepRule::Adaptive { courant: 0.15, viscous_number: 0.125, dt_max: 0.02, acceleration_number: Some(0.25) };
+        let rule = TimeStepRule::Adaptive {
+            courant: 0.15,
+            viscous_number: 0.125,
+            dt_max: 0.02,
+            acceleration_number: Some(0.25),
+        };
         assert!(!rule.floors_speed() && rule.limits_acceleration());
         // At rest only gravity limits it: 0.25 sqrt(0.01 / 9.81) = 7.98 ms.
-        let dt = rule.step(0.01, 0.0, 1e-6, 9.81);
+        let dt = rule.step(0.01, 0.0, 1e-6, 9.81, 0.0);
         assert!((dt - 0.25 * (0.01f64 / 9.81).sqrt()).abs() < 1e-15, "{dt}");
         // A particle released from rest moves C_a^2 l0 / 2 in that step.
         assert!((0.5 * 9.81 * dt * dt - 0.25f64.powi(2) * 0.01 / 2.0).abs() < 1e-15);
         // A fast flow is held by its Courant number as before.
-        assert!((rule.step(0.01, 1.0, 1e-6, 9.81) - 1.5e-3).abs() < 1e-15);
+        assert!((rule.step(0.01, 1.0, 1e-6, 9.81, 0.0) - 1.5e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn surface_tension_holds_the_step_to_the_shortest_capillary_wave() {
+        let rule = TimeStepRule::Adaptive {
+            courant: 0.15,
+            viscous_number: 0.125,
+            dt_max: 0.02,
+            acceleration_number: Some(0.25),
+        };
+        // Water against water at 0.05 N/m, l0 = 1 mm: 0.25 sqrt(1e-9 / (2 pi 5e-5)) = 0.446 ms.
+        let dt = rule.step(1e-3, 0.0, 1e-6, 9.81, 0.05 / 1000.0);
+        assert!(
+            (dt - 0.25 * (1e-9 / (2.0 * std::f64::consts::PI * 5e-5)).sqrt()).abs() < 1e-15,
+            "{dt}"
+        );
+        assert!((dt - 4.46e-4).abs() < 1e-6);
+        // Without tension the gravity limit holds: 0.25 sqrt(1e-3 / 9.81) = 2.52 ms.
+        assert!(rule.step(1e-3, 0.0, 1e-6, 9.81, 0.0) > 2.5e-3);
     }
 }
