@@ -60,7 +60,7 @@ def ringing(tmp_path, overrides: tuple[str, ...]) -> tuple[float, float]:
 
 
 def test_a_resonant_drive_rings_the_interface_to_linear_theory(tmp_path):
-    # Measured (one thread): 4.87 mm against theory's 5.35 (-9%); the defaults (per_step) ring at
-    # 0.42 mm, -92%, the over-damping of docs/stabilisation.md.
+    # Measured (one thread): 4.87 mm against theory's 5.35 (-9%); the per-step scheme
+    # (`physics.stabilisation: per_step`) rings at 0.42 mm, -92%, the over-damping of docs/stabilisation.md.
     measured, expected = ringing(tmp_path, ("physics.stabilisation=per_unit_time",))
     assert measured == pytest.approx(expected, rel=TOLERANCE), f"{measured * 1e3:.2f} mm against theory's {expected * 1e3:.2f} mm"

@@ -91,10 +91,11 @@ def test_blocks_of_other_fluids_extend_the_phase_table(write_case):
 
 
 def test_a_drop_above_a_pool_gets_density_smoothing_before_it_lands(write_case):
-    # A heavy block released over water touches nothing at the start; `auto` must still smooth
-    # the density jump it will make when it lands.
+    # A heavy block released over water touches nothing at the start; under the per-step scheme
+    # `auto` must still smooth the density jump it will make when it lands.
     text = """\
 name: drop over a pool
+physics: {stabilisation: per_step}
 tank: {length_m: 0.4, height_m: 0.5}
 layers:
   - {fluid: water, depth_m: 0.15}
@@ -164,7 +165,12 @@ def test_probe_set_reports_interface_elevation_from_rest():
 def test_auto_decisions_for_the_paper_stack(write_case):
     params, models = core_params(load_case(write_case(PAPER_STACK)), MULTIPHASE_CORE)
     smoothing, tension = models["density_smoothing"], models["surface_tension"]
-    assert smoothing["enabled"] and params["density_smoothing"] is True
+    assert not smoothing["enabled"] and params["density_smoothing"] is False
+    assert "pair PPE" in smoothing["why"]
+    per_step_case = load_case(write_case(PAPER_STACK), ["physics.stabilisation=per_step"])
+    per_step, per_step_models = core_params(per_step_case, MULTIPHASE_CORE)
+    smoothing = per_step_models["density_smoothing"]
+    assert smoothing["enabled"] and per_step["density_smoothing"] is True
     assert "density ratio 1.3)" in smoothing["why"] and "density ratio 1.282)" in smoothing["why"]
     assert not tension["enabled"] and params["surface_tension"] is False
     bonds = {i["interface"]: i["bond_number"] for i in tension["interfaces"]}
@@ -211,7 +217,7 @@ def test_one_phase_turns_the_multiphase_models_off(write_case):
 
 
 def test_a_core_without_the_models_is_told_nothing_about_them(write_case):
-    case = load_case(write_case(PAPER_STACK))
+    case = load_case(write_case(PAPER_STACK), ["physics.stabilisation=per_step"])
     params, models = core_params(case, OLDER_CORE)
     assert set(params) == set(OLDER_CORE)
     assert not models["density_smoothing"]["enabled"] and "no such model yet" in models["density_smoothing"]["why"]
@@ -293,7 +299,7 @@ def test_three_layer_run_records_phases_models_and_interfaces(tmp_path):
     assert record["phases"] == ["dichloromethane", "water", "cyclohexane"]
     assert record["particles"]["by_phase"] == {"dichloromethane": 400, "water": 400, "cyclohexane": 400}  # 40 x 10
     assert record["wrong_side"] == {"dichloromethane": 0, "water": 0, "cyclohexane": 0}
-    assert record["models"]["density_smoothing"]["why"].startswith("auto: on")
+    assert record["models"]["density_smoothing"]["why"].startswith("auto: off: the pair PPE")
     bonds = [i["bond_number"] for i in record["models"]["surface_tension"]["interfaces"]]
     assert bonds == pytest.approx([300 * G * 0.2**2 / 0.0449, 220 * G * 0.2**2 / 0.048])  # 2622 and 1798
     probes = pq.read_table(tmp_path / "out" / "probes.parquet")

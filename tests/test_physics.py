@@ -84,7 +84,8 @@ def three_layer_rest(tmp_path_factory):
 
 def test_three_layer_rest_pressures_are_hydrostatic(three_layer_rest):
     case, record, probes, _ = three_layer_rest
-    assert case.time.end_s >= 3.0 and record["models"]["density_smoothing"]["enabled"]
+    # The defaults' pair PPE carries the density jumps, so `auto` leaves density smoothing off.
+    assert case.time.end_s >= 3.0 and not record["models"]["density_smoothing"]["enabled"]
     window = probes["t_s"] >= case.time.end_s - 1.0 - 1e-9
     readings = []
     for name, tolerance in (("P_bottom", 0.02), ("P_WD", 0.03), ("P_CW", 0.03)):

@@ -1,8 +1,10 @@
-"""The projection's two options beside the defaults, each against what it is for (docs/stabilisation.md):
+"""The per-step scheme's projection options (`physics.stabilisation: per_step`, the earlier
+defaults, kept as a case-file option), each against what it is for (docs/stabilisation.md):
 `physics.ppe_density: pair`, the variable-coefficient PPE, keeps a still two-layer column's interface
 closed; `physics.pressure_repulsion_head: 0` takes the friction of the contact repulsion off an
 internal wave; `physics.particle_shifting` keeps a tank without that friction at rest;
-`physics.free_surface_head: pressure_gradient` keeps a collapsing column from gaining energy."""
+`physics.free_surface_head: pressure_gradient` keeps a collapsing column from gaining energy. The scheme of the defaults carries its own checks
+(tests/test_stabiliser_rates.py)."""
 
 from __future__ import annotations
 
@@ -19,6 +21,7 @@ from slosh.validation.spec import build_case, probe_log
 CASES = Path(__file__).resolve().parent.parent / "cases"
 LAYER_M = decay.INTERNAL_LAYER_M
 SPACING_M = LAYER_M / 8
+PER_STEP = {"stabilisation": "per_step"}
 
 
 def interface_opening_m_s(tmp_path, ppe_density: str) -> float:
@@ -26,7 +29,7 @@ def interface_opening_m_s(tmp_path, ppe_density: str) -> float:
     over the middle half of a still column 0.1 s after release, m/s (zero for a column at rest)."""
     layers = [("dichloromethane", LAYER_M), ("water", LAYER_M)]
     scene = decay.layers_scene("still column", decay.INTERNAL_LENGTH_M, layers, "water/dichloromethane", SPACING_M, 0.1)
-    scene["physics"] = {"ppe_density": ppe_density}
+    scene["physics"] = {**PER_STEP, "ppe_density": ppe_density}
     run(build_case(scene), tmp_path / ppe_density, progress=False)
     frame = pq.read_table(sorted((tmp_path / ppe_density / "snapshots").glob("*.parquet"))[-1]).to_pydict()
     x, y, v, kind = (np.asarray(frame[c]) for c in ("x_m", "y_m", "v_m_s", "kind"))
@@ -47,7 +50,7 @@ def test_repulsion_without_the_head_leaves_an_internal_wave_its_energy(tmp_path,
     # 0.95 of the amplitude over a half period. Measured: 0.73 with head 0, 0.48 with head 1 (the default);
     # 0.76 with particle shifting 0.01 too, which keeps such a tank at rest (below).
     scene = decay.internal_scene(SPACING_M, 1.2)
-    scene["physics"] = {"pressure_repulsion_head": 0.0, "particle_shifting": shifting}
+    scene["physics"] = {**PER_STEP, "pressure_repulsion_head": 0.0, "particle_shifting": shifting}
     case = build_case(scene)
     run(case, tmp_path / "out", progress=False)
     log = probe_log(tmp_path / "out")
@@ -61,7 +64,7 @@ def test_particle_shifting_keeps_a_tank_without_the_head_at_rest(tmp_path):
     # cases/hydrostatic.yaml (0.3 m of water, 0.01 m spacing, 2.5 s). Measured, the fastest fluid
     # particle at the end: 0.106 m/s with head 0 alone, 0.027 with shifting 0.01 too, 0.023 at the
     # defaults (the limit is that of the hydrostatic test).
-    physics = ["physics.pressure_repulsion_head=0", "physics.particle_shifting=0.01"]
+    physics = ["physics.stabilisation=per_step", "physics.pressure_repulsion_head=0", "physics.particle_shifting=0.01"]
     run(load_case(CASES / "hydrostatic.yaml", physics), tmp_path / "out", progress=False)
     frame = pq.read_table(sorted((tmp_path / "out" / "snapshots").glob("*.parquet"))[-1]).to_pydict()
     fluid = np.asarray(frame["kind"]) == 0
@@ -75,7 +78,7 @@ def test_pressure_gradient_head_keeps_a_collapsing_column_from_gaining_energy(tm
     # 1.043 with the head along the pressure gradient, 1.087 with the body force's (the default).
     scene = dam_break.scene(dam_break.COLUMN_M / 20)
     scene["time"]["snapshot_interval_s"] = 0.01
-    scene["physics"] = {"free_surface_head": "pressure_gradient"}
+    scene["physics"] = {**PER_STEP, "free_surface_head": "pressure_gradient"}
     run(build_case(scene), tmp_path / "out", progress=False)
     energy = dam_break.energy_ratio(tmp_path / "out")
     window = (energy["T"] > 0.3) & (energy["T"] < 2.5)

@@ -69,9 +69,12 @@ def test_run_writes_the_output_layout(write_case, tmp_path):
 
 
 def test_divergence_exits_3_and_keeps_the_outputs(write_case, tmp_path):
+    # The per-step scheme's gamma / dt^2 blows up on 50 ms steps; the defaults hold this still tank
+    # on any step (their projection at the step's start is a symplectic step of the hydrostatic state).
     case = write_case(MINIMAL_CASE.replace("end_s: 0.05", "end_s: 1.0"))
     result = run_slosh("run", str(case), "--out", "out", "--set", "solver.time_step.rule=fixed",
-                       "--set", "solver.time_step.dt_s=0.05", cwd=tmp_path)  # fmt: skip
+                       "--set", "solver.time_step.dt_s=0.05", "--set", "physics.stabilisation=per_step",
+                       cwd=tmp_path)  # fmt: skip
     assert result.returncode == 3, result.stderr
     assert "diverged at step" in result.stderr and "[reason: " in result.stderr and "Traceback" not in result.stderr
     out = tmp_path / "out"

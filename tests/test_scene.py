@@ -42,6 +42,7 @@ def test_layers_and_blocks_become_regions(write_case):
 
 def test_case_keys_map_onto_core_params(write_case):
     overrides = [
+        "physics.stabilisation=per_step",
         "physics.gravity_m_s2=9.8", "physics.radius_laplacian=2.5", "physics.collision=off", "physics.gamma=0.05",
         "solver.ppe_tolerance=1.0e-6", "solver.ppe_max_iterations=300", "solver.threads=2",
         "solver.time_step.rule=fixed", "solver.time_step.dt_s=2.0e-4",
@@ -56,11 +57,12 @@ def test_case_keys_map_onto_core_params(write_case):
 
 
 def test_adaptive_step_and_defaults_pass_through(write_case):
-    params, _ = core_params(load_case(write_case(MINIMAL_CASE), ["solver.time_step.courant=0.1"]), CORE_DEFAULTS)
+    per_step = ["physics.stabilisation=per_step", "solver.time_step.courant=0.1"]
+    params, _ = core_params(load_case(write_case(MINIMAL_CASE), per_step), CORE_DEFAULTS)
     assert generic(params) == generic(CORE_DEFAULTS | {"courant": 0.1, "dt_s": 0.0})
 
 
-def test_per_unit_time_sets_rates_and_the_step_of_the_flow_and_case_keys_win(write_case):
+def test_per_unit_time_is_the_default_sets_rates_and_the_step_of_the_flow_and_case_keys_win(write_case):
     from slosh.scene import PER_UNIT_TIME, PER_UNIT_TIME_STEP, relaxation_time_s
 
     case = load_case(write_case(MINIMAL_CASE), ["physics.stabilisation=per_unit_time"])
@@ -70,6 +72,7 @@ def test_per_unit_time_sets_rates_and_the_step_of_the_flow_and_case_keys_win(wri
     assert generic(params) == generic(
         CORE_DEFAULTS | PER_UNIT_TIME | PER_UNIT_TIME_STEP | {"density_relaxation_time_s": tau, "dt_s": 0.0}
     )
+    assert core_params(load_case(write_case(MINIMAL_CASE)), CORE_DEFAULTS)[0] == params  # the default scheme
     own = ["physics.stabilisation=per_unit_time", "physics.particle_shifting=0.01",
            "physics.density_relaxation_time_s=0.1", "solver.time_step.dt_max_s=0.004"]  # fmt: skip
     params, _ = core_params(load_case(write_case(MINIMAL_CASE), own), CORE_DEFAULTS)
@@ -84,4 +87,4 @@ def test_per_unit_time_sets_rates_and_the_step_of_the_flow_and_case_keys_win(wri
 def test_a_core_without_a_parameter_is_a_clear_bug(write_case):
     defaults = {k: v for k, v in CORE_DEFAULTS.items() if k != "gamma"}
     with pytest.raises(RuntimeError, match="gamma"):
-        core_params(load_case(write_case(MINIMAL_CASE)), defaults)
+        core_params(load_case(write_case(MINIMAL_CASE), ["physics.stabilisation=per_step"]), defaults)

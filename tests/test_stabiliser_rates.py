@@ -17,7 +17,10 @@ from slosh.validation import free_decay as decay
 from slosh.validation.spec import Run, build_case, snapshots
 
 PER_UNIT_TIME = ("physics.stabilisation=per_unit_time",)
-"""The scheme (`slosh.scene.PER_UNIT_TIME`); on a fixed step its own step rule is not in force."""
+"""The scheme (`slosh.scene.PER_UNIT_TIME`, the default), named so that these checks hold whatever
+the default; on a fixed step its own step rule is not in force."""
+PER_STEP = ("physics.stabilisation=per_step",)
+"""The earlier defaults, kept as an option."""
 PER_LAYER = 8
 PERIODS = 3.5
 DAMPING_SPREAD = 0.2
@@ -58,17 +61,17 @@ def test_halving_the_step_keeps_the_internal_frequency(decays):
 def test_halving_the_step_keeps_the_internal_damping(decays):
     # The issue's dt independence. With the scheme's earlier settings (the predicted positions,
     # density smoothing on) the two read 0.040 and 0.041, alike because the lattice's noise damped
-    # both; the defaults on the same fixed steps read 0.20 and 0.090.
+    # both; the per-step scheme on the same fixed steps read 0.20 and 0.090.
     fine, coarse = decays[0.00125], decays[0.0025]
     spread = abs(fine.damping_ratio / coarse.damping_ratio - 1)
     assert spread < DAMPING_SPREAD, f"zeta {fine.damping_ratio:.4f} at 1.25 ms, {coarse.damping_ratio:.4f} at 2.5 ms"
 
 
-def test_internal_damping_is_a_fifth_of_the_defaults_or_less(tmp_path):
+def test_internal_damping_is_a_fifth_of_the_per_step_schemes_or_less(tmp_path):
     # Each on its own adaptive step, as a user runs them. Measured: 0.0072 (laminar 0.0045)
-    # against the defaults' 0.30.
-    scheme, default = internal_decay(tmp_path, None, PER_UNIT_TIME), internal_decay(tmp_path, None, ())
-    assert scheme.damping_ratio < 0.2 * default.damping_ratio, f"{scheme.damping_ratio:.4f} against {default.damping_ratio:.4f}"
+    # against the per-step scheme's 0.30. Run without the key: the scheme is the default.
+    scheme, per_step = internal_decay(tmp_path, None, ()), internal_decay(tmp_path, None, PER_STEP)
+    assert scheme.damping_ratio < 0.2 * per_step.damping_ratio, f"{scheme.damping_ratio:.4f} against {per_step.damping_ratio:.4f}"
 
 
 @pytest.mark.xfail(strict=True, reason="issue 16's 0.02 at 8 per layer on every step: 0.028 on a fixed 1.25 ms step (docs/stabilisation.md)")

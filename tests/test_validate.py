@@ -66,7 +66,9 @@ def test_a_diverged_run_is_a_recorded_result(tmp_path):
     from slosh.validation.execute import execute
     from slosh.validation.spec import Run
 
-    run = Run("dam_break", 0.0146, "a/10", 0.25, "time_step", ("solver.time_step.rule=fixed", "solver.time_step.dt_s=0.05"))
+    # The per-step scheme's gamma / dt^2 blows up on a 50 ms step (tests/test_run.py).
+    step = ("solver.time_step.rule=fixed", "solver.time_step.dt_s=0.05", "physics.stabilisation=per_step")
+    run = Run("dam_break", 0.0146, "a/10", 0.25, "time_step", step)
     row = execute(CHECK, run, tmp_path)
     assert row["status"] == "diverged" and "reason" in row["diagnostic"], row
     assert "error" not in row and row["wall_s"] >= 0 and row["dt_s"] == 0.05 and not any(tmp_path.iterdir())

@@ -299,9 +299,10 @@ class Physics(StrictModel):
     collision: Switch = "auto"
     collision_distance: Annotated[Real, Field(gt=0, lt=1)] | None = None  # closest approach before collision
     collision_epsilon: Annotated[Real, Field(ge=0, le=1)] | None = None  # restitution-like coefficient
-    # per_step: the confining contact head and shares per step (the defaults); per_unit_time:
-    # every stabiliser a rate per second, no confining head, the pair PPE, the step of the flow
-    stabilisation: Literal["per_step", "per_unit_time"] = "per_step"
+    # per_unit_time (the default): every stabiliser a rate per second, no confining head, the pair
+    # PPE, the step of the flow; per_step: the confining contact head and shares per step (the
+    # earlier defaults, which over-damp internal waves: docs/stabilisation.md)
+    stabilisation: Literal["per_step", "per_unit_time"] = "per_unit_time"
     # where the projection reads the particles: the predicted x* (section 1.4) or the step's start
     projection_positions: Literal["predicted", "start"] | None = None
     gamma: Annotated[Real, Field(ge=0, lt=1)] | None = None  # mixed-source blend, eq. (9)
