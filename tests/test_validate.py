@@ -110,6 +110,25 @@ def test_report_states_the_limits_found(tmp_path):
     assert "internal_decay 4/layer: unmeasured: why" in text and "The core's defaults: gamma 0.01." in text
 
 
+def test_report_sets_the_internal_damping_beside_laminar_and_the_halved_step_beside_its_limits(tmp_path):
+    from slosh.validation.report import write_report
+
+    laminar = {"detail": json.dumps({"laminar_damping_ratio": 0.005})}
+    rows = [
+        synthetic("internal_damping", "spacing", "8/layer", -0.1, damping_ratio=0.01, **laminar),
+        synthetic("internal_damping", "spacing", "16/layer", -0.05, damping_ratio=0.012, **laminar),
+        synthetic("internal_step_halving", "spacing", "8/layer, dt 2.5 ms", -0.02, damping_ratio=0.02, measured=3.5),
+        synthetic("internal_step_halving", "spacing", "8/layer, dt 1.25 ms", -0.01, damping_ratio=0.03, measured=3.514),
+    ]
+    about = {"quick": False, "command": "slosh validate", "slosh_version": "0", "core_version": "0",
+             "cpu_count": 2, "total_wall_s": 60.0, "core_defaults": {}}  # fmt: skip
+    checks = {name: CHECKS[name] for name in ("internal_damping", "internal_step_halving")}
+    text = write_report(rows, about, checks, tmp_path / "chart.png", tmp_path / "report.md").read_text()
+    assert ("8/layer 0.0100 (2.0 times laminar, limit 0.02: within); 16/layer 0.0120 (2.4 times laminar, "
+            "limit 0.01: outside)") in text  # fmt: skip
+    assert "from 2.5 ms to 1.25 ms moves the frequency by +0.40% (within 1%) and the damping ratio by +50% (outside 20%)" in text
+
+
 def test_arrival_lags_read_a_shifted_start_on_every_line():
     """A front that runs Martin & Moyce's curve 0.2 earlier in T crosses each of their lines 0.2 early."""
     a, g, shift = dam_break.COLUMN_M, 9.81, 0.2

@@ -83,7 +83,8 @@ def knob_value(row: dict[str, Any], knob: str) -> str:
         return f"gamma {row['gamma']:g}"
     if row["time_step"] == "fixed":
         return f"dt {row['dt_s'] * 1e3:g} ms"
-    return f"C {row['courant']:g}"
+    c_a = row.get("acceleration_number")
+    return f"C {row['courant']:g}" + (f", C_a {c_a:g}" if c_a else "")
 
 
 def knob_order(row: dict[str, Any], knob: str) -> tuple[float, float]:

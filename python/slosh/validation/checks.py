@@ -9,6 +9,7 @@ CHECKS: dict[str, Check] = {
     c.name: c
     for c in (
         hydrostatic.CHECK, dam_break.CHECK, laplace.CHECK, rayleigh_taylor.CHECK,
-        free_decay.FREE_SURFACE, free_decay.INTERNAL, sway.CHECK, density_ratio.CHECK,
+        free_decay.FREE_SURFACE, free_decay.INTERNAL, free_decay.INTERNAL_DAMPING, free_decay.INTERNAL_STEP_HALVING,
+        sway.CHECK, density_ratio.CHECK,
     )
 }  # fmt: skip

@@ -76,6 +76,7 @@ def _settings(params: dict[str, Any]) -> dict[str, Any]:
         "courant": None if fixed else params["courant"],
         "dt_s": params["dt_s"] if fixed else None,
         "dt_max_s": None if fixed else params["dt_max_s"],
+        "acceleration_number": None if fixed else params.get("acceleration_number") or None,
         "density_smoothing": params["density_smoothing"],
         "velocity_smoothing_epsilon": params.get("velocity_smoothing_epsilon"),
     }

@@ -8,9 +8,13 @@ probe near the left wall reads the displaced interface; its decay gives the damp
 omega_d and the damping ratio zeta by the logarithmic decrement (`slosh.signals.free_decay`),
 so the undamped omega_n = omega_d / sqrt(1 - zeta^2) is what is compared with the inviscid
 theory; zeta is reported beside the mode's laminar damping ratio (`slosh.mode_damping`, physics.md
-2.7), which MPS damping is far above (physics.md 3.5). When the
-oscillation dies too fast for a decrement, a least-squares damped cosine gives both, if it is an
-oscillation at all (FIT_MIN_R2, MAX_DAMPING, MIN_PERIODS).
+2.7). When the oscillation dies too fast for a decrement, a least-squares damped cosine gives
+both, if it is an oscillation at all (FIT_MIN_R2, MAX_DAMPING, MIN_PERIODS).
+
+Two more checks read the internal decay: its damping (INTERNAL_DAMPING, the amplitude kept over
+the record against the laminar decay's, at 8 and 16 per layer) and its independence of the step
+(INTERNAL_STEP_HALVING, fixed steps of 2.5 and 1.25 ms, the change of frequency and damping in
+the notes).
 """
 
 from __future__ import annotations
@@ -46,6 +50,20 @@ periods in the record: a layer creeping back to rest is fitted well by a slow, h
 cosine, and that is no frequency."""
 PROBE_AT = 0.1
 """The probe's distance from the left wall over the tank length: near the crest, cos(0.1 pi) = 0.95."""
+DAMPING_PERIODS = 3.5
+"""The internal damping check's record, in natural periods."""
+DAMPING_TOLERANCE = 0.25
+"""The amplitude the internal mode keeps over DAMPING_PERIODS within 25% of the laminar decay's:
+a damping ratio at most 0.013 above the laminar one (issue 16 asks 0.02 in all at 8 per layer,
+0.01 at 16; `damping_notes` sets each run beside its limit)."""
+DAMPING_LIMITS = {8: 0.02, 16: 0.01}
+"""Issue 16's damping ratio limits of the internal mode, by particles per layer."""
+HALVED_STEPS_S = (0.0025, 0.00125)
+"""The fixed steps of the step-halving check, s: about the adaptive rule's mean at 8 per layer and half of it."""
+HALVING_FREQUENCY_SPREAD = 0.01
+HALVING_DAMPING_SPREAD = 0.2
+"""Halving the step changes the internal mode's frequency by less than 1% and its damping ratio by
+less than 20% (issue 16's dt independence)."""
 
 
 def layers_scene(
@@ -145,6 +163,60 @@ def laminar_notes(series: list[dict[str, Any]]) -> list[str]:
     ]
 
 
+def damping_measure(out_dir: Path, case: Case) -> Measurement:
+    """The share of its amplitude the internal mode keeps over the record, exp(-zeta omega t),
+    against the share the laminar damping ratio keeps."""
+    decay = decay_measure(1)(out_dir, case)
+    laminar = decay.detail["laminar_damping_ratio"]
+    omega_t = decay.measured * case.time.end_s
+    kept, theory = math.exp(-decay.damping_ratio * omega_t), math.exp(-laminar * omega_t)
+    facts = decay.detail | {"frequency_error": decay.error}
+    return Measurement(kept, theory, kept / theory - 1, facts, damping_ratio=decay.damping_ratio)
+
+
+def damping_runs(quick: bool) -> list[Run]:
+    end = DAMPING_PERIODS * period_s(internal_scene(INTERNAL_LAYER_M / 8, 1.0), 1)
+    return [Run("internal_damping", INTERNAL_LAYER_M / n, f"{n}/layer", end) for n in ((8,) if quick else tuple(DAMPING_LIMITS))]
+
+
+def damping_notes(series: list[dict[str, Any]]) -> list[str]:
+    """Each run's damping ratio beside the laminar one and issue 16's limit at its resolution."""
+    cells, laminar = [], None
+    for r in series:
+        laminar = detail(r).get("laminar_damping_ratio")
+        if r.get("damping_ratio") is None or laminar is None:
+            continue
+        limit = DAMPING_LIMITS.get(int(r["resolution"].split("/")[0]))
+        verdict = "" if limit is None else f", limit {limit:g}: {'within' if r['damping_ratio'] <= limit else 'outside'}"
+        cells.append(f"{r['resolution']} {r['damping_ratio']:.4f} ({r['damping_ratio'] / laminar:.1f} times laminar{verdict})")
+    if not cells:
+        return []
+    return [f"Damping ratio of each run (the laminar one {laminar:.4f}): " + "; ".join(cells) + "."]
+
+
+def halving_runs(quick: bool) -> list[Run]:
+    spacing = INTERNAL_LAYER_M / 8
+    end = DAMPING_PERIODS * period_s(internal_scene(spacing, 1.0), 1)
+    fixed = lambda dt: ("solver.time_step.rule=fixed", f"solver.time_step.dt_s={dt:g}")  # noqa: E731
+    return [Run("internal_step_halving", spacing, f"8/layer, dt {dt * 1e3:g} ms", end, overrides=fixed(dt)) for dt in HALVED_STEPS_S]
+
+
+def halving_notes(series: list[dict[str, Any]]) -> list[str]:
+    """How much halving the step moved the frequency and the damping ratio, against the limits."""
+    measured = [r for r in series if r.get("measured") is not None and r.get("damping_ratio") is not None]
+    if len(measured) != 2:
+        return ["Halving the step: not measured on both steps."]
+    coarse, fine = measured
+    frequency = fine["measured"] / coarse["measured"] - 1
+    damping = fine["damping_ratio"] / coarse["damping_ratio"] - 1 if coarse["damping_ratio"] > 0 else math.inf
+    verdict = lambda x, limit: "within" if abs(x) < limit else "outside"  # noqa: E731
+    return [
+        f"Halving the step from {coarse['resolution'].split('dt ')[1]} to {fine['resolution'].split('dt ')[1]} moves the "
+        f"frequency by {frequency:+.2%} ({verdict(frequency, HALVING_FREQUENCY_SPREAD)} {HALVING_FREQUENCY_SPREAD:.0%}) and "
+        f"the damping ratio by {damping:+.0%} ({verdict(damping, HALVING_DAMPING_SPREAD)} {HALVING_DAMPING_SPREAD:.0%})."
+    ]
+
+
 def free_surface_runs(quick: bool) -> list[Run]:
     per_depth, periods = ((10, 13), 4) if quick else ((10, 15, 20), 6)
     end = periods * period_s(free_surface_scene(0.01, 1.0), 0)
@@ -178,4 +250,26 @@ INTERNAL = Check(
     lambda run: internal_scene(run.spacing_m, run.end_s),
     decay_measure(1),
     laminar_notes,
+)
+INTERNAL_DAMPING = Check(
+    "internal_damping",
+    "Internal mode, damping",
+    f"amplitude the water/dichloromethane mode n = 1 keeps over {DAMPING_PERIODS:g} periods, exp(-zeta omega t)",
+    "its laminar damping ratio (slosh.mode_damping)",
+    DAMPING_TOLERANCE,
+    damping_runs,
+    lambda run: internal_scene(run.spacing_m, run.end_s),
+    damping_measure,
+    damping_notes,
+)
+INTERNAL_STEP_HALVING = Check(
+    "internal_step_halving",
+    "Internal mode, step halved",
+    "natural frequency of the water/dichloromethane mode n = 1 on two fixed steps, rad/s",
+    "slosh modes, branch 1",
+    FREQUENCY_TOLERANCE,
+    halving_runs,
+    lambda run: internal_scene(run.spacing_m, run.end_s),
+    decay_measure(1),
+    halving_notes,
 )

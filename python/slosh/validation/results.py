@@ -11,6 +11,7 @@ Columns (SI units; null where a column does not apply or the run did not get tha
 | density_ratio | heavy over light density, for the density-ratio sweep |
 | ppe_tolerance, gamma | the pressure solve's relative tolerance; the blend of eq. (9) |
 | time_step, courant, dt_s, dt_max_s | `adaptive` (courant and the cap dt_max_s, s) or `fixed` (dt_s, s) |
+| acceleration_number | the adaptive rule's C_a (null without the acceleration limit, or on a fixed step) |
 | density_smoothing, velocity_smoothing_epsilon | eq. (14) on or off; the XSPH coefficient |
 | measured, theory | the check's headline quantity (unit in `results.json`'s checks) |
 | error, abs_error | measured / theory - 1, and its magnitude |
@@ -37,7 +38,7 @@ COLUMNS = pa.schema([
     ("check", pa.string()), ("sweep", pa.string()), ("resolution", pa.string()), ("spacing_m", pa.float64()),
     ("end_s", pa.float64()), ("overrides", pa.string()), ("density_ratio", pa.float64()),
     ("ppe_tolerance", pa.float64()), ("gamma", pa.float64()), ("time_step", pa.string()),
-    ("courant", pa.float64()), ("dt_s", pa.float64()), ("dt_max_s", pa.float64()),
+    ("courant", pa.float64()), ("dt_s", pa.float64()), ("dt_max_s", pa.float64()), ("acceleration_number", pa.float64()),
     ("density_smoothing", pa.bool_()), ("velocity_smoothing_epsilon", pa.float64()),
     ("measured", pa.float64()), ("theory", pa.float64()), ("error", pa.float64()), ("abs_error", pa.float64()),
     ("damping_ratio", pa.float64()), ("wall_s", pa.float64()), ("steps", pa.int64()), ("particles", pa.int64()),
