@@ -129,6 +129,25 @@ def test_report_sets_the_internal_damping_beside_laminar_and_the_halved_step_bes
     assert "from 2.5 ms to 1.25 ms moves the frequency by +0.40% (within 1%) and the damping ratio by +50% (outside 20%)" in text
 
 
+def test_a_sweep_run_whose_case_failed_to_load_is_reported_by_its_overrides(tmp_path):
+    from slosh.validation.chart import draw_chart
+    from slosh.validation.report import write_report
+
+    settings = {"ppe_tolerance": 1e-7, "gamma": 0.0, "time_step": "adaptive", "courant": 0.15, "dt_max_s": 0.02,
+                "acceleration_number": 0.25, "end_s": 1.0}  # fmt: skip
+    overrides = "solver.time_step.acceleration_number=2"
+    rows = [
+        synthetic("dam_break", "spacing", "20/column", 0.1, **settings),
+        synthetic("dam_break", "time_step", "20/column", None, "failed", overrides=overrides),
+    ]
+    about = {"quick": False, "command": "slosh validate", "slosh_version": "0", "core_version": "0",
+             "cpu_count": 2, "total_wall_s": 60.0, "core_defaults": {}}  # fmt: skip
+    checks = {"dam_break": CHECKS["dam_break"]}
+    chart = draw_chart(rows, checks, tmp_path / "chart.png")
+    text = write_report(rows, about, checks, chart, tmp_path / "report.md").read_text()
+    assert f"dam_break 20/column, {overrides}: failed: why" in text
+
+
 def test_arrival_lags_read_a_shifted_start_on_every_line():
     """A front that runs Martin & Moyce's curve 0.2 earlier in T crosses each of their lines 0.2 early."""
     a, g, shift = dam_break.COLUMN_M, 9.81, 0.2

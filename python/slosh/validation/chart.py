@@ -59,7 +59,7 @@ def _sweeps(rows: list[dict[str, Any]]) -> dict[tuple[str, str], list[dict[str, 
     sweep's reference run at the defaults."""
     out: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for r in rows:
-        if r["sweep"] in KNOBS:
+        if r["sweep"] in KNOBS and has_settings(r):
             out.setdefault((r["check"], _curve_name(r)), []).append(r)
     for (name, curve), points in out.items():
         knob = points[0]["sweep"]
@@ -75,8 +75,17 @@ def _curve_name(row: dict[str, Any]) -> str:
     return "fixed time step" if row["time_step"] == "fixed" else "Courant number"
 
 
+def has_settings(row: dict[str, Any]) -> bool:
+    """Whether the run got far enough to record the settings it ran with (a case that failed to
+    load has only its overrides)."""
+    return row.get("time_step") is not None
+
+
 def knob_value(row: dict[str, Any], knob: str) -> str:
-    """The swept setting of a run, as a label: `tol 1e-05`, `gamma 0.03`, `C 0.3`, `dt 1 ms`."""
+    """The swept setting of a run, as a label: `tol 1e-05`, `gamma 0.03`, `C 0.3`, `dt 1 ms`; the
+    overrides of a run without recorded settings."""
+    if not has_settings(row):
+        return row.get("overrides") or "?"
     if knob == "ppe_tolerance":
         return f"tol {_tolerance(row)}"
     if knob == "gamma":

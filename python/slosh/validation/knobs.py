@@ -18,7 +18,8 @@ LIFTED_DT_MAX_S = 0.05
 """The adaptive rule's cap while its Courant number is swept: far above every Courant step here."""
 ACCELERATION_PER_COURANT = 0.25 / 0.15
 """C_a over C in the Courant sweep: the defaults' ratio, so that the acceleration limit, which rules
-a slow flow, moves with the Courant number (`solver.time_step.acceleration_number`)."""
+a slow flow, moves with the Courant number (`solver.time_step.acceleration_number`, at most 1: the
+sweep ends at C 0.6)."""
 
 
 def _courant(c: float) -> tuple[str, ...]:
@@ -31,7 +32,7 @@ FULL = {
     "ppe_tolerance": [(f"solver.ppe_tolerance={v:g}",) for v in (1e-3, 1e-5, 1e-9)],
     "gamma": [(f"physics.gamma={v:g}",) for v in (0.01, 0.03, 0.1)],
     "time_step": [
-        *(_courant(c) for c in (0.05, 0.3, 0.5, 0.8)),
+        *(_courant(c) for c in (0.05, 0.3, 0.5, 0.6)),
         *(("solver.time_step.rule=fixed", f"solver.time_step.dt_s={dt:g}") for dt in (5e-4, 1e-3, 2e-3, 5e-3)),
     ],
 }

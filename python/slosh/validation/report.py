@@ -9,7 +9,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from .chart import knob_order, knob_value
+from .chart import has_settings, knob_order, knob_value
 from .knobs import KNOBS
 from .density_ratio import BREAK_ERROR
 from .results import reference, series
@@ -199,7 +199,7 @@ def _time_step_limits(rows: list[Row], checks: dict[str, Check]) -> list[str]:
     """Per check whose time step was swept: which Courant numbers and fixed steps ran stably."""
     lines = []
     for name, check in checks.items():
-        swept = series(rows, name, "time_step")
+        swept = [r for r in series(rows, name, "time_step") if has_settings(r)]
         if not swept:
             continue
         default = reference(rows, name, swept[0]["resolution"])
