@@ -26,6 +26,7 @@ from matplotlib import colormaps
 
 from slosh import interface_modes, load_case, modes, run, signals, transient
 from slosh.case import Case
+from slosh.motion import ramp_duration
 from slosh.plot.canvas import new_figure, save
 from slosh.rundir import RunDir, open_run
 
@@ -288,7 +289,7 @@ def mm(x: float) -> str:
 
 
 def after_ramp(lr: Loaded) -> float:
-    return transient.ramp_duration(lr.case)
+    return ramp_duration(lr.case)
 
 
 def two_layer_section(lr: Loaded, figures: Path, claims: list[Claim], summary: dict) -> str:
@@ -401,7 +402,7 @@ def three_layer_section(lr: Loaded, figures: Path, claims: list[Claim], summary:
                   f"first-harmonic amplitude at the left wall over {tail:.0f}-{end:.0f} s: FS {mm(fs)}, CW {mm(cw)}, WD {mm(wd)}", cw > 3 * fs and wd > 3 * fs),
             Claim("7", "case 1: the CW and WD elevations keep growing until t = 90 s (first mode)",
                   f"CW / WD first harmonic over {mid_window[0]:.0f}-{mid_window[1]:.0f} s: {mm(mid['CW_left'])} / {mm(mid['WD_left'])}; over the last ten periods: {mm(cw)} / {mm(wd)} (linear theory from rest "
-                  f"peaks at {transient.ramp_duration(lr.case) / 2 + math.pi / (modes.wave_modes(modes.stack(lr.case), 1)[1].omega_rad_s - omega):.0f} s)",
+                  f"peaks at {ramp_duration(lr.case) / 2 + math.pi / (modes.wave_modes(modes.stack(lr.case), 1)[1].omega_rad_s - omega):.0f} s)",
                   cw > mid["CW_left"] and wd > mid["WD_left"]),
         ]
     else:
@@ -552,7 +553,7 @@ the paper's claims beside our number. Regenerate with
 What differs from the paper, and why:
 - **Resolution.** Cases 1 and 2 and the violent case run at {spacing_m} m ({round(0.2 / spacing_m)} particles per
   0.2 m layer), the baffle study at {BAFFLE_SPACING_M} m ({round(0.2 / BAFFLE_SPACING_M)} per layer) and the two-layer case at
-  {TWO_LAYER_SPACING_M} m, against the paper's 0.005 m and 0.002 m: the runs had to fit a two-core machine. At 8 particles per layer our internal-wave frequency is within 1% of linear
+  {TWO_LAYER_SPACING_M} m, against the paper's 0.005 m and 0.002 m: the runs had to fit a two-core machine. At 8 particles per layer our internal-wave frequency is within 3% of linear
   theory (tests/test_free_decay.py), so the modes are resolved; breaking and splashes are coarser.
 - **Geometry.** The tank length, layer depths and roll centre are not in the paper; the case files
   give the values assumed and why (shared/physics.md section 1). The baffle is two spacings thick.
@@ -565,7 +566,8 @@ What differs from the paper, and why:
   rest level in that frame; the paper's snapshots show the tank moving.
 - **Fig. 12** (the paper's interfaces with and without its multiphase models) has its counterpart
   in tests rather than in a run here: `tests/test_density_smoothing.py` (a layer five times as
-  dense as water, +0.3% hydrostatic error with smoothing against +1.4% without) and
+  dense as water: under the per-step scheme +0.3% hydrostatic error with smoothing against +1.4%
+  without; the defaults' pair PPE holds it to +0.3% without smoothing) and
   `tests/test_collision.py` (a heavy drop's impact, closest pair 0.50 l0 with the collision
   model against 0.43 l0 without).
 
@@ -580,9 +582,11 @@ What differs from the paper, and why:
 Against linear theory from rest, the internal interfaces near resonance:
 {chr(10).join(f"- {f}" for f in findings)}
 
-Where MPS falls below linear theory near an internal resonance, the cause measured so far is the
-damping of internal waves by the method's stabilisers, not the physics: `docs/stabilisation.md`,
-"Where the method still fails".
+Linear theory here takes every mode at a damping ratio of 0.01, above the laminar one (0.0045 for
+the internal mode of `slosh validate`), so a resonant interface that outgrows it is not by itself
+an error. Under the earlier per-step stabilisation (`physics.stabilisation: per_step`) the
+interfaces of case 1 reached a quarter of theory or less: the stabilisers' damping, measured in
+`docs/stabilisation.md` ("Where the method still fails", "Stabilisers per unit time").
 
 | Fig. | the paper says | we measure | agrees |
 |---|---|---|---|

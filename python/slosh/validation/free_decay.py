@@ -156,7 +156,7 @@ def laminar_notes(series: list[dict[str, Any]]) -> list[str]:
              if r.get("damping_ratio") is not None and (laminar := detail(r).get("laminar_damping_ratio"))]  # fmt: skip
     if not pairs:
         return []
-    ratios = ", ".join(f"{zeta / laminar:.0f} at {name}" for name, zeta, laminar in pairs)
+    ratios = ", ".join(f"{zeta / laminar:.1f} at {name}" for name, zeta, laminar in pairs)
     return [
         f"The mode's 2-D laminar damping ratio (`slosh modes`' zeta_BL, physics.md 2.7) is {pairs[0][2]:.4f}; "
         f"the runs' damping ratios are {ratios} times it."

@@ -35,7 +35,7 @@ def write_report(rows: list[Row], about: dict[str, Any], checks: dict[str, Check
         "Each error is relative and signed, measured / theory - 1; where a check reads several probes "
         "or times it is the one of largest magnitude. Wall times are the solver's, on a shared machine.",
         "",
-        "The core's defaults: " + _defaults(about["core_defaults"]) + ".",
+        "The core's defaults: " + _defaults(about["core_defaults"]) + "." + _scheme(about.get("scheme")),
         "",
         f"![error against wall time]({chart_link})",
         "",
@@ -56,6 +56,13 @@ def write_report(rows: list[Row], about: dict[str, Any], checks: dict[str, Check
     lines += ["## Where the method fails", "", *_failures(rows, checks)]
     path.write_text("\n".join(lines).rstrip() + "\n")
     return path
+
+
+def _scheme(scheme: dict[str, Any] | None) -> str:
+    """What the default `physics.stabilisation` sets over the core's defaults, as a sentence."""
+    if not scheme or not scheme["sets"]:
+        return ""
+    return f" Over them the default `physics.stabilisation: {scheme['stabilisation']}` sets " + _defaults(scheme["sets"]) + "."
 
 
 def _defaults(params: dict[str, Any]) -> str:

@@ -34,6 +34,18 @@ def plan(quick: bool, only: list[str] | None = None) -> list[tuple[Check, Run]]:
     return planned
 
 
+def scheme_settings() -> dict[str, Any]:
+    """The default `physics.stabilisation` and what it sets over the core's defaults (its density
+    relaxation time is sqrt(l0 / g), which follows each run's spacing)."""
+    from ..case import Physics
+    from ..scene import PER_UNIT_TIME, PER_UNIT_TIME_STEP
+
+    default = Physics().stabilisation
+    extra = {"density_relaxation_time_s": "sqrt(l0 / g)", "density_smoothing": "off under auto"}
+    sets = {**PER_UNIT_TIME, **PER_UNIT_TIME_STEP, **extra} if default == "per_unit_time" else {}
+    return {"stabilisation": default, "sets": sets}
+
+
 def validate(
     out_dir: Path,
     quick: bool = False,
@@ -61,6 +73,7 @@ def validate(
         "slosh_version": __version__,
         "core_version": _core.__version__,
         "core_defaults": _core.default_params(),
+        "scheme": scheme_settings(),
         "quick": quick,
         "command": command,
         "cpu_count": os.cpu_count(),
