@@ -88,4 +88,4 @@ def test_free_decay_report_holds_the_runs_damping_against_the_laminar():
             for n, zeta in ((5, 0.417), (8, 0.257))]  # fmt: skip
     rows.append({"resolution": "4/layer", "damping_ratio": None, "detail": None})  # unmeasured
     (line,) = free_decay.laminar_notes(rows)
-    assert "is 0.0045" in line and "93 at 5/layer, 57 at 8/layer times it" in line
+    assert "is 0.0045" in line and "92.7 at 5/layer, 57.1 at 8/layer times it" in line
