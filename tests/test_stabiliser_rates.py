@@ -152,8 +152,7 @@ def test_a_still_two_layer_column_keeps_its_interface_and_surface(tmp_path):
     # relaxation balances it, the facing rows 0.16 l0 further apart. Measured: the interface within
     # 0.015 l0 of its start and the free surface within 0.063 l0.
     spacing = decay.INTERNAL_LAYER_M / PER_LAYER
-    layers = [("dichloromethane", decay.INTERNAL_LAYER_M), ("water", decay.INTERNAL_LAYER_M)]
-    scene = decay.layers_scene("still column", decay.INTERNAL_LENGTH_M, layers, "water/dichloromethane", spacing, 10.0)
+    scene = decay.internal_flat_scene(spacing, 10.0)
     scene["time"]["snapshot_interval_s"] = 1.0
     run(build_case(scene, Run("still column", spacing, "8/layer", 10.0, overrides=PER_UNIT_TIME)), tmp_path / "out", progress=False)
     frames = snapshots(tmp_path / "out")

@@ -117,8 +117,9 @@ def test_report_sets_the_internal_damping_beside_laminar_and_the_halved_step_bes
     rows = [
         synthetic("internal_damping", "spacing", "8/layer", -0.1, damping_ratio=0.01, **laminar),
         synthetic("internal_damping", "spacing", "16/layer", -0.05, damping_ratio=0.012, **laminar),
-        synthetic("internal_step_halving", "spacing", "8/layer, dt 2.5 ms", -0.02, damping_ratio=0.02, measured=3.5),
-        synthetic("internal_step_halving", "spacing", "8/layer, dt 1.25 ms", -0.01, damping_ratio=0.03, measured=3.514),
+        synthetic("internal_step_halving", "spacing", "8/layer, dt 2.5 ms", -0.02, damping_ratio=0.02, measured=3.5, dt_s=0.0025),
+        synthetic("internal_step_halving", "spacing", "8/layer, dt 1.25 ms", -0.01, damping_ratio=0.03, measured=3.514,
+                  dt_s=0.00125),
     ]
     about = {"quick": False, "command": "slosh validate", "slosh_version": "0", "core_version": "0",
              "cpu_count": 2, "total_wall_s": 60.0, "core_defaults": {}}  # fmt: skip

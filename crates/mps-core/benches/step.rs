@@ -25,65 +25,29 @@ fn benches(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("neighbours", count), &(), |b, _| {
             b.iter(|| list.build(&sim.particles().position, radius))
         });
-        for (name, preconditioner) in [
-            ("jacobi", PpePreconditioner::Jacobi),
-            ("multigrid", PpePreconditioner::SmoothedAggregation),
-        ] {
+        for (name, preconditioner) in [("jacobi", PpePreconditioner::Jacobi), ("multigrid", PpePreconditioner::SmoothedAggregation)] {
             let p = sim.particles();
             let refv = *sim.reference_values();
             let source: Vec<f64> = (0..p.len())
-                .map(|i| {
-                    mixed_source(
-                        0.01,
-                        p.density[i],
-                        5e-4,
-                        0.0,
-                        p.number_density[i],
-                        refv.n0_number_density,
-                    )
-                })
+                .map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density))
                 .collect();
             let mut system = PressureSystem::default();
-            let params = PpeParams {
-                preconditioner,
-                ..Default::default()
-            };
+            let params = PpeParams { preconditioner, ..Default::default() };
             // Each solve starts from the pressure of the last step, as in a step.
             let mut pressure = p.pressure.clone();
-            group.bench_with_input(
-                BenchmarkId::new(format!("ppe_assembly_and_solve_{name}"), count),
-                &(),
-                |b, _| {
-                    b.iter(|| {
-                        pressure.copy_from_slice(&p.pressure);
-                        system.assemble(
-                            &p.position,
-                            &list,
-                            &p.kind,
-                            &p.free_surface,
-                            &source,
-                            &p.density,
-                            &BodyForce::still([0.0, -9.81]),
-                            &refv,
-                            PpeParams::default().free_surface_depth,
-                            PpeParams::default().density_weighting,
-                            None,
-                            None,
-                        );
-                        system
-                            .solve(&mut pressure, &p.kind, &params)
-                            .expect("converges")
-                    })
-                },
-            );
+            group.bench_with_input(BenchmarkId::new(format!("ppe_assembly_and_solve_{name}"), count), &(), |b, _| {
+                b.iter(|| {
+                    pressure.copy_from_slice(&p.pressure);
+                    system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, &BodyForce::still([0.0, -9.81]), &refv, PpeParams::default().free_surface_depth, PpeParams::default().density_weighting, None, None);
+                    system.solve(&mut pressure, &p.kind, &params).expect("converges")
+                })
+            });
             let mut params = SimulationParams::default();
             params.ppe.preconditioner = preconditioner;
             let mut stepping = tank(n, params);
-            group.bench_with_input(
-                BenchmarkId::new(format!("step_{name}"), count),
-                &(),
-                |b, _| b.iter(|| stepping.advance(Advance::Steps(1)).expect("stable")),
-            );
+            group.bench_with_input(BenchmarkId::new(format!("step_{name}"), count), &(), |b, _| {
+                b.iter(|| stepping.advance(Advance::Steps(1)).expect("stable"))
+            });
         }
     }
     group.finish();

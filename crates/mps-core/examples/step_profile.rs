@@ -19,21 +19,12 @@ use mps_core::{Advance, Simulation, SimulationParams};
 mod common;
 
 fn main() {
-    let mut args = std::env::args()
-        .skip(1)
-        .map(|a| a.parse::<usize>().expect("integer arguments"));
+    let mut args = std::env::args().skip(1).map(|a| a.parse::<usize>().expect("integer arguments"));
     let steps = args.next().unwrap_or(20);
     let sizes: Vec<usize> = args.collect();
-    let sizes = if sizes.is_empty() {
-        vec![10_000, 40_000, 160_000]
-    } else {
-        sizes
-    };
+    let sizes = if sizes.is_empty() { vec![10_000, 40_000, 160_000] } else { sizes };
     for n in sizes {
-        for preconditioner in [
-            PpePreconditioner::Jacobi,
-            PpePreconditioner::SmoothedAggregation,
-        ] {
+        for preconditioner in [PpePreconditioner::Jacobi, PpePreconditioner::SmoothedAggregation] {
             let mut params = SimulationParams::default();
             params.ppe.preconditioner = preconditioner;
             let mut sim = common::tank(n, params);
@@ -49,11 +40,7 @@ fn main() {
                 info.solves.max_iterations
             );
             for phase in StepPhase::ALL {
-                println!(
-                    "  {:16} {:8.2} ms/step",
-                    phase.name(),
-                    per_step(sim.phase_times().get(phase) - before.get(phase))
-                );
+                println!("  {:16} {:8.2} ms/step", phase.name(), per_step(sim.phase_times().get(phase) - before.get(phase)));
             }
             if preconditioner == PpePreconditioner::SmoothedAggregation {
                 solve_alone(&sim);
@@ -81,49 +68,17 @@ fn solve_alone(sim: &Simulation) {
     let refv = sim.reference_values();
     let mut list = mps_core::neighbours::NeighbourList::default();
     list.build(&p.position, sim.params().neighbour_radius() * refv.spacing);
-    let source: Vec<f64> = (0..p.len())
-        .map(|i| {
-            mixed_source(
-                0.01,
-                p.density[i],
-                5e-4,
-                0.0,
-                p.number_density[i],
-                refv.n0_number_density,
-            )
-        })
-        .collect();
+    let source: Vec<f64> =
+        (0..p.len()).map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density)).collect();
     let mut system = PressureSystem::default();
-    system.assemble(
-        &p.position,
-        &list,
-        &p.kind,
-        &p.free_surface,
-        &source,
-        &p.density,
-        &BodyForce::still([0.0, -9.81]),
-        refv,
-        PpeParams::default().free_surface_depth,
-        PpeParams::default().density_weighting,
-        None,
-        None,
-    );
-    for preconditioner in [
-        PpePreconditioner::Jacobi,
-        PpePreconditioner::SmoothedAggregation,
-    ] {
-        let params = PpeParams {
-            preconditioner,
-            ..sim.params().ppe
-        };
+    system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, &BodyForce::still([0.0, -9.81]), refv, PpeParams::default().free_surface_depth, PpeParams::default().density_weighting, None, None);
+    for preconditioner in [PpePreconditioner::Jacobi, PpePreconditioner::SmoothedAggregation] {
+        let params = PpeParams { preconditioner, ..sim.params().ppe };
         let mut pressure = p.pressure.clone();
         let mut iterations = 0;
         let ms = fastest_ms(|| {
             pressure.copy_from_slice(&p.pressure);
-            iterations = system
-                .solve(&mut pressure, &p.kind, &params)
-                .expect("converges")
-                .iterations;
+            iterations = system.solve(&mut pressure, &p.kind, &params).expect("converges").iterations;
         });
         println!("  solve alone, {preconditioner:?}: {ms:.2} ms, {iterations} iterations");
     }

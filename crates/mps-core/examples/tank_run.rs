@@ -16,9 +16,7 @@ use mps_core::{Advance, SimulationParams};
 mod common;
 
 fn main() {
-    let mut args = std::env::args()
-        .skip(1)
-        .map(|a| a.parse::<usize>().expect("integer arguments"));
+    let mut args = std::env::args().skip(1).map(|a| a.parse::<usize>().expect("integer arguments"));
     let n = args.next().unwrap_or(160_000);
     let steps = args.next().unwrap_or(10);
     let mut sim = common::tank(n, SimulationParams::default());

@@ -17,10 +17,7 @@ pub struct CollisionParams {
 
 impl Default for CollisionParams {
     fn default() -> Self {
-        Self {
-            distance: 0.5,
-            epsilon: 0.5,
-        }
+        Self { distance: 0.5, epsilon: 0.5 }
     }
 }
 
@@ -57,11 +54,7 @@ pub fn velocity_change(
             continue;
         }
         // (1 / rho_i) (1 + eps) rho_i rho_j / (rho_i + rho_j) = (1 + eps) rho_j / (rho_i + rho_j).
-        let share = if kind[j] == ParticleKind::Fluid {
-            density[j] / (rho_i + density[j])
-        } else {
-            1.0
-        };
+        let share = if kind[j] == ParticleKind::Fluid { density[j] / (rho_i + density[j]) } else { 1.0 };
         let c = (1.0 + epsilon) * share * approach;
         du[0] -= c * nx;
         du[1] -= c * ny;

@@ -27,11 +27,7 @@ pub struct Jacobi<'a> {
 
 impl Preconditioner for Jacobi<'_> {
     fn apply(&mut self, r: &[f64], z: &mut [f64]) {
-        z.par_iter_mut()
-            .with_min_len(CHUNK)
-            .zip(r)
-            .zip(self.inv_diag)
-            .for_each(|((z, r), d)| *z = d * r);
+        z.par_iter_mut().with_min_len(CHUNK).zip(r).zip(self.inv_diag).for_each(|((z, r), d)| *z = d * r);
     }
 }
 
@@ -96,10 +92,7 @@ pub fn solve(
     a.residual(b, x, r);
     let mut r_norm = dot(r, r).sqrt();
     if r_norm <= threshold {
-        return Ok(CgInfo {
-            iterations: 0,
-            rel_residual: r_norm / b_norm,
-        });
+        return Ok(CgInfo { iterations: 0, rel_residual: r_norm / b_norm });
     }
     precond.apply(r, z);
     p.copy_from_slice(z);
@@ -108,33 +101,24 @@ pub fn solve(
         a.mul_vec(p, ap);
         let pap = dot(p, ap);
         if !(pap > 0.0 && rz > 0.0) {
-            return Err(CgError::NotPositiveDefinite {
-                iterations: iteration,
-            });
+            return Err(CgError::NotPositiveDefinite { iterations: iteration });
         }
         let alpha = rz / pap;
         r_norm = step(alpha, p, ap, x, r).sqrt();
         if r_norm <= threshold {
-            return Ok(CgInfo {
-                iterations: iteration,
-                rel_residual: r_norm / b_norm,
-            });
+            return Ok(CgInfo { iterations: iteration, rel_residual: r_norm / b_norm });
         }
         precond.apply(r, z);
         let rz_next = dot(r, z);
         let beta = rz_next / rz;
         rz = rz_next;
-        p.par_chunks_mut(CHUNK)
-            .zip(z.par_chunks(CHUNK))
-            .for_each(|(p, z)| {
-                for (p, z) in p.iter_mut().zip(z) {
-                    *p = z + beta * *p;
-                }
-            });
+        p.par_chunks_mut(CHUNK).zip(z.par_chunks(CHUNK)).for_each(|(p, z)| {
+            for (p, z) in p.iter_mut().zip(z) {
+                *p = z + beta * *p;
+            }
+        });
     }
-    Err(CgError::NoConvergence {
-        rel_residual: r_norm / b_norm,
-    })
+    Err(CgError::NoConvergence { rel_residual: r_norm / b_norm })
 }
 
 /// x += alpha p, r -= alpha A p; returns |r|^2 summed over fixed chunks.

@@ -41,12 +41,7 @@ impl fmt::Display for MpsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             MpsError::InvalidInput(msg) => write!(f, "invalid input: {msg}"),
-            MpsError::Diverged {
-                reason,
-                step,
-                time,
-                particle_id,
-            } => {
+            MpsError::Diverged { reason, step, time, particle_id } => {
                 let what = match reason {
                     Divergence::NonFinite => "a position or velocity became non-finite".to_string(),
                     Divergence::LeftDomain => "a fluid particle left the tank".to_string(),

@@ -21,11 +21,7 @@ pub struct FreeSurfaceParams {
 
 impl Default for FreeSurfaceParams {
     fn default() -> Self {
-        Self {
-            alpha: 0.9,
-            beta1: 0.80,
-            beta2: 0.97,
-        }
+        Self { alpha: 0.9, beta1: 0.80, beta2: 0.97 }
     }
 }
 
@@ -53,12 +49,7 @@ pub fn asymmetry(i: usize, nbr: &[u32], position: &[[f64; 2]], refv: &ReferenceV
 /// (11)-(12). `asymmetry` is evaluated only when the density leaves the test
 /// undecided.
 #[inline]
-pub fn is_free_surface(
-    n: f64,
-    asymmetry: impl FnOnce() -> f64,
-    refv: &ReferenceValues,
-    params: &FreeSurfaceParams,
-) -> bool {
+pub fn is_free_surface(n: f64, asymmetry: impl FnOnce() -> f64, refv: &ReferenceValues, params: &FreeSurfaceParams) -> bool {
     let n0 = refv.n0_number_density;
     if n < params.beta1 * n0 {
         true
@@ -78,9 +69,7 @@ mod tests {
     #[test]
     fn finds_exactly_the_top_rows_of_a_lattice_block() {
         let (nx, ny, l0) = (20, 12, 0.01);
-        let pos: Vec<[f64; 2]> = (0..nx * ny)
-            .map(|k| [(k % nx) as f64 * l0, (k / nx) as f64 * l0])
-            .collect();
+        let pos: Vec<[f64; 2]> = (0..nx * ny).map(|k| [(k % nx) as f64 * l0, (k / nx) as f64 * l0]).collect();
         let refv = ReferenceValues::from_lattice(l0, &Radii::default());
         let mut list = NeighbourList::default();
         list.build(&pos, refv.re_laplacian);
@@ -89,8 +78,7 @@ mod tests {
             let (cx, cy) = (i % nx, i / nx);
             if (3..nx - 3).contains(&cx) && cy >= 3 {
                 let n = number_density(i, list.of(i), &pos, refv.re_number_density);
-                let fs =
-                    is_free_surface(n, || asymmetry(i, list.of(i), &pos, &refv), &refv, &params);
+                let fs = is_free_surface(n, || asymmetry(i, list.of(i), &pos, &refv), &refv, &params);
                 assert_eq!(fs, cy == ny - 1, "row {cy} misclassified");
             }
         }

@@ -36,19 +36,11 @@ pub struct FluidRegion {
 impl FluidRegion {
     /// A rectangle with flat edges.
     pub fn rectangle(x: [f64; 2], y: [f64; 2], phase: u32) -> Self {
-        Self {
-            x,
-            y,
-            phase,
-            ..Self::default()
-        }
+        Self { x, y, phase, ..Self::default() }
     }
 
     fn contains(&self, x: f64, y: f64) -> bool {
-        x > self.x[0]
-            && x < self.x[1]
-            && y > self.y[0] + self.bottom_wave.at(x)
-            && y < self.y[1] + self.top_wave.at(x)
+        x > self.x[0] && x < self.x[1] && y > self.y[0] + self.bottom_wave.at(x) && y < self.y[1] + self.top_wave.at(x)
     }
 }
 
@@ -79,9 +71,7 @@ pub struct TankParticles {
 
 impl Tank {
     fn in_baffle(&self, x: f64, y: f64) -> bool {
-        self.baffles
-            .iter()
-            .any(|b| (x - b.x).abs() < 0.5 * b.thickness && y < b.height)
+        self.baffles.iter().any(|b| (x - b.x).abs() < 0.5 * b.thickness && y < b.height)
     }
 
     fn is_solid(&self, x: f64, y: f64) -> bool {
@@ -94,20 +84,13 @@ impl Tank {
     /// interior become walls: WALL where an interior point lies within 1.5 s
     /// (the layer touching the fluid, diagonals included), DUMMY_WALL
     /// elsewhere. Fluid come first, walls after.
-    pub fn particles(
-        &self,
-        spacing: f64,
-        wall_layers: usize,
-        regions: &[FluidRegion],
-    ) -> TankParticles {
+    pub fn particles(&self, spacing: f64, wall_layers: usize, regions: &[FluidRegion]) -> TankParticles {
         let s = spacing;
         let w = wall_layers as i64;
         let nx = (self.length / s).round() as i64;
         let ny = (self.height / s).round() as i64;
         let coord = |i: i64| (i as f64 + 0.5) * s;
-        let interior = |i: i64, j: i64| {
-            i >= 0 && i < nx && j >= 0 && j < ny && !self.in_baffle(coord(i), coord(j))
-        };
+        let interior = |i: i64, j: i64| i >= 0 && i < nx && j >= 0 && j < ny && !self.in_baffle(coord(i), coord(j));
         let mut out = TankParticles::default();
         for j in 0..ny {
             for i in 0..nx {
@@ -141,11 +124,7 @@ impl Tank {
                 }
                 let touching = (-1..=1).any(|dj| (-1..=1).any(|di| interior(i + di, j + dj)));
                 out.position.push([x, y]);
-                out.kind.push(if touching {
-                    ParticleKind::Wall
-                } else {
-                    ParticleKind::DummyWall
-                });
+                out.kind.push(if touching { ParticleKind::Wall } else { ParticleKind::DummyWall });
                 out.phase.push(0);
             }
         }
@@ -159,20 +138,12 @@ mod tests {
 
     #[test]
     fn counts_of_a_small_tank() {
-        let tank = Tank {
-            length: 0.1,
-            height: 0.1,
-            baffles: vec![],
-        };
+        let tank = Tank { length: 0.1, height: 0.1, baffles: vec![] };
         let region = FluidRegion::rectangle([0.0, 0.1], [0.0, 0.05], 0);
         let p = tank.particles(0.01, 3, &[region]);
         let fluid = p.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count();
         let wall = p.kind.iter().filter(|&&k| k == ParticleKind::Wall).count();
-        let dummy = p
-            .kind
-            .iter()
-            .filter(|&&k| k == ParticleKind::DummyWall)
-            .count();
+        let dummy = p.kind.iter().filter(|&&k| k == ParticleKind::DummyWall).count();
         assert_eq!(fluid, 50);
         // One ring of 10 + 1 + 1 per side around a 10 x 10 interior: 4 * 11 = 44 points.
         assert_eq!(wall, 44);
@@ -181,65 +152,31 @@ mod tests {
 
     #[test]
     fn baffle_cuts_the_fluid_and_adds_walls() {
-        let tank = Tank {
-            length: 0.2,
-            height: 0.1,
-            baffles: vec![Baffle {
-                x: 0.1,
-                height: 0.04,
-                thickness: 0.02,
-            }],
-        };
+        let tank = Tank { length: 0.2, height: 0.1, baffles: vec![Baffle { x: 0.1, height: 0.04, thickness: 0.02 }] };
         let region = FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0);
         let p = tank.particles(0.01, 3, &[region]);
         let fluid = p.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count();
         assert_eq!(fluid, 100 - 8);
-        assert!(p
-            .position
-            .iter()
-            .zip(&p.kind)
-            .all(|(q, &k)| k != ParticleKind::Fluid || (q[0] - 0.1).abs() > 0.01 || q[1] > 0.04));
+        assert!(p.position.iter().zip(&p.kind).all(|(q, &k)| k != ParticleKind::Fluid || (q[0] - 0.1).abs() > 0.01 || q[1] > 0.04));
     }
 
     #[test]
     fn a_wave_moves_the_interface_and_keeps_the_layers_in_contact() {
         // Two layers in a 0.2 m tank, their interface at 0.05 m displaced by 0.02 cos(pi x / 0.2).
         let s = 0.01;
-        let tank = Tank {
-            length: 0.2,
-            height: 0.1,
-            baffles: vec![],
-        };
-        let wave = Wave {
-            amplitude: 0.02,
-            wavenumber: std::f64::consts::PI / 0.2,
-        };
-        let lower = FluidRegion {
-            top_wave: wave,
-            ..FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0)
-        };
-        let upper = FluidRegion {
-            bottom_wave: wave,
-            ..FluidRegion::rectangle([0.0, 0.2], [0.05, 0.1], 1)
-        };
+        let tank = Tank { length: 0.2, height: 0.1, baffles: vec![] };
+        let wave = Wave { amplitude: 0.02, wavenumber: std::f64::consts::PI / 0.2 };
+        let lower = FluidRegion { top_wave: wave, ..FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0) };
+        let upper = FluidRegion { bottom_wave: wave, ..FluidRegion::rectangle([0.0, 0.2], [0.05, 0.1], 1) };
         let p = tank.particles(s, 3, &[lower, upper]);
-        let fluid: Vec<usize> = (0..p.kind.len())
-            .filter(|&i| p.kind[i] == ParticleKind::Fluid)
-            .collect();
-        assert_eq!(
-            fluid.len(),
-            200,
-            "the lattice is filled without gaps or overlaps"
-        );
+        let fluid: Vec<usize> = (0..p.kind.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).collect();
+        assert_eq!(fluid.len(), 200, "the lattice is filled without gaps or overlaps");
         for &i in &fluid {
             let [x, y] = p.position[i];
             let expected = if y < 0.05 + wave.at(x) { 0 } else { 1 };
             assert_eq!(p.phase[i], expected, "particle at ({x}, {y})");
         }
         let lower_count = fluid.iter().filter(|&&i| p.phase[i] == 0).count();
-        assert_eq!(
-            lower_count, 100,
-            "an odd mode moves as much fluid up as down"
-        );
+        assert_eq!(lower_count, 100, "an odd mode moves as much fluid up as down");
     }
 }

@@ -87,16 +87,12 @@ impl HierarchyReuse {
             || self.built_row_of.len() != row_of.len();
         if !stale {
             self.built_row.clear();
-            self.built_row.extend(particle_of_row.iter().map(|&i| {
-                match self.built_row_of[i as usize] {
-                    r if r == not_a_row => NEW_ROW,
-                    r => r,
-                }
+            self.built_row.extend(particle_of_row.iter().map(|&i| match self.built_row_of[i as usize] {
+                r if r == not_a_row => NEW_ROW,
+                r => r,
             }));
             let new_rows = self.built_row.iter().filter(|&&r| r == NEW_ROW).count();
-            if new_rows as f64 <= MAX_NEW_ROWS * particle_of_row.len() as f64
-                && hierarchy.rebind(a, &self.built_row)
-            {
+            if new_rows as f64 <= MAX_NEW_ROWS * particle_of_row.len() as f64 && hierarchy.rebind(a, &self.built_row) {
                 return Ok(Prepared::Rebound);
             }
         }
@@ -146,15 +142,8 @@ mod tests {
             assert_eq!(prepare(&mut reuse, 5), Prepared::Rebound);
         }
         assert_eq!(prepare(&mut reuse, 5), Prepared::Built, "after MAX_SOLVES");
-        assert_eq!(
-            prepare(&mut reuse, 5 + ITERATION_MARGIN + 1),
-            Prepared::Rebound
-        );
-        assert_eq!(
-            prepare(&mut reuse, 5),
-            Prepared::Built,
-            "after iterations grew"
-        );
+        assert_eq!(prepare(&mut reuse, 5 + ITERATION_MARGIN + 1), Prepared::Rebound);
+        assert_eq!(prepare(&mut reuse, 5), Prepared::Built, "after iterations grew");
         reuse.invalidate();
         assert_eq!(prepare(&mut reuse, 5), Prepared::Built, "after invalidate");
     }
@@ -166,13 +155,9 @@ mod tests {
         // Builds with the first `new` particles outside the unknowns, then
         // prepares for all of them.
         let mut after_build_without = |new: usize| {
-            let row_of: Vec<u32> = (0..a.nrows() as u32)
-                .map(|k| if (k as usize) < new { NONE } else { k })
-                .collect();
+            let row_of: Vec<u32> = (0..a.nrows() as u32).map(|k| if (k as usize) < new { NONE } else { k }).collect();
             reuse.invalidate();
-            reuse
-                .prepare(&mut h, &a, &row_of, &rows, NONE)
-                .expect("SPD");
+            reuse.prepare(&mut h, &a, &row_of, &rows, NONE).expect("SPD");
             reuse.record(5);
             reuse.prepare(&mut h, &a, &rows, &rows, NONE).expect("SPD")
         };

@@ -62,13 +62,10 @@ pub fn weighted_fluid_neighbours<'a>(
     kind: &'a [ParticleKind],
     re: f64,
 ) -> impl Iterator<Item = (usize, f64)> + 'a {
-    nbr.iter()
-        .map(|&j| j as usize)
-        .filter(move |&j| kind[j] == ParticleKind::Fluid)
-        .filter_map(move |j| {
-            let w = weight_between(p, position[j], re);
-            (w > 0.0).then_some((j, w))
-        })
+    nbr.iter().map(|&j| j as usize).filter(move |&j| kind[j] == ParticleKind::Fluid).filter_map(move |j| {
+        let w = weight_between(p, position[j], re);
+        (w > 0.0).then_some((j, w))
+    })
 }
 
 #[cfg(test)]

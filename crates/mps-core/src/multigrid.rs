@@ -101,11 +101,7 @@ struct LevelWork {
 impl Hierarchy {
     /// Unknowns per level, finest first.
     pub fn sizes(&self) -> Vec<usize> {
-        self.smoothers
-            .iter()
-            .map(|s| s.inv_m.len())
-            .chain(self.coarsest.as_ref().map(|c| c.L().nrows()))
-            .collect()
+        self.smoothers.iter().map(|s| s.inv_m.len()).chain(self.coarsest.as_ref().map(|c| c.L().nrows())).collect()
     }
 
     /// Operator complexity: stored entries of all levels over those of the
@@ -143,15 +139,10 @@ impl Hierarchy {
             theta *= 0.5;
         }
         let last = self.operators.last().unwrap_or(a);
-        self.coarsest = Some(
-            dense(last)
-                .llt(Side::Lower)
-                .map_err(|_| NotPositiveDefinite)?,
-        );
+        self.coarsest = Some(dense(last).llt(Side::Lower).map_err(|_| NotPositiveDefinite)?);
         self.built_prolongator = self.prolongators.first().cloned().unwrap_or_default();
         self.fine_rows.clear();
-        self.fine_rows
-            .extend(0..self.built_prolongator.nrows() as u32);
+        self.fine_rows.extend(0..self.built_prolongator.nrows() as u32);
         self.resize_work();
         Ok(())
     }
@@ -166,11 +157,7 @@ impl Hierarchy {
     /// changes nothing, for a hierarchy of one level (a direct solve of the
     /// build's matrix), which only a build can follow.
     pub fn rebind(&mut self, a: &Csr, built_row: &[u32]) -> bool {
-        assert_eq!(
-            built_row.len(),
-            a.nrows(),
-            "one built row per row of the new matrix"
-        );
+        assert_eq!(built_row.len(), a.nrows(), "one built row per row of the new matrix");
         if self.smoothers.is_empty() {
             return false;
         }
@@ -226,10 +213,7 @@ impl Hierarchy {
         }
         let w = &mut self.work[coarse_levels];
         w.x.copy_from_slice(&w.b);
-        self.coarsest
-            .as_ref()
-            .expect("built")
-            .solve_in_place(ColMut::from_slice_mut(&mut w.x).as_mat_mut());
+        self.coarsest.as_ref().expect("built").solve_in_place(ColMut::from_slice_mut(&mut w.x).as_mat_mut());
         for l in (0..coarse_levels).rev() {
             let (upper, lower) = self.work.split_at_mut(l + 1);
             let w = &mut upper[l];
@@ -244,10 +228,7 @@ impl Hierarchy {
     /// The V-cycle as a preconditioner for `a`, the matrix of the last build
     /// or rebind.
     pub fn preconditioner<'a>(&'a mut self, a: &'a Csr) -> VCycle<'a> {
-        VCycle {
-            hierarchy: self,
-            matrix: a,
-        }
+        VCycle { hierarchy: self, matrix: a }
     }
 }
 
@@ -272,9 +253,7 @@ struct Strength {
 
 impl Strength {
     fn new(diag: &[f64], theta: f64) -> Self {
-        Self {
-            scaled_root_diag: diag.iter().map(|d| theta.sqrt() * d.abs().sqrt()).collect(),
-        }
+        Self { scaled_root_diag: diag.iter().map(|d| theta.sqrt() * d.abs().sqrt()).collect() }
     }
 
     /// Whether j != i is strongly coupled to i: |a_ij| >= theta sqrt(a_ii a_jj).
@@ -301,19 +280,12 @@ fn aggregate(a: &Csr, strength: &Strength) -> (Vec<u32>, usize) {
             continue;
         }
         let (cols, vals) = a.row(i);
-        let mut neighbours = cols
-            .iter()
-            .zip(vals)
-            .filter(|&(&j, &v)| strength.strong(i, j as usize, v))
-            .map(|(&j, _)| j as usize);
+        let mut neighbours = cols.iter().zip(vals).filter(|&(&j, &v)| strength.strong(i, j as usize, v)).map(|(&j, _)| j as usize);
         let Some(first) = neighbours.next() else {
             aggregate_of[i] = ISOLATED;
             continue;
         };
-        if std::iter::once(first)
-            .chain(neighbours)
-            .all(|j| aggregate_of[j] == UNAGGREGATED)
-        {
+        if std::iter::once(first).chain(neighbours).all(|j| aggregate_of[j] == UNAGGREGATED) {
             aggregate_of[i] = count;
             for (&j, &v) in cols.iter().zip(vals) {
                 if strength.strong(i, j as usize, v) {
@@ -337,9 +309,7 @@ fn aggregate(a: &Csr, strength: &Strength) -> (Vec<u32>, usize) {
                 Some((_, b)) if b >= v.abs() => best,
                 _ => Some((founded[j as usize], v.abs())),
             });
-        aggregate_of[i] = strongest
-            .expect("a leftover node has an aggregated strong neighbour")
-            .0;
+        aggregate_of[i] = strongest.expect("a leftover node has an aggregated strong neighbour").0;
     }
     (aggregate_of, count as usize)
 }
@@ -350,13 +320,7 @@ fn aggregate(a: &Csr, strength: &Strength) -> (Vec<u32>, usize) {
 /// row sums of A while P spreads no wider than the aggregates' strong
 /// neighbourhoods. omega = (4/3) / rho, with rho bounded by Gershgorin's
 /// theorem.
-fn smoothed_prolongator(
-    a: &Csr,
-    diag: &[f64],
-    strength: &Strength,
-    aggregate_of: &[u32],
-    aggregates: usize,
-) -> Csr {
+fn smoothed_prolongator(a: &Csr, diag: &[f64], strength: &Strength, aggregate_of: &[u32], aggregates: usize) -> Csr {
     let n = a.nrows();
     // d_F per row, and the row's Gershgorin radius over d_F.
     let filtered: Vec<(f64, f64)> = (0..n)
@@ -455,11 +419,7 @@ impl Smoother {
                     let (cols, vals) = a.row(i);
                     let position = |column: usize| cols.partition_point(|&j| (j as usize) < column);
                     let (first, centre, last) = (position(start), position(i), position(end));
-                    let l1: f64 = vals[..first]
-                        .iter()
-                        .chain(&vals[last..])
-                        .map(|v| v.abs())
-                        .sum();
+                    let l1: f64 = vals[..first].iter().chain(&vals[last..]).map(|v| v.abs()).sum();
                     let m = diag[i] + l1;
                     let offset = a.row_ptr[i];
                     let segment = [first, centre, last].map(|k| offset + k as u32);
@@ -467,11 +427,7 @@ impl Smoother {
                 })
             })
             .unzip();
-        Self {
-            inv_m,
-            bounds,
-            segments,
-        }
+        Self { inv_m, bounds, segments }
     }
 
     /// The blocks of `x` with their first rows, for one parallel sweep.
@@ -507,12 +463,7 @@ impl Smoother {
                 let [first, _, last] = self.segments[i].map(|k| k as usize);
                 let s = b[i]
                     - row_dot(&a.col[first..last], &a.val[first..last], xs, start)
-                    - row_dot(
-                        &a.col[row_start..first],
-                        &a.val[row_start..first],
-                        before,
-                        0,
-                    )
+                    - row_dot(&a.col[row_start..first], &a.val[row_start..first], before, 0)
                     - row_dot(&a.col[last..row_end], &a.val[last..row_end], before, 0);
                 xs[i - start] += s * self.inv_m[i];
             }
@@ -530,14 +481,10 @@ mod tests {
     /// Reproducible vectors with entries in [-1, 1) (a linear congruential
     /// generator; the tests need variety, not statistical quality).
     fn pseudo_random(n: usize, seed: u64) -> Vec<f64> {
-        let mut state = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        let mut state = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (0..n)
             .map(|_| {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
                 (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
             })
             .collect()
@@ -559,10 +506,7 @@ mod tests {
         let sizes = h.sizes();
         assert!(sizes.len() >= 3, "{sizes:?}");
         let ratio = sizes[0] as f64 / sizes[1] as f64;
-        assert!(
-            (5.0..12.0).contains(&ratio),
-            "coarsening {ratio} in {sizes:?}"
-        );
+        assert!((5.0..12.0).contains(&ratio), "coarsening {ratio} in {sizes:?}");
         assert!(*sizes.last().expect("levels") <= COARSEST_SIZE);
     }
 
@@ -579,10 +523,7 @@ mod tests {
             let (ymx, xmy) = (dot(&y, &mx), dot(&x, &my));
             // Round-off of a few hundred operations per entry, well below
             // 1e-12 relative.
-            assert!(
-                (ymx - xmy).abs() <= 1e-12 * ymx.abs().max(xmy.abs()),
-                "y.Bx {ymx} x.By {xmy}"
-            );
+            assert!((ymx - xmy).abs() <= 1e-12 * ymx.abs().max(xmy.abs()), "y.Bx {ymx} x.By {xmy}");
             assert!(dot(&x, &mx) > 0.0 && dot(&y, &my) > 0.0);
         }
     }
@@ -628,22 +569,10 @@ mod tests {
         assert!(h.rebind(&later, &keep));
         assert_symmetric_positive(&later, &mut h);
         let b = pseudo_random(later.nrows(), 99);
-        let params = CgParams {
-            rel_tolerance: 1e-8,
-            max_iterations: 1000,
-        };
+        let params = CgParams { rel_tolerance: 1e-8, max_iterations: 1000 };
         let solve = |h: &mut Hierarchy| {
             let mut x = vec![0.0; later.nrows()];
-            cg::solve(
-                &later,
-                &b,
-                &mut x,
-                &mut h.preconditioner(&later),
-                &params,
-                &mut CgWork::default(),
-            )
-            .expect("converges")
-            .iterations
+            cg::solve(&later, &b, &mut x, &mut h.preconditioner(&later), &params, &mut CgWork::default()).expect("converges").iterations
         };
         let rebound = solve(&mut h);
         h.build(&later).expect("SPD");
@@ -657,34 +586,15 @@ mod tests {
         let (sys, _, _) = lattice_system(n, -1.0e4);
         let a = sys.matrix();
         let mut x = vec![0.0; a.nrows()];
-        let params = CgParams {
-            rel_tolerance: 1e-7,
-            max_iterations: 1000,
-        };
+        let params = CgParams { rel_tolerance: 1e-7, max_iterations: 1000 };
         let mut work = CgWork::default();
         let info = if multigrid {
             let mut h = Hierarchy::default();
             h.build(a).expect("SPD");
-            cg::solve(
-                a,
-                sys.rhs(),
-                &mut x,
-                &mut h.preconditioner(a),
-                &params,
-                &mut work,
-            )
+            cg::solve(a, sys.rhs(), &mut x, &mut h.preconditioner(a), &params, &mut work)
         } else {
             let inv_diag: Vec<f64> = a.diagonal().iter().map(|d| 1.0 / d).collect();
-            cg::solve(
-                a,
-                sys.rhs(),
-                &mut x,
-                &mut Jacobi {
-                    inv_diag: &inv_diag,
-                },
-                &params,
-                &mut work,
-            )
+            cg::solve(a, sys.rhs(), &mut x, &mut Jacobi { inv_diag: &inv_diag }, &params, &mut work)
         };
         info.expect("converges").iterations
     }
@@ -696,17 +606,8 @@ mod tests {
         // 4x the unknowns: Jacobi's iterations grow with the condition
         // number's square root, about 2x; the multigrid's must grow by less
         // than 30%, and stay a fraction of Jacobi's.
-        assert!(
-            jacobi_large as f64 > 1.6 * jacobi_small as f64,
-            "Jacobi {jacobi_small} -> {jacobi_large}"
-        );
-        assert!(
-            (large as f64) < 1.3 * small as f64,
-            "multigrid {small} -> {large}"
-        );
-        assert!(
-            4 * large < jacobi_large,
-            "multigrid {large}, Jacobi {jacobi_large}"
-        );
+        assert!(jacobi_large as f64 > 1.6 * jacobi_small as f64, "Jacobi {jacobi_small} -> {jacobi_large}");
+        assert!((large as f64) < 1.3 * small as f64, "multigrid {small} -> {large}");
+        assert!(4 * large < jacobi_large, "multigrid {large}, Jacobi {jacobi_large}");
     }
 }

@@ -63,12 +63,7 @@ impl Grid {
         }
         let nx = (((hi[0] - lo[0]) / cell).floor() as usize) + 1;
         let ny = (((hi[1] - lo[1]) / cell).floor() as usize) + 1;
-        Self {
-            origin: lo,
-            cell,
-            nx,
-            ny,
-        }
+        Self { origin: lo, cell, nx, ny }
     }
 
     #[inline]
@@ -147,13 +142,10 @@ impl NeighbourList {
     fn sort_into_cells(&mut self, position: &[[f64; 2]], grid: &Grid) {
         let ncells = grid.nx * grid.ny;
         self.cell_of.resize(position.len(), 0);
-        self.cell_of
-            .par_iter_mut()
-            .zip(position.par_iter())
-            .for_each(|(c, p)| {
-                let (cx, cy) = grid.coords(p);
-                *c = (cy * grid.nx + cx) as u32;
-            });
+        self.cell_of.par_iter_mut().zip(position.par_iter()).for_each(|(c, p)| {
+            let (cx, cy) = grid.coords(p);
+            *c = (cy * grid.nx + cx) as u32;
+        });
         self.cell_start.clear();
         self.cell_start.resize(ncells + 1, 0);
         for &c in &self.cell_of {
@@ -169,8 +161,7 @@ impl NeighbourList {
             fill[c as usize] += 1;
         }
         self.sorted_position.clear();
-        self.sorted_position
-            .extend(self.sorted.iter().map(|&i| position[i as usize]));
+        self.sorted_position.extend(self.sorted.iter().map(|&i| position[i as usize]));
     }
 
     /// Fills the fixed-stride lists; returns the largest neighbour count
@@ -193,8 +184,7 @@ impl NeighbourList {
                 let (x_lo, x_hi) = (cx.saturating_sub(reach), (cx + reach).min(grid.nx - 1));
                 for ny in cy.saturating_sub(reach)..=(cy + reach).min(grid.ny - 1) {
                     // The cells of a grid row are contiguous in `sorted`.
-                    let range = cell_start[ny * grid.nx + x_lo] as usize
-                        ..cell_start[ny * grid.nx + x_hi + 1] as usize;
+                    let range = cell_start[ny * grid.nx + x_lo] as usize..cell_start[ny * grid.nx + x_hi + 1] as usize;
                     for (&j, q) in sorted[range.clone()].iter().zip(&sorted_position[range]) {
                         let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
                         if dx * dx + dy * dy < r2 && j as usize != i {

@@ -26,11 +26,7 @@ pub struct Radii {
 
 impl Default for Radii {
     fn default() -> Self {
-        Self {
-            number_density: 2.1,
-            gradient: 2.1,
-            laplacian: 3.1,
-        }
+        Self { number_density: 2.1, gradient: 2.1, laplacian: 3.1 }
     }
 }
 
@@ -77,11 +73,7 @@ impl ReferenceValues {
     /// Reference values for a square lattice of spacing `spacing` (m) and radii
     /// given as ratios of the spacing.
     pub fn from_lattice(spacing: f64, radii: &Radii) -> Self {
-        let n0 = |re: f64| {
-            lattice_offsets(re)
-                .map(|(x, y)| weight((x * x + y * y).sqrt(), re))
-                .sum::<f64>()
-        };
+        let n0 = |re: f64| lattice_offsets(re).map(|(x, y)| weight((x * x + y * y).sqrt(), re)).sum::<f64>();
         let re_lap = radii.laplacian;
         let lambda_l0 = lattice_offsets(re_lap)
             .map(|(x, y)| {
@@ -108,9 +100,7 @@ impl ReferenceValues {
             n0_number_density: n0_nd,
             n0_gradient: n0(radii.gradient),
             n0_laplacian: n0(re_lap),
-            n0_smooth: lattice_offsets(re_lap)
-                .map(|(x, y)| smooth_weight((x * x + y * y).sqrt(), re_lap))
-                .sum(),
+            n0_smooth: lattice_offsets(re_lap).map(|(x, y)| smooth_weight((x * x + y * y).sqrt(), re_lap)).sum(),
             lambda: lambda_l0 * spacing * spacing,
             asymmetry_flat_surface: DIM / n0_nd * f_y,
         }
@@ -157,13 +147,7 @@ pub fn gradient(
 
 /// Divergence model eq. (5) of a vector field `u` at particle `i`.
 #[inline]
-pub fn divergence(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    u: &[[f64; 2]],
-    refv: &ReferenceValues,
-) -> f64 {
+pub fn divergence(i: usize, nbr: &[u32], position: &[[f64; 2]], u: &[[f64; 2]], refv: &ReferenceValues) -> f64 {
     let re = refv.re_gradient;
     let (p, ui) = (position[i], u[i]);
     let mut div = 0.0;
@@ -181,13 +165,7 @@ pub fn divergence(
 
 /// Laplacian model eq. (6) of a scalar field `phi` at particle `i`.
 #[inline]
-pub fn laplacian(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    phi: &[f64],
-    refv: &ReferenceValues,
-) -> f64 {
+pub fn laplacian(i: usize, nbr: &[u32], position: &[[f64; 2]], phi: &[f64], refv: &ReferenceValues) -> f64 {
     let re = refv.re_laplacian;
     let p = position[i];
     let mut sum = 0.0;
@@ -205,10 +183,7 @@ pub fn laplacian(
 #[inline]
 pub fn number_density(i: usize, nbr: &[u32], position: &[[f64; 2]], re: f64) -> f64 {
     let p = position[i];
-    nbr.iter()
-        .map(|&j| weight_between(p, position[j as usize], re))
-        .filter(|&w| w > 0.0)
-        .sum()
+    nbr.iter().map(|&j| weight_between(p, position[j as usize], re)).filter(|&w| w > 0.0).sum()
 }
 
 /// The number density of particle `i` by the smooth kernel
@@ -247,9 +222,7 @@ pub(crate) mod test_lattice {
         rows: usize,
         radius: impl Fn(&ReferenceValues) -> f64,
     ) -> (Vec<[f64; 2]>, ReferenceValues, NeighbourList) {
-        let position: Vec<[f64; 2]> = (0..columns * rows)
-            .map(|k| [(k % columns) as f64 * L0, (k / columns) as f64 * L0])
-            .collect();
+        let position: Vec<[f64; 2]> = (0..columns * rows).map(|k| [(k % columns) as f64 * L0, (k / columns) as f64 * L0]).collect();
         let refv = ReferenceValues::from_lattice(L0, &Radii::default());
         let mut list = NeighbourList::default();
         list.build(&position, radius(&refv));
@@ -273,24 +246,13 @@ mod tests {
         let w = |r: f64| 2.1 / (0.85 * r + 0.15 * 2.1) - 1.0;
         let hand_n0 = 4.0 * (w(1.0) + w(2f64.sqrt()) + w(2.0));
         let hand_lambda = 4.0 * (w(1.0) * 1.0 + w(2f64.sqrt()) * 2.0 + w(2.0) * 4.0) / hand_n0;
-        let radii = Radii {
-            number_density: 2.1,
-            gradient: 2.1,
-            laplacian: 2.1,
-        };
+        let radii = Radii { number_density: 2.1, gradient: 2.1, laplacian: 2.1 };
         let r = ReferenceValues::from_lattice(0.01, &radii);
         assert!((r.n0_number_density - hand_n0).abs() < 1e-12);
         assert!((r.lambda - hand_lambda * 1e-4).abs() < 1e-16);
         // Radius 3.1 adds the shells at sqrt5 (8 points), sqrt8 (4) and 3 (4).
         let w3 = |r: f64| 3.1 / (0.85 * r + 0.15 * 3.1) - 1.0;
-        let shells = [
-            (1.0, 4.0),
-            (2.0, 4.0),
-            (4.0, 4.0),
-            (5.0, 8.0),
-            (8.0, 4.0),
-            (9.0, 4.0),
-        ];
+        let shells = [(1.0, 4.0), (2.0, 4.0), (4.0, 4.0), (5.0, 8.0), (8.0, 4.0), (9.0, 4.0)];
         let n0_3: f64 = shells.iter().map(|&(r2, m)| m * w3(f64::sqrt(r2))).sum();
         let r3 = ReferenceValues::from_lattice(1.0, &Radii::default());
         assert!((r3.n0_laplacian - n0_3).abs() < 1e-12);
@@ -315,9 +277,7 @@ mod tests {
             q[0] *= 0.99;
         }
         list.build(&pos, refv.re_laplacian);
-        let e = smooth_number_density(centre, list.of(centre), &pos, refv.re_laplacian)
-            / refv.n0_smooth
-            - 1.0;
+        let e = smooth_number_density(centre, list.of(centre), &pos, refv.re_laplacian) / refv.n0_smooth - 1.0;
         assert!(e > 0.005 && e < 0.02, "{e}");
     }
 
@@ -329,10 +289,7 @@ mod tests {
             let (cx, cy) = (i % 15, i / 15);
             if (4..11).contains(&cx) && (4..11).contains(&cy) {
                 let g = gradient(i, list.of(i), &pos, &phi, phi[i], |_| 1.0, &refv);
-                assert!(
-                    (g[0] - 3.0).abs() < 1e-9 && (g[1] + 2.0).abs() < 1e-9,
-                    "{g:?}"
-                );
+                assert!((g[0] - 3.0).abs() < 1e-9 && (g[1] + 2.0).abs() < 1e-9, "{g:?}");
             }
         }
     }
@@ -349,10 +306,7 @@ mod tests {
     #[test]
     fn divergence_of_linear_field_is_exact_inside() {
         let (pos, refv, list) = lattice_with_neighbours(15);
-        let u: Vec<[f64; 2]> = pos
-            .iter()
-            .map(|p| [2.0 * p[0], -0.5 * p[1] + p[0]])
-            .collect();
+        let u: Vec<[f64; 2]> = pos.iter().map(|p| [2.0 * p[0], -0.5 * p[1] + p[0]]).collect();
         let centre = 7 * 15 + 7;
         let div = divergence(centre, list.of(centre), &pos, &u, &refv);
         assert!((div - 1.5).abs() < 1e-9, "{div}");

@@ -87,11 +87,7 @@ pub fn concentration(
         }
     }
     let scale = DIM / refv.n0_number_density;
-    Concentration {
-        gradient: [scale * g[0], scale * g[1]],
-        interface: unit(other),
-        near_surface,
-    }
+    Concentration { gradient: [scale * g[0], scale * g[1]], interface: unit(other), near_surface }
 }
 
 /// Whether particle `j` is a free-surface fluid particle.
@@ -129,23 +125,14 @@ pub fn shift(
     refv: &ReferenceValues,
     coefficient: f64,
 ) -> [f64; 2] {
-    let Concentration {
-        gradient: g,
-        interface,
-        near_surface,
-    } = concentration[i];
+    let Concentration { gradient: g, interface, near_surface } = concentration[i];
     let mut v = g;
     if near_surface {
         let re2 = refv.re_number_density * refv.re_number_density;
-        let mut surface = if at_surface(i, kind, free_surface) {
-            g
-        } else {
-            [0.0; 2]
-        };
+        let mut surface = if at_surface(i, kind, free_surface) { g } else { [0.0; 2] };
         for &j in nbr {
             let j = j as usize;
-            let r2 = (position[j][0] - position[i][0]).powi(2)
-                + (position[j][1] - position[i][1]).powi(2);
+            let r2 = (position[j][0] - position[i][0]).powi(2) + (position[j][1] - position[i][1]).powi(2);
             if j != i && r2 < re2 && at_surface(j, kind, free_surface) {
                 surface[0] += concentration[j].gradient[0];
                 surface[1] += concentration[j].gradient[1];
@@ -173,9 +160,7 @@ mod tests {
     /// A square lattice of fluid particles, `n` x `n`, spacing 1, with every
     /// particle a neighbour of every other (brute force).
     fn lattice(n: usize) -> (Vec<[f64; 2]>, Vec<u32>) {
-        let position = (0..n * n)
-            .map(|k| [(k % n) as f64, (k / n) as f64])
-            .collect();
+        let position = (0..n * n).map(|k| [(k % n) as f64, (k / n) as f64]).collect();
         (position, (0..(n * n) as u32).collect())
     }
 
@@ -187,31 +172,12 @@ mod tests {
         let (phase, kind) = (vec![0; n], vec![ParticleKind::Fluid; n]);
         let centre = 4 * 9 + 4;
         let c = concentration(centre, &all, &position, &phase, &kind, &vec![0; n], &refv);
-        assert!(
-            c.gradient[0].abs() < 1e-12
-                && c.gradient[1].abs() < 1e-12
-                && c.interface == [0.0; 2]
-                && !c.near_surface
-        );
+        assert!(c.gradient[0].abs() < 1e-12 && c.gradient[1].abs() < 1e-12 && c.interface == [0.0; 2] && !c.near_surface);
         position[centre][0] += 0.1;
         let free_surface = vec![0; n];
-        let gradient: Vec<_> = (0..n)
-            .map(|i| concentration(i, &all, &position, &phase, &kind, &free_surface, &refv))
-            .collect();
-        let s = shift(
-            centre,
-            &all,
-            &position,
-            &kind,
-            &free_surface,
-            &gradient,
-            &refv,
-            0.1,
-        );
-        assert!(
-            s[0] < -0.001 && s[1].abs() < 1e-12,
-            "shift {s:?} must point back towards the lattice site"
-        );
+        let gradient: Vec<_> = (0..n).map(|i| concentration(i, &all, &position, &phase, &kind, &free_surface, &refv)).collect();
+        let s = shift(centre, &all, &position, &kind, &free_surface, &gradient, &refv, 0.1);
+        assert!(s[0] < -0.001 && s[1].abs() < 1e-12, "shift {s:?} must point back towards the lattice site");
     }
 
     #[test]
@@ -226,41 +192,13 @@ mod tests {
         free_surface[8 * 9..].iter_mut().for_each(|f| *f = 1);
         let kind = vec![ParticleKind::Fluid; n];
         let phase: Vec<u32> = (0..n).map(|k| u32::from(k >= 5 * 9)).collect();
-        let gradient: Vec<_> = (0..n)
-            .map(|i| concentration(i, &all, &position, &phase, &kind, &free_surface, &refv))
-            .collect();
-        let s = shift(
-            top,
-            &all,
-            &position,
-            &kind,
-            &free_surface,
-            &gradient,
-            &refv,
-            0.1,
-        );
-        assert!(
-            s[0] < 0.0 && s[1].abs() < 0.1 * s[0].abs(),
-            "surface shift {s:?} must run along the surface"
-        );
+        let gradient: Vec<_> = (0..n).map(|i| concentration(i, &all, &position, &phase, &kind, &free_surface, &refv)).collect();
+        let s = shift(top, &all, &position, &kind, &free_surface, &gradient, &refv, 0.1);
+        assert!(s[0] < 0.0 && s[1].abs() < 0.1 * s[0].abs(), "surface shift {s:?} must run along the surface");
         let below = 5 * 9 + 4;
         position[below][1] -= 0.2;
-        let gradient: Vec<_> = (0..n)
-            .map(|i| concentration(i, &all, &position, &phase, &kind, &free_surface, &refv))
-            .collect();
-        let s = shift(
-            below,
-            &all,
-            &position,
-            &kind,
-            &free_surface,
-            &gradient,
-            &refv,
-            0.1,
-        );
-        assert!(
-            s[1].abs() < 1e-12,
-            "interface shift {s:?} must not cross the interface"
-        );
+        let gradient: Vec<_> = (0..n).map(|i| concentration(i, &all, &position, &phase, &kind, &free_surface, &refv)).collect();
+        let s = shift(below, &all, &position, &kind, &free_surface, &gradient, &refv, 0.1);
+        assert!(s[1].abs() < 1e-12, "interface shift {s:?} must not cross the interface");
     }
 }

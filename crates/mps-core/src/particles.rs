@@ -86,10 +86,7 @@ impl Particles {
     ) -> Self {
         let n = position.len();
         let density = phase.iter().map(|&p| phases[p as usize].density).collect();
-        let viscosity = phase
-            .iter()
-            .map(|&p| phases[p as usize].viscosity)
-            .collect();
+        let viscosity = phase.iter().map(|&p| phases[p as usize].viscosity).collect();
         Self {
             position,
             velocity,
@@ -106,9 +103,6 @@ impl Particles {
 
     /// Indices of the fluid particles.
     pub fn fluid_count(&self) -> usize {
-        self.kind
-            .iter()
-            .filter(|&&k| k == ParticleKind::Fluid)
-            .count()
+        self.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count()
     }
 }

@@ -196,16 +196,8 @@ pub struct PpeFailure {
 /// Right-hand side of eq. (9) at one particle, Pa/m^2:
 /// `(1 - gamma) rho / dt div(u*) - gamma rho / dt^2 (n* - n0) / n0`.
 #[inline]
-pub fn mixed_source(
-    gamma: f64,
-    density: f64,
-    dt: f64,
-    divergence: f64,
-    number_density: f64,
-    n0: f64,
-) -> f64 {
-    (1.0 - gamma) * density / dt * divergence
-        - gamma * density / (dt * dt) * (number_density - n0) / n0
+pub fn mixed_source(gamma: f64, density: f64, dt: f64, divergence: f64, number_density: f64, n0: f64) -> f64 {
+    (1.0 - gamma) * density / dt * divergence - gamma * density / (dt * dt) * (number_density - n0) / n0
 }
 
 /// The source of a number-density error relaxing at the rate 1 / `tau` (s),
@@ -335,18 +327,15 @@ impl PressureSystem {
         let depth = free_surface_depth * refv.spacing;
         self.dirichlet.clear();
         self.dirichlet.resize(n, 0.0);
-        self.dirichlet
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, p)| {
-                if kind[i] == ParticleKind::Fluid && free_surface[i] != 0 {
-                    let head = match head_gradient {
-                        Some(g) => g[i] * depth,
-                        None => surface_pressure(density[i], body.at(position[i]), depth),
-                    };
-                    *p = head + capillary.map_or(0.0, |c| c[i]);
-                }
-            });
+        self.dirichlet.par_iter_mut().enumerate().for_each(|(i, p)| {
+            if kind[i] == ParticleKind::Fluid && free_surface[i] != 0 {
+                let head = match head_gradient {
+                    Some(g) => g[i] * depth,
+                    None => surface_pressure(density[i], body.at(position[i]), depth),
+                };
+                *p = head + capillary.map_or(0.0, |c| c[i]);
+            }
+        });
         self.row_of.clear();
         self.row_of.resize(n, NOT_A_ROW);
         self.particle_of_row.clear();
@@ -371,19 +360,14 @@ impl PressureSystem {
         // Row lengths first, then their prefix sums in place: row_ptr.
         m.row_ptr.clear();
         m.row_ptr.resize(rows + 1, 0);
-        m.row_ptr[1..]
-            .par_iter_mut()
-            .zip(self.particle_of_row.par_iter())
-            .for_each(|(c, &i)| {
-                let i = i as usize;
-                *c = 1 + neighbours
-                    .of(i)
-                    .iter()
-                    .filter(|&&j| {
-                        row_of[j as usize] != NOT_A_ROW && within(i, j as usize).is_some()
-                    })
-                    .count() as u32;
-            });
+        m.row_ptr[1..].par_iter_mut().zip(self.particle_of_row.par_iter()).for_each(|(c, &i)| {
+            let i = i as usize;
+            *c = 1 + neighbours
+                .of(i)
+                .iter()
+                .filter(|&&j| row_of[j as usize] != NOT_A_ROW && within(i, j as usize).is_some())
+                .count() as u32;
+        });
         for k in 0..rows {
             m.row_ptr[k + 1] += m.row_ptr[k];
         }
@@ -413,10 +397,7 @@ impl PressureSystem {
                 let Some(r2) = within(i, j) else { continue };
                 let w = weighting.coefficient(rho_i, density[j]) * weight(r2.sqrt(), re);
                 if !in_laplacian(kind[j]) {
-                    let (dx, dy) = (
-                        position[j][0] - position[i][0],
-                        position[j][1] - position[i][1],
-                    );
+                    let (dx, dy) = (position[j][0] - position[i][0], position[j][1] - position[i][1]);
                     wall_closure += w * rho_i * (f[0] * dx + f[1] * dy);
                     continue;
                 }
@@ -437,37 +418,23 @@ impl PressureSystem {
             cols[slot] = row as u32;
             vals[slot] = diag;
             let own_source = weighting.coefficient(rho_i, rho_i) * source[i];
-            (
-                if diag > 0.0 { 1.0 / diag } else { 0.0 },
-                scale * own_source + wall_closure + known,
-            )
+            (if diag > 0.0 { 1.0 / diag } else { 0.0 }, scale * own_source + wall_closure + known)
         };
         // One task per ROWS_PER_TASK rows, each filling its own contiguous
         // stretch of the column and value arrays.
         let last = (rows % ROWS_PER_TASK != 0).then_some(m.row_ptr[rows]);
-        let task_ptr: Vec<u32> = m
-            .row_ptr
-            .iter()
-            .step_by(ROWS_PER_TASK)
-            .copied()
-            .chain(last)
-            .collect();
+        let task_ptr: Vec<u32> = m.row_ptr.iter().step_by(ROWS_PER_TASK).copied().chain(last).collect();
         let row_ptr = &m.row_ptr;
         split_rows(&mut m.col, &task_ptr)
             .into_par_iter()
             .zip(split_rows(&mut m.val, &task_ptr))
-            .zip(
-                self.inv_diag
-                    .par_chunks_mut(ROWS_PER_TASK)
-                    .zip(self.rhs.par_chunks_mut(ROWS_PER_TASK)),
-            )
+            .zip(self.inv_diag.par_chunks_mut(ROWS_PER_TASK).zip(self.rhs.par_chunks_mut(ROWS_PER_TASK)))
             .enumerate()
             .for_each(|(task, ((cols, vals), (inv_diag, rhs)))| {
                 let first = task * ROWS_PER_TASK;
                 let offset = row_ptr[first];
                 for (row, (inv_diag, rhs)) in (first..).zip(inv_diag.iter_mut().zip(rhs)) {
-                    let span =
-                        (row_ptr[row] - offset) as usize..(row_ptr[row + 1] - offset) as usize;
+                    let span = (row_ptr[row] - offset) as usize..(row_ptr[row + 1] - offset) as usize;
                     (*inv_diag, *rhs) = fill_row(row, &mut cols[span.clone()], &mut vals[span]);
                 }
             });
@@ -485,60 +452,24 @@ impl PressureSystem {
     /// this resolution, and a particle just under the surface that the
     /// detection (10)-(12) misses sees a number density below n0 and would
     /// otherwise be sucked towards the bulk at metres per second.
-    pub fn solve(
-        &mut self,
-        pressure: &mut [f64],
-        kind: &[ParticleKind],
-        params: &PpeParams,
-    ) -> Result<PpeInfo, PpeFailure> {
+    pub fn solve(&mut self, pressure: &mut [f64], kind: &[ParticleKind], params: &PpeParams) -> Result<PpeInfo, PpeFailure> {
         let rows = self.unknowns();
         self.solution.resize(rows, 0.0);
         for (x, &i) in self.solution.iter_mut().zip(&self.particle_of_row) {
             *x = pressure[i as usize];
         }
-        let mut info = PpeInfo {
-            unknowns: rows,
-            ..Default::default()
-        };
+        let mut info = PpeInfo { unknowns: rows, ..Default::default() };
         if rows > 0 {
-            let cg_params = CgParams {
-                rel_tolerance: params.rel_tolerance,
-                max_iterations: params.max_iterations,
-            };
-            let not_positive_definite = PpeFailure {
-                iterations: 0,
-                residual: f64::INFINITY,
-            };
+            let cg_params = CgParams { rel_tolerance: params.rel_tolerance, max_iterations: params.max_iterations };
+            let not_positive_definite = PpeFailure { iterations: 0, residual: f64::INFINITY };
             let (a, b, x, work) = (&self.matrix, &self.rhs, &mut self.solution, &mut self.work);
             let result = match params.preconditioner {
-                PpePreconditioner::Jacobi => cg::solve(
-                    a,
-                    b,
-                    x,
-                    &mut Jacobi {
-                        inv_diag: &self.inv_diag,
-                    },
-                    &cg_params,
-                    work,
-                ),
+                PpePreconditioner::Jacobi => cg::solve(a, b, x, &mut Jacobi { inv_diag: &self.inv_diag }, &cg_params, work),
                 PpePreconditioner::SmoothedAggregation => {
                     self.reuse
-                        .prepare(
-                            &mut self.multigrid,
-                            a,
-                            &self.row_of,
-                            &self.particle_of_row,
-                            NOT_A_ROW,
-                        )
+                        .prepare(&mut self.multigrid, a, &self.row_of, &self.particle_of_row, NOT_A_ROW)
                         .map_err(|_| not_positive_definite)?;
-                    let result = cg::solve(
-                        a,
-                        b,
-                        x,
-                        &mut self.multigrid.preconditioner(a),
-                        &cg_params,
-                        work,
-                    );
+                    let result = cg::solve(a, b, x, &mut self.multigrid.preconditioner(a), &cg_params, work);
                     if let Ok(out) = &result {
                         self.reuse.record(out.iterations);
                     }
@@ -551,27 +482,17 @@ impl PressureSystem {
                     info.residual = out.rel_residual;
                 }
                 Err(CgError::NoConvergence { rel_residual }) => {
-                    return Err(PpeFailure {
-                        iterations: params.max_iterations,
-                        residual: rel_residual,
-                    })
+                    return Err(PpeFailure { iterations: params.max_iterations, residual: rel_residual })
                 }
                 Err(CgError::NotPositiveDefinite { iterations }) => {
-                    return Err(PpeFailure {
-                        iterations,
-                        ..not_positive_definite
-                    })
+                    return Err(PpeFailure { iterations, ..not_positive_definite })
                 }
             }
         }
         for i in 0..pressure.len() {
             if kind[i] != ParticleKind::DummyWall {
                 let row = self.row_of[i];
-                pressure[i] = if row == NOT_A_ROW {
-                    self.dirichlet[i]
-                } else {
-                    self.solution[row as usize].max(0.0)
-                };
+                pressure[i] = if row == NOT_A_ROW { self.dirichlet[i] } else { self.solution[row as usize].max(0.0) };
             }
         }
         Ok(info)
@@ -585,36 +506,16 @@ pub(crate) mod tests {
     use crate::operators::Radii;
 
     /// An n x n lattice of fluid whose outer ring is free surface.
-    pub(crate) fn lattice_system(
-        n: usize,
-        source: f64,
-    ) -> (PressureSystem, Vec<[f64; 2]>, Vec<ParticleKind>) {
+    pub(crate) fn lattice_system(n: usize, source: f64) -> (PressureSystem, Vec<[f64; 2]>, Vec<ParticleKind>) {
         let l0 = 0.01;
-        let pos: Vec<[f64; 2]> = (0..n * n)
-            .map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0])
-            .collect();
+        let pos: Vec<[f64; 2]> = (0..n * n).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect();
         let kind = vec![ParticleKind::Fluid; n * n];
-        let fs: Vec<u8> = (0..n * n)
-            .map(|k| u8::from(k / n == n - 1 || k % n == 0 || k % n == n - 1 || k / n == 0))
-            .collect();
+        let fs: Vec<u8> = (0..n * n).map(|k| u8::from(k / n == n - 1 || k % n == 0 || k % n == n - 1 || k / n == 0)).collect();
         let refv = ReferenceValues::from_lattice(l0, &Radii::default());
         let mut list = NeighbourList::default();
         list.build(&pos, refv.re_laplacian);
         let mut sys = PressureSystem::default();
-        sys.assemble(
-            &pos,
-            &list,
-            &kind,
-            &fs,
-            &vec![source; n * n],
-            &vec![1000.0; n * n],
-            &BodyForce::still([0.0, -9.81]),
-            &refv,
-            0.0,
-            DensityWeighting::default(),
-            None,
-            None,
-        );
+        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv, 0.0, DensityWeighting::default(), None, None);
         (sys, pos, kind)
     }
 
@@ -626,10 +527,7 @@ pub(crate) mod tests {
         let (tau, rho, n0, n) = (0.05, 1000.0, 4.9, 4.9 * 1.01);
         for dt in [1e-4, 5e-4, 5e-3] {
             let divergence = -dt * relaxation_source(tau, rho, dt, n, n0) / rho;
-            assert!(
-                (divergence - 0.01 / tau).abs() < 1e-12,
-                "dt {dt}: {divergence}"
-            );
+            assert!((divergence - 0.01 / tau).abs() < 1e-12, "dt {dt}: {divergence}");
             let per_step = -dt * mixed_source(0.01, rho, dt, 0.0, n, n0) / rho;
             assert!((per_step - 0.01 * 0.01 / dt).abs() < 1e-9);
         }
@@ -655,21 +553,14 @@ pub(crate) mod tests {
 
     #[test]
     fn conjugate_gradients_reach_the_requested_tolerance() {
-        for preconditioner in [
-            PpePreconditioner::Jacobi,
-            PpePreconditioner::SmoothedAggregation,
-        ] {
+        for preconditioner in [PpePreconditioner::Jacobi, PpePreconditioner::SmoothedAggregation] {
             reaches_tolerance(preconditioner);
         }
     }
 
     fn reaches_tolerance(preconditioner: PpePreconditioner) {
         let (mut sys, _, kind) = lattice_system(24, -1.0e4);
-        let params = PpeParams {
-            rel_tolerance: 1e-10,
-            preconditioner,
-            ..Default::default()
-        };
+        let params = PpeParams { rel_tolerance: 1e-10, preconditioner, ..Default::default() };
         let mut p = vec![0.0; kind.len()];
         let info = sys.solve(&mut p, &kind, &params).expect("converges");
         assert!(info.residual <= 1e-10 && info.iterations > 0);
@@ -680,19 +571,11 @@ pub(crate) mod tests {
         let mut b2 = 0.0;
         for i in 0..x.len() {
             let (cols, vals) = a.row(i);
-            let ax: f64 = cols
-                .iter()
-                .zip(vals)
-                .map(|(&j, &v)| v * x[j as usize])
-                .sum();
+            let ax: f64 = cols.iter().zip(vals).map(|(&j, &v)| v * x[j as usize]).sum();
             r2 += (sys.rhs[i] - ax).powi(2);
             b2 += sys.rhs[i].powi(2);
         }
-        assert!(
-            (r2 / b2).sqrt() < 1e-9,
-            "{preconditioner:?}: true residual {}",
-            (r2 / b2).sqrt()
-        );
+        assert!((r2 / b2).sqrt() < 1e-9, "{preconditioner:?}: true residual {}", (r2 / b2).sqrt());
         // The Poisson solution with a negative source is a positive bump.
         assert!(p.iter().all(|&v| v >= 0.0));
     }
@@ -700,11 +583,7 @@ pub(crate) mod tests {
     #[test]
     fn iteration_cap_fails_instead_of_returning_garbage() {
         let (mut sys, _, kind) = lattice_system(24, -1.0e4);
-        let params = PpeParams {
-            rel_tolerance: 1e-14,
-            max_iterations: 3,
-            ..Default::default()
-        };
+        let params = PpeParams { rel_tolerance: 1e-14, max_iterations: 3, ..Default::default() };
         let mut p = vec![0.0; kind.len()];
         assert!(sys.solve(&mut p, &kind, &params).is_err());
     }

@@ -130,11 +130,7 @@ impl Default for ContactRepulsion {
     /// (-64%); a kernel of radius l0 (about kappa = 0.7) is too soft, and
     /// a swayed tank's surface runs away at its natural modes.
     fn default() -> Self {
-        Self {
-            radius: 1.0,
-            stiffness: 5.0,
-            head: 1.0,
-        }
+        Self { radius: 1.0, stiffness: 5.0, head: 1.0 }
     }
 }
 
@@ -180,10 +176,7 @@ pub fn corrected_gradient(
     let re = refv.re_gradient;
     let w_contact = weight(contact.radius * refv.spacing, re);
     // The share 1 - beta of the hydrostatic gradient along which neighbours' pressures are carried.
-    let carry = [
-        (1.0 - contact.head) * head[0],
-        (1.0 - contact.head) * head[1],
-    ];
+    let carry = [(1.0 - contact.head) * head[0], (1.0 - contact.head) * head[1]];
     let (p, p_i) = (position[i], pressure[i]);
     let mut p_min = p_i;
     let (mut g, mut m, mut repulsion) = ([0.0; 2], [0.0; 3], [0.0; 2]);
@@ -209,16 +202,9 @@ pub fn corrected_gradient(
     let (a, b, d) = (m[0] * s, m[1] * s, m[2] * s);
     let (gx, gy) = (g[0] * s, g[1] * s);
     let det = a * d - b * b;
-    let consistent = if det >= MIN_MOMENT_DETERMINANT {
-        [(d * gx - b * gy) / det, (a * gy - b * gx) / det]
-    } else {
-        [gx, gy]
-    };
+    let consistent = if det >= MIN_MOMENT_DETERMINANT { [(d * gx - b * gy) / det, (a * gy - b * gx) / det] } else { [gx, gy] };
     let q = (p_i - p_min) * s;
-    [
-        consistent[0] + q * repulsion[0],
-        consistent[1] + q * repulsion[1],
-    ]
+    [consistent[0] + q * repulsion[0], consistent[1] + q * repulsion[1]]
 }
 
 #[cfg(test)]
@@ -235,47 +221,19 @@ mod tests {
     #[test]
     fn corrected_gradient_of_a_linear_field_is_exact_at_the_free_surface() {
         let (position, refv, list) = block(11, 6);
-        let pressure: Vec<f64> = position
-            .iter()
-            .map(|q| 900.0 - 9810.0 * q[1] + 300.0 * q[0])
-            .collect();
+        let pressure: Vec<f64> = position.iter().map(|q| 900.0 - 9810.0 * q[1] + 300.0 * q[0]).collect();
         let surface = 5 * 11 + 5; // middle of the top row: no neighbour above
-        let contact = ContactRepulsion {
-            stiffness: 0.0,
-            ..ContactRepulsion::default()
-        };
-        let g = corrected_gradient(
-            surface,
-            list.of(surface),
-            &position,
-            &pressure,
-            |_| 1.0,
-            &refv,
-            &contact,
-            [0.0; 2],
-        );
-        assert!(
-            (g[0] - 300.0).abs() < 1e-9 && (g[1] + 9810.0).abs() < 1e-9,
-            "{g:?}"
-        );
+        let contact = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
+        let g = corrected_gradient(surface, list.of(surface), &position, &pressure, |_| 1.0, &refv, &contact, [0.0; 2]);
+        assert!((g[0] - 300.0).abs() < 1e-9 && (g[1] + 9810.0).abs() < 1e-9, "{g:?}");
         // Eq. (13) there sees only half the hydrostatic gradient.
-        let m = modified_gradient(
-            surface,
-            list.of(surface),
-            &position,
-            &pressure,
-            |_| 1.0,
-            &refv,
-        );
+        let m = modified_gradient(surface, list.of(surface), &position, &pressure, |_| 1.0, &refv);
         assert!(m[1] > -0.8 * 9810.0, "{m:?}");
     }
 
     #[test]
     fn eq_13_needs_smoothing_everywhere_the_corrected_gradient_at_the_surface() {
-        assert_eq!(
-            PressureGradientModel::Modified.smoothing_scope(),
-            SmoothingScope::All
-        );
+        assert_eq!(PressureGradientModel::Modified.smoothing_scope(), SmoothingScope::All);
         let corrected = PressureGradientModel::Corrected(ContactRepulsion::default());
         assert_eq!(corrected.smoothing_scope(), SmoothingScope::FreeSurface);
     }
@@ -286,34 +244,10 @@ mod tests {
         let (position, refv, list) = block(11, 11);
         let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.1 - q[1])).collect();
         let centre = 5 * 11 + 5;
-        let with = corrected_gradient(
-            centre,
-            list.of(centre),
-            &position,
-            &pressure,
-            |_| 1.0,
-            &refv,
-            &ContactRepulsion::default(),
-            [0.0; 2],
-        );
-        let without = corrected_gradient(
-            centre,
-            list.of(centre),
-            &position,
-            &pressure,
-            |_| 1.0,
-            &refv,
-            &ContactRepulsion {
-                stiffness: 0.0,
-                ..ContactRepulsion::default()
-            },
-            [0.0; 2],
-        );
+        let with = corrected_gradient(centre, list.of(centre), &position, &pressure, |_| 1.0, &refv, &ContactRepulsion::default(), [0.0; 2]);
+        let without = corrected_gradient(centre, list.of(centre), &position, &pressure, |_| 1.0, &refv, &ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() }, [0.0; 2]);
         // Equal up to the rounding of lattice distances a hair under l0.
-        assert!(
-            (with[0] - without[0]).abs() < 1e-9 && (with[1] - without[1]).abs() < 1e-9,
-            "{with:?} vs {without:?}"
-        );
+        assert!((with[0] - without[0]).abs() < 1e-9 && (with[1] - without[1]).abs() < 1e-9, "{with:?} vs {without:?}");
     }
 
     #[test]
@@ -322,16 +256,7 @@ mod tests {
         let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.2 - q[1])).collect();
         let (centre, right) = (5 * 11 + 5, 5 * 11 + 6);
         let push = |position: &[[f64; 2]], list: &NeighbourList| {
-            corrected_gradient(
-                centre,
-                list.of(centre),
-                position,
-                &pressure,
-                |_| 1.0,
-                &refv,
-                &ContactRepulsion::default(),
-                [0.0; 2],
-            )[0]
+            corrected_gradient(centre, list.of(centre), position, &pressure, |_| 1.0, &refv, &ContactRepulsion::default(), [0.0; 2])[0]
         };
         let mut previous = push(&position, &list);
         for gap in [0.95, 0.9, 0.8] {
@@ -353,41 +278,17 @@ mod tests {
         list.build(&position, refv.re_gradient);
         let rho_f = [0.0, -9810.0];
         let mut pressure: Vec<f64> = position.iter().map(|q| 9810.0 * (0.2 - q[1])).collect();
-        let with_head = |head: f64| ContactRepulsion {
-            head,
-            ..ContactRepulsion::default()
-        };
-        let none = ContactRepulsion {
-            stiffness: 0.0,
-            ..ContactRepulsion::default()
-        };
+        let with_head = |head: f64| ContactRepulsion { head, ..ContactRepulsion::default() };
+        let none = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
         let gradient = |pressure: &[f64], contact: &ContactRepulsion| {
-            corrected_gradient(
-                centre,
-                list.of(centre),
-                &position,
-                pressure,
-                |_| 1.0,
-                &refv,
-                contact,
-                rho_f,
-            )
+            corrected_gradient(centre, list.of(centre), &position, pressure, |_| 1.0, &refv, contact, rho_f)
         };
         let still = gradient(&pressure, &with_head(0.0));
-        assert!(
-            still[0].abs() < 1e-6 && (still[1] + 9810.0).abs() < 1e-6,
-            "{still:?}"
-        );
+        assert!(still[0].abs() < 1e-6 && (still[1] + 9810.0).abs() < 1e-6, "{still:?}");
         // Eq. (13)'s p_i - p_min holds the head of the gradient radius and pushes the pair apart;
         // a share of the head gives that share of the push.
-        let (total, fifth) = (
-            gradient(&pressure, &with_head(1.0))[0],
-            gradient(&pressure, &with_head(0.2))[0],
-        );
-        assert!(
-            total > 1000.0 && (fifth - 0.2 * total).abs() < 1e-6 * total,
-            "{total} {fifth}"
-        );
+        let (total, fifth) = (gradient(&pressure, &with_head(1.0))[0], gradient(&pressure, &with_head(0.2))[0]);
+        assert!(total > 1000.0 && (fifth - 0.2 * total).abs() < 1e-6 * total, "{total} {fifth}");
         // A pressure excess at the particle, as a clumping pair raises it, does.
         pressure[centre] += 100.0;
         assert!(gradient(&pressure, &with_head(0.0))[0] - gradient(&pressure, &none)[0] > 100.0);

@@ -51,38 +51,15 @@ pub(crate) struct Scratch {
 impl Scratch {
     fn new(n: usize, params: &SimulationParams) -> Self {
         let surface_tension = params.surface_tension.as_ref();
-        let free_surface_tension =
-            surface_tension.is_some_and(|st| st.free_surface_tension.is_some());
+        let free_surface_tension = surface_tension.is_some_and(|st| st.free_surface_tension.is_some());
         Self {
             delta: vec![[0.0; 2]; n],
             source: vec![0.0; n],
-            surface: if surface_tension.is_some() {
-                vec![[0.0; 2]; n]
-            } else {
-                Vec::new()
-            },
-            capillary: if free_surface_tension {
-                vec![0.0; n]
-            } else {
-                Vec::new()
-            },
-            surface_normal: if free_surface_tension {
-                vec![[0.0; 2]; n]
-            } else {
-                Vec::new()
-            },
-            concentration: if params.particle_shifting.is_some() {
-                vec![Default::default(); n]
-            } else {
-                Vec::new()
-            },
-            head_gradient: if params.ppe.free_surface_head
-                == crate::ppe::SurfaceHead::PressureGradient
-            {
-                vec![0.0; n]
-            } else {
-                Vec::new()
-            },
+            surface: if surface_tension.is_some() { vec![[0.0; 2]; n] } else { Vec::new() },
+            capillary: if free_surface_tension { vec![0.0; n] } else { Vec::new() },
+            surface_normal: if free_surface_tension { vec![[0.0; 2]; n] } else { Vec::new() },
+            concentration: if params.particle_shifting.is_some() { vec![Default::default(); n] } else { Vec::new() },
+            head_gradient: if params.ppe.free_surface_head == crate::ppe::SurfaceHead::PressureGradient { vec![0.0; n] } else { Vec::new() },
             saved_position: vec![[0.0; 2]; n],
             saved_velocity: vec![[0.0; 2]; n],
             saved_pressure: vec![0.0; n],
@@ -196,65 +173,28 @@ impl Simulation {
             return invalid("phases: at least one phase is needed".into());
         }
         for (k, ph) in phases.iter().enumerate() {
-            if !(ph.density > 0.0
-                && ph.density.is_finite()
-                && ph.viscosity >= 0.0
-                && ph.viscosity.is_finite())
-            {
-                return invalid(format!(
-                    "phases[{k}]: density must be > 0 and viscosity >= 0"
-                ));
+            if !(ph.density > 0.0 && ph.density.is_finite() && ph.viscosity >= 0.0 && ph.viscosity.is_finite()) {
+                return invalid(format!("phases[{k}]: density must be > 0 and viscosity >= 0"));
             }
         }
-        let n = particles.len();
-        if let Some(i) = particles
-            .phase
-            .iter()
-            .position(|&ph| ph as usize >= phases.len())
-        {
-            return invalid(format!(
-                "phase[{i}]: {} is not an index into phases",
-                particles.phase[i]
-            ));
+        if let Some(st) = params.surface_tension.as_ref().filter(|st| st.phases != phases.len()) {
+            return invalid(format!("interfacial_tension_n_m: a table for {} phases, but there are {}", st.phases, phases.len()));
         }
-        if let Some(i) = (0..n).find(|&i| {
-            !particles.position[i]
-                .iter()
-                .chain(&particles.velocity[i])
-                .all(|v| v.is_finite())
-        }) {
+        let n = particles.len();
+        if let Some(i) = particles.phase.iter().position(|&ph| ph as usize >= phases.len()) {
+            return invalid(format!("phase[{i}]: {} is not an index into phases", particles.phase[i]));
+        }
+        if let Some(i) = (0..n).find(|&i| !particles.position[i].iter().chain(&particles.velocity[i]).all(|v| v.is_finite())) {
             return invalid(format!("position/velocity[{i}]: not finite"));
         }
         let half = 0.5 * spacing;
-        let domain = [
-            domain[0] - half,
-            domain[1] + half,
-            domain[2] - half,
-            domain[3] + half,
-        ];
-        let fluid_y = particles
-            .position
-            .iter()
-            .zip(&particles.kind)
-            .filter(|(_, &k)| k == ParticleKind::Fluid)
-            .map(|(x, _)| x[1]);
-        let (lo, hi) = fluid_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
-            (lo.min(y), hi.max(y))
-        });
+        let domain = [domain[0] - half, domain[1] + half, domain[2] - half, domain[3] + half];
+        let fluid_y = particles.position.iter().zip(&particles.kind).filter(|(_, &k)| k == ParticleKind::Fluid).map(|(x, _)| x[1]);
+        let (lo, hi) = fluid_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| (lo.min(y), hi.max(y)));
         let g = (params.gravity[0].powi(2) + params.gravity[1].powi(2)).sqrt();
-        let velocity_floor = if hi > lo {
-            (2.0 * g * (hi - lo + spacing)).sqrt()
-        } else {
-            0.0
-        };
-        let kinematic_viscosity_max = phases
-            .iter()
-            .map(|p| p.viscosity / p.density)
-            .fold(0.0, f64::max);
-        let tension_per_density_max = params
-            .surface_tension
-            .as_ref()
-            .map_or(0.0, |st| st.tension_per_density_max(&phases));
+        let velocity_floor = if hi > lo { (2.0 * g * (hi - lo + spacing)).sqrt() } else { 0.0 };
+        let kinematic_viscosity_max = phases.iter().map(|p| p.viscosity / p.density).fold(0.0, f64::max);
+        let tension_per_density_max = params.surface_tension.as_ref().map_or(0.0, |st| st.tension_per_density_max(&phases));
         let pool = Arc::new(
             ThreadPoolBuilder::new()
                 .num_threads(params.threads)
@@ -296,12 +236,8 @@ impl Simulation {
             self.build_neighbours();
             let re = self.refv.re_number_density;
             for i in 0..self.particles.len() {
-                self.particles.number_density[i] = crate::operators::number_density(
-                    i,
-                    self.neighbours.of(i),
-                    &self.particles.position,
-                    re,
-                );
+                self.particles.number_density[i] =
+                    crate::operators::number_density(i, self.neighbours.of(i), &self.particles.position, re);
             }
         });
     }
@@ -316,40 +252,24 @@ impl Simulation {
         pool.install(|| {
             let rule = self.params.time_step;
             let acceleration = if rule.limits_acceleration() {
-                self.acceleration_for_step()
-                    .map_err(|reason| self.diverged(reason))?
+                self.acceleration_for_step().map_err(|reason| self.diverged(reason))?
             } else {
                 0.0
             };
             let p = &self.particles;
-            let floor = if rule.floors_speed() {
-                self.velocity_floor
-            } else {
-                0.0
-            };
+            let floor = if rule.floors_speed() { self.velocity_floor } else { 0.0 };
             let speed = (0..p.len())
                 .filter(|&i| p.kind[i] == ParticleKind::Fluid)
                 .map(|i| p.velocity[i][0].hypot(p.velocity[i][1]))
                 .fold(floor, f64::max);
-            Ok(rule.step(
-                self.refv.spacing,
-                speed,
-                self.kinematic_viscosity_max,
-                acceleration,
-                self.tension_per_density_max,
-            ))
+            Ok(rule.step(self.refv.spacing, speed, self.kinematic_viscosity_max, acceleration, self.tension_per_density_max))
         })
     }
 
     /// The error of a divergence found at the present step.
     pub(crate) fn diverged(&self, reason: Divergence) -> MpsError {
         let particle_id = self.scratch.offender.map(|i| self.particles.particle_id[i]);
-        MpsError::Diverged {
-            reason,
-            step: self.steps,
-            time: self.time,
-            particle_id,
-        }
+        MpsError::Diverged { reason, step: self.steps, time: self.time, particle_id }
     }
 
     /// Advances the simulation. On a divergence the store holds the last good
@@ -471,31 +391,14 @@ impl Simulation {
     /// pair within its radius, whenever the list was built (see
     /// [`crate::step`]), so a list built at other positions than the
     /// uninterrupted run's gives the same sums, only its rebuild count differs.
-    pub fn restore_state(
-        &mut self,
-        position: &[[f64; 2]],
-        velocity: &[[f64; 2]],
-        pressure: &[f64],
-        time: f64,
-        steps: u64,
-    ) -> Result<(), MpsError> {
+    pub fn restore_state(&mut self, position: &[[f64; 2]], velocity: &[[f64; 2]], pressure: &[f64], time: f64, steps: u64) -> Result<(), MpsError> {
         let n = self.particles.len();
         if position.len() != n || velocity.len() != n || pressure.len() != n {
-            return Err(MpsError::InvalidInput(format!(
-                "checkpoint: holds {} particles, the scene {n}",
-                position.len()
-            )));
+            return Err(MpsError::InvalidInput(format!("checkpoint: holds {} particles, the scene {n}", position.len())));
         }
-        let finite = position
-            .iter()
-            .chain(velocity)
-            .flatten()
-            .chain(pressure)
-            .all(|v| v.is_finite());
+        let finite = position.iter().chain(velocity).flatten().chain(pressure).all(|v| v.is_finite());
         if !(finite && time.is_finite() && time >= 0.0) {
-            return Err(MpsError::InvalidInput(
-                "checkpoint: non-finite state or negative time".into(),
-            ));
+            return Err(MpsError::InvalidInput("checkpoint: non-finite state or negative time".into()));
         }
         self.particles.position.copy_from_slice(position);
         self.particles.velocity.copy_from_slice(velocity);
@@ -507,9 +410,7 @@ impl Simulation {
 
     /// The tank's displacement and angle at time `t`, s (zero at rest).
     pub fn tank_kinematics(&self, t: f64) -> Kinematics {
-        self.motion
-            .as_ref()
-            .map_or_else(Kinematics::default, |m| m.at(t))
+        self.motion.as_ref().map_or_else(Kinematics::default, |m| m.at(t))
     }
 
     /// The tank frame's body force at time `t`, s.

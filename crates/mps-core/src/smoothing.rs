@@ -47,8 +47,7 @@ pub fn smoothed_density(
 ) -> f64 {
     let own = phase[i];
     let rho_i = phase_density[own as usize];
-    let (sum, wsum, mixed) =
-        fluid_density_sums(i, nbr, position, phase, kind, phase_density, re, own);
+    let (sum, wsum, mixed) = fluid_density_sums(i, nbr, position, phase, kind, phase_density, re, own);
     if mixed {
         let w0 = weight(0.0, re);
         (sum + w0 * rho_i) / (wsum + w0)
@@ -73,8 +72,7 @@ pub fn wall_density(
     re: f64,
     fallback: f64,
 ) -> f64 {
-    let (sum, wsum, _) =
-        fluid_density_sums(i, nbr, position, phase, kind, phase_density, re, phase[i]);
+    let (sum, wsum, _) = fluid_density_sums(i, nbr, position, phase, kind, phase_density, re, phase[i]);
     if wsum > 0.0 {
         sum / wsum
     } else {
@@ -90,9 +88,7 @@ mod tests {
     fn smoothing_touches_only_interface_particles_and_stays_between_the_phases() {
         // Two rows of a lattice: phase 0 below (1000), phase 1 above (780).
         let (n, l0) = (12usize, 0.01);
-        let position: Vec<[f64; 2]> = (0..n * 6)
-            .map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0])
-            .collect();
+        let position: Vec<[f64; 2]> = (0..n * 6).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect();
         let phase: Vec<u32> = (0..n * 6).map(|k| u32::from(k / n >= 3)).collect();
         let kind = vec![ParticleKind::Fluid; n * 6];
         let rho = [1000.0, 780.0];
@@ -103,10 +99,7 @@ mod tests {
             let s = smoothed_density(i, &nbr, &position, &phase, &kind, &rho, re);
             let row = i / n;
             if row == 0 || row == 5 {
-                assert_eq!(
-                    s, rho[phase[i] as usize],
-                    "row {row} is two spacings from the interface"
-                );
+                assert_eq!(s, rho[phase[i] as usize], "row {row} is two spacings from the interface");
             } else {
                 assert!(s > 780.0 && s < 1000.0 && s != rho[phase[i] as usize]);
             }

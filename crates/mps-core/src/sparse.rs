@@ -59,36 +59,26 @@ impl Csr {
 
     /// y = A x.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
-        y.par_iter_mut()
-            .with_min_len(ROWS_PER_TASK)
-            .enumerate()
-            .for_each(|(i, y)| {
-                let (cols, vals) = self.row(i);
-                *y = row_dot(cols, vals, x, 0);
-            });
+        y.par_iter_mut().with_min_len(ROWS_PER_TASK).enumerate().for_each(|(i, y)| {
+            let (cols, vals) = self.row(i);
+            *y = row_dot(cols, vals, x, 0);
+        });
     }
 
     /// r = b - A x.
     pub fn residual(&self, b: &[f64], x: &[f64], r: &mut [f64]) {
-        r.par_iter_mut()
-            .with_min_len(ROWS_PER_TASK)
-            .zip(b)
-            .enumerate()
-            .for_each(|(i, (r, &b))| {
-                let (cols, vals) = self.row(i);
-                *r = b - row_dot(cols, vals, x, 0);
-            });
+        r.par_iter_mut().with_min_len(ROWS_PER_TASK).zip(b).enumerate().for_each(|(i, (r, &b))| {
+            let (cols, vals) = self.row(i);
+            *r = b - row_dot(cols, vals, x, 0);
+        });
     }
 
     /// y += A x.
     pub fn mul_vec_add(&self, x: &[f64], y: &mut [f64]) {
-        y.par_iter_mut()
-            .with_min_len(ROWS_PER_TASK)
-            .enumerate()
-            .for_each(|(i, y)| {
-                let (cols, vals) = self.row(i);
-                *y += row_dot(cols, vals, x, 0);
-            });
+        y.par_iter_mut().with_min_len(ROWS_PER_TASK).enumerate().for_each(|(i, y)| {
+            let (cols, vals) = self.row(i);
+            *y += row_dot(cols, vals, x, 0);
+        });
     }
 
     /// The transpose, by a counting sort of the entries by column; rows of
@@ -114,22 +104,13 @@ impl Csr {
                 fill[j as usize] += 1;
             }
         }
-        Csr {
-            ncols: self.nrows(),
-            row_ptr,
-            col,
-            val,
-        }
+        Csr { ncols: self.nrows(), row_ptr, col, val }
     }
 
     /// The product A B, row by row (Gustavson 1978) with a dense
     /// accumulator per task.
     pub fn mul(&self, b: &Csr) -> Csr {
-        assert_eq!(
-            self.ncols,
-            b.nrows(),
-            "inner dimensions of a sparse product"
-        );
+        assert_eq!(self.ncols, b.nrows(), "inner dimensions of a sparse product");
         Csr::from_rows(
             self.nrows(),
             b.ncols,
@@ -172,8 +153,7 @@ impl Csr {
             .map(|task| {
                 let rows = task * ROWS_PER_TASK..nrows.min((task + 1) * ROWS_PER_TASK);
                 let mut state = scratch();
-                let (mut len, mut col, mut val) =
-                    (Vec::with_capacity(rows.len()), Vec::new(), Vec::new());
+                let (mut len, mut col, mut val) = (Vec::with_capacity(rows.len()), Vec::new(), Vec::new());
                 for i in rows {
                     let start = col.len();
                     row(i, &mut state, &mut col, &mut val);
@@ -184,17 +164,11 @@ impl Csr {
             })
             .collect();
         let nnz = chunks.iter().map(|c| c.1.len()).sum();
-        let mut out = Csr {
-            ncols,
-            row_ptr: Vec::with_capacity(nrows + 1),
-            col: Vec::with_capacity(nnz),
-            val: Vec::with_capacity(nnz),
-        };
+        let mut out = Csr { ncols, row_ptr: Vec::with_capacity(nrows + 1), col: Vec::with_capacity(nnz), val: Vec::with_capacity(nnz) };
         out.row_ptr.push(0);
         for (len, col, val) in chunks {
             for l in len {
-                out.row_ptr
-                    .push(out.row_ptr.last().expect("starts at 0") + l);
+                out.row_ptr.push(out.row_ptr.last().expect("starts at 0") + l);
             }
             out.col.extend_from_slice(&col);
             out.val.extend_from_slice(&val);
@@ -265,18 +239,8 @@ mod tests {
 
     /// A 3 x 4 and a 4 x 2 matrix with a few entries each.
     fn pair() -> (Csr, Csr) {
-        let a = Csr {
-            ncols: 4,
-            row_ptr: vec![0, 2, 3, 5],
-            col: vec![0, 3, 1, 0, 2],
-            val: vec![1.0, 2.0, -1.0, 0.5, 4.0],
-        };
-        let b = Csr {
-            ncols: 2,
-            row_ptr: vec![0, 1, 3, 4, 5],
-            col: vec![1, 0, 1, 0, 1],
-            val: vec![3.0, 1.0, -2.0, 5.0, 7.0],
-        };
+        let a = Csr { ncols: 4, row_ptr: vec![0, 2, 3, 5], col: vec![0, 3, 1, 0, 2], val: vec![1.0, 2.0, -1.0, 0.5, 4.0] };
+        let b = Csr { ncols: 2, row_ptr: vec![0, 1, 3, 4, 5], col: vec![1, 0, 1, 0, 1], val: vec![3.0, 1.0, -2.0, 5.0, 7.0] };
         (a, b)
     }
 
@@ -299,10 +263,7 @@ mod tests {
             }
         }
         for i in 0..ab.nrows() {
-            assert!(
-                ab.row(i).0.windows(2).all(|w| w[0] < w[1]),
-                "row {i} sorted"
-            );
+            assert!(ab.row(i).0.windows(2).all(|w| w[0] < w[1]), "row {i} sorted");
         }
     }
 }

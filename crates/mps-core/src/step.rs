@@ -34,16 +34,13 @@ use crate::collision;
 use crate::error::{Divergence, MpsError};
 use crate::free_surface::{asymmetry, is_free_surface};
 use crate::motion::frame::BodyForce;
-use crate::operators::ReferenceValues;
 use crate::operators::{divergence, number_density, smooth_number_density};
+use crate::operators::ReferenceValues;
 use crate::params::{ProjectionPositions, SimulationParams};
-use crate::particle_shifting;
 use crate::particles::{ParticleKind, Particles};
+use crate::particle_shifting;
 use crate::ppe::{mixed_source, relaxation_source, SurfaceHead};
-use crate::pressure_gradient::{
-    corrected_gradient, interpolated_wall_pressure, modified_gradient, ContactRepulsion,
-    PressureGradientModel,
-};
+use crate::pressure_gradient::{corrected_gradient, interpolated_wall_pressure, modified_gradient, ContactRepulsion, PressureGradientModel};
 use crate::simulation::Simulation;
 use crate::velocity_smoothing::{self, SmoothingScope};
 use crate::viscosity;
@@ -182,21 +179,13 @@ impl Simulation {
             timers.time(StepPhase::Neighbours, || self.refresh_neighbours())?;
         }
         if let Some(smoothing) = self.params.velocity_smoothing {
-            timers.time(StepPhase::Correction, || {
-                self.smooth_velocity(smoothing.epsilon(dt), smoothing.scope)
-            });
+            timers.time(StepPhase::Correction, || self.smooth_velocity(smoothing.epsilon(dt), smoothing.scope));
         }
         if let Some(shifting) = self.params.particle_shifting {
-            timers.time(StepPhase::ParticleShifting, || {
-                self.shift_particles(shifting.coefficient.per_step(dt))
-            });
+            timers.time(StepPhase::ParticleShifting, || self.shift_particles(shifting.coefficient.per_step(dt)));
         }
         self.check_state(0.0)?;
-        Ok(StepInfo {
-            dt,
-            cg_iterations: info.iterations,
-            cg_residual: info.residual,
-        })
+        Ok(StepInfo { dt, cg_iterations: info.iterations, cg_residual: info.residual })
     }
 
     /// Phase 1: rebuilds the neighbour list unless it still holds every pair
@@ -216,23 +205,13 @@ impl Simulation {
 
     /// Builds the neighbour list for the present positions.
     pub(crate) fn build_neighbours(&mut self) {
-        self.neighbours.build(
-            &self.particles.position,
-            self.params.neighbour_radius() * self.refv.spacing,
-        );
+        self.neighbours.build(&self.particles.position, self.params.neighbour_radius() * self.refv.spacing);
     }
 
     /// Phase 1b: fluid densities by eq. (14) where smoothing is on (phase
     /// densities otherwise), and wall densities from the adjacent liquid.
     fn update_density(&mut self) {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            params,
-            phase_density,
-            ..
-        } = self;
+        let Simulation { particles: p, neighbours, refv, params, phase_density, .. } = self;
         let re = refv.re_number_density;
         let smoothing = params.density_smoothing;
         let (position, phase, kind) = (&p.position, &p.phase, &p.kind);
@@ -243,66 +222,28 @@ impl Simulation {
                     smoothing::smoothed_density(i, nbr, position, phase, kind, phase_density, re)
                 }
                 ParticleKind::Fluid => phase_density[phase[i] as usize],
-                _ => smoothing::wall_density(
-                    i,
-                    nbr,
-                    position,
-                    phase,
-                    kind,
-                    phase_density,
-                    re,
-                    phase_density[phase[i] as usize],
-                ),
+                _ => smoothing::wall_density(i, nbr, position, phase, kind, phase_density, re, phase_density[phase[i] as usize]),
             };
         });
     }
 
     /// Phase 1c: the surface-tension acceleration of every fluid particle.
     fn surface_tension(&mut self) {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            params,
-            scratch,
-            ..
-        } = self;
-        let Some(st) = &params.surface_tension else {
-            return;
-        };
-        scratch
-            .surface
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, a)| {
-                *a = if p.kind[i] == ParticleKind::Fluid {
-                    surface_tension::acceleration(
-                        i,
-                        neighbours.of(i),
-                        &p.position,
-                        &p.phase,
-                        &p.density,
-                        &p.kind,
-                        st,
-                        refv.spacing,
-                    )
-                } else {
-                    [0.0; 2]
-                };
-            });
+        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
+        let Some(st) = &params.surface_tension else { return };
+        scratch.surface.par_iter_mut().enumerate().for_each(|(i, a)| {
+            *a = if p.kind[i] == ParticleKind::Fluid {
+                surface_tension::acceleration(i, neighbours.of(i), &p.position, &p.phase, &p.density, &p.kind, st, refv.spacing)
+            } else {
+                [0.0; 2]
+            };
+        });
     }
 
     /// Phase 2: u* = u + dt (F^V / rho + F^S / rho + f_body + f_Coriolis),
     /// and x* = x + dt u* where the projection reads the predicted positions.
     fn predict(&mut self, dt: f64, body: &BodyForce) {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            params,
-            scratch,
-            ..
-        } = self;
+        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
         let surface = params.surface_tension.is_some().then_some(&scratch.surface);
         let viscosity_mean = params.viscosity;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, a)| {
@@ -329,13 +270,10 @@ impl Simulation {
             };
         });
         let delta = &scratch.delta;
-        p.velocity
-            .par_iter_mut()
-            .zip(delta.par_iter())
-            .for_each(|(u, a)| {
-                u[0] += dt * a[0];
-                u[1] += dt * a[1];
-            });
+        p.velocity.par_iter_mut().zip(delta.par_iter()).for_each(|(u, a)| {
+            u[0] += dt * a[0];
+            u[1] += dt * a[1];
+        });
         if params.projection_positions == ProjectionPositions::Predicted {
             advect(&mut p.position, &p.velocity, dt);
         }
@@ -343,83 +281,42 @@ impl Simulation {
 
     /// Phase 3: velocity and position corrections of colliding fluid pairs.
     fn collide(&mut self, dt: f64) {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            params,
-            scratch,
-            ..
-        } = self;
+        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
         let Some(c) = params.collision else { return };
         let distance = c.distance * refv.spacing;
-        scratch
-            .delta
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, du)| {
-                *du = if p.kind[i] == ParticleKind::Fluid {
-                    collision::velocity_change(
-                        i,
-                        neighbours.of(i),
-                        &p.position,
-                        &p.velocity,
-                        &p.density,
-                        &p.kind,
-                        distance,
-                        c.epsilon,
-                    )
-                } else {
-                    [0.0; 2]
-                };
-            });
-        apply_velocity_change(
-            &mut p.velocity,
-            &mut p.position,
-            &scratch.delta,
-            dt,
-            PositionUpdate::before_correction(params.projection_positions),
-        );
+        scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
+            *du = if p.kind[i] == ParticleKind::Fluid {
+                collision::velocity_change(i, neighbours.of(i), &p.position, &p.velocity, &p.density, &p.kind, distance, c.epsilon)
+            } else {
+                [0.0; 2]
+            };
+        });
+        apply_velocity_change(&mut p.velocity, &mut p.position, &scratch.delta, dt, PositionUpdate::before_correction(params.projection_positions));
     }
 
     /// Phase 4: number density at x* (or x^n) for every particle, and the free-surface
     /// flag for the particles that take part in the PPE: eqs. (10)-(12) for
     /// fluid, the density test alone for wall particles of the first type.
     fn detect_free_surface(&mut self) {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            params,
-            ..
-        } = self;
+        let Simulation { particles: p, neighbours, refv, params, .. } = self;
         let re = refv.re_number_density;
         let fs_params = params.free_surface;
-        p.number_density
-            .par_iter_mut()
-            .zip(p.free_surface.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (n, fs))| {
-                let nbr = neighbours.of(i);
-                *n = number_density(i, nbr, &p.position, re);
-                *fs = u8::from(match p.kind[i] {
-                    ParticleKind::Fluid => is_free_surface(
-                        *n,
-                        || asymmetry(i, nbr, &p.position, refv),
-                        refv,
-                        &fs_params,
-                    ),
-                    // Behind a wall particle the dummies fill the kernel by
-                    // construction, so the asymmetry (10) cannot see the water
-                    // line; a wall particle is dry when fluid is missing from
-                    // its support, the density test of Koshizuka & Oka (1996)
-                    // with beta2. Without it the wall particle level with the
-                    // surface row keeps a positive pressure and pushes the
-                    // surface particles off the wall.
-                    ParticleKind::Wall => *n < fs_params.beta2 * refv.n0_number_density,
-                    ParticleKind::DummyWall => false,
-                });
+        p.number_density.par_iter_mut().zip(p.free_surface.par_iter_mut()).enumerate().for_each(|(i, (n, fs))| {
+            let nbr = neighbours.of(i);
+            *n = number_density(i, nbr, &p.position, re);
+            *fs = u8::from(match p.kind[i] {
+                ParticleKind::Fluid => is_free_surface(*n, || asymmetry(i, nbr, &p.position, refv), refv, &fs_params),
+                // Behind a wall particle the dummies fill the kernel by
+                // construction, so the asymmetry (10) cannot see the water
+                // line; a wall particle is dry when fluid is missing from
+                // its support, the density test of Koshizuka & Oka (1996)
+                // with beta2. Without it the wall particle level with the
+                // surface row keeps a positive pressure and pushes the
+                // surface particles off the wall.
+                ParticleKind::Wall => *n < fs_params.beta2 * refv.n0_number_density,
+                ParticleKind::DummyWall => false,
             });
+        });
     }
 
     /// Phase 4b: sigma kappa at every free-surface fluid particle, sigma its
@@ -427,83 +324,42 @@ impl Simulation {
     /// edge there from the normals of its free-surface neighbours
     /// ([`surface_tension::free_surface_curvature`]); zero elsewhere.
     fn capillary_pressure(&mut self) {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            params,
-            scratch,
-            ..
-        } = self;
-        let Some(st) = &params.surface_tension else {
-            return;
-        };
-        let Some(sigma) = &st.free_surface_tension else {
-            return;
-        };
-        let on_surface = |i: usize| {
-            p.kind[i] == ParticleKind::Fluid
-                && p.free_surface[i] != 0
-                && sigma[p.phase[i] as usize] > 0.0
-        };
-        scratch
-            .surface_normal
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, n)| {
-                *n = if on_surface(i) {
-                    surface_tension::free_surface_normal(
-                        i,
-                        neighbours.of(i),
-                        &p.position,
-                        &p.kind,
-                        st,
-                        refv.spacing,
-                    )
-                } else {
-                    [0.0; 2]
-                };
-            });
-        let (normal, depth) = (
-            &scratch.surface_normal,
-            params.ppe.free_surface_depth * refv.spacing,
-        );
-        scratch
-            .capillary
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, pc)| {
-                *pc = if on_surface(i) {
-                    let kappa = surface_tension::free_surface_curvature(
-                        i,
-                        neighbours.of(i),
-                        &p.position,
-                        &p.kind,
-                        &p.free_surface,
-                        normal,
-                        st,
-                        refv.spacing,
-                        depth,
-                    );
-                    sigma[p.phase[i] as usize] * kappa
-                } else {
-                    0.0
-                };
-            });
+        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
+        let Some(st) = &params.surface_tension else { return };
+        let Some(sigma) = &st.free_surface_tension else { return };
+        let on_surface = |i: usize| p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0 && sigma[p.phase[i] as usize] > 0.0;
+        scratch.surface_normal.par_iter_mut().enumerate().for_each(|(i, n)| {
+            *n = if on_surface(i) {
+                surface_tension::free_surface_normal(i, neighbours.of(i), &p.position, &p.kind, st, refv.spacing)
+            } else {
+                [0.0; 2]
+            };
+        });
+        let (normal, depth) = (&scratch.surface_normal, params.ppe.free_surface_depth * refv.spacing);
+        scratch.capillary.par_iter_mut().enumerate().for_each(|(i, pc)| {
+            *pc = if on_surface(i) {
+                let kappa = surface_tension::free_surface_curvature(
+                    i,
+                    neighbours.of(i),
+                    &p.position,
+                    &p.kind,
+                    &p.free_surface,
+                    normal,
+                    st,
+                    refv.spacing,
+                    depth,
+                );
+                sigma[p.phase[i] as usize] * kappa
+            } else {
+                0.0
+            };
+        });
     }
 
     /// Phase 5a: the source term (9) and the PPE matrix.
     fn assemble_pressure(&mut self, dt: f64, body: &BodyForce) {
         let head_gradient = self.surface_head_gradient();
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            params,
-            scratch,
-            ppe,
-            ..
-        } = self;
+        let Simulation { particles: p, neighbours, refv, params, scratch, ppe, .. } = self;
         let (gamma, relaxation) = (params.ppe.gamma, params.ppe.density_relaxation_time);
         let n0 = refv.n0_number_density;
         // The divergence sees the walls moving with u_wall + dt f: the body
@@ -522,46 +378,24 @@ impl Simulation {
             };
         });
         let projected = &scratch.delta;
-        scratch
-            .source
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, s)| {
-                *s = if p.kind[i] == ParticleKind::DummyWall || p.free_surface[i] != 0 {
-                    0.0
-                } else {
-                    let div = divergence(i, neighbours.of(i), &p.position, projected, refv);
-                    let mixed = mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0);
-                    match relaxation {
-                        Some(tau) => {
-                            let n = smooth_number_density(
-                                i,
-                                neighbours.of(i),
-                                &p.position,
-                                refv.re_laplacian,
-                            );
-                            mixed + relaxation_source(tau, p.density[i], dt, n, refv.n0_smooth)
-                        }
-                        None => mixed,
+        scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
+            *s = if p.kind[i] == ParticleKind::DummyWall || p.free_surface[i] != 0 {
+                0.0
+            } else {
+                let div = divergence(i, neighbours.of(i), &p.position, projected, refv);
+                let mixed = mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0);
+                match relaxation {
+                    Some(tau) => {
+                        let n = smooth_number_density(i, neighbours.of(i), &p.position, refv.re_laplacian);
+                        mixed + relaxation_source(tau, p.density[i], dt, n, refv.n0_smooth)
                     }
-                };
-            });
+                    None => mixed,
+                }
+            };
+        });
         let capillary = (!scratch.capillary.is_empty()).then_some(&scratch.capillary[..]);
         let head_gradient = head_gradient.then_some(&scratch.head_gradient[..]);
-        ppe.assemble(
-            &p.position,
-            neighbours,
-            &p.kind,
-            &p.free_surface,
-            &scratch.source,
-            &p.density,
-            body,
-            refv,
-            params.ppe.free_surface_depth,
-            params.ppe.density_weighting,
-            capillary,
-            head_gradient,
-        );
+        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, body, refv, params.ppe.free_surface_depth, params.ppe.density_weighting, capillary, head_gradient);
     }
 
     /// For [`SurfaceHead::PressureGradient`] after the first step: the
@@ -571,45 +405,21 @@ impl Simulation {
     /// `scratch.head_gradient`; whether it was filled. On the first step the
     /// liquid starts at rest and its head is the body force's.
     fn surface_head_gradient(&mut self) -> bool {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            params,
-            scratch,
-            steps,
-            ..
-        } = self;
+        let Simulation { particles: p, neighbours, refv, params, scratch, steps, .. } = self;
         if params.ppe.free_surface_head != SurfaceHead::PressureGradient || *steps == 0 {
             return false;
         }
-        let consistent = ContactRepulsion {
-            stiffness: 0.0,
-            ..ContactRepulsion::default()
-        };
+        let consistent = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
         let weighting = params.ppe.density_weighting;
-        scratch
-            .head_gradient
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, g)| {
-                *g = if p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0 {
-                    let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
-                    let v = corrected_gradient(
-                        i,
-                        neighbours.of(i),
-                        &p.position,
-                        &p.pressure,
-                        pair,
-                        refv,
-                        &consistent,
-                        [0.0; 2],
-                    );
-                    v[0].hypot(v[1])
-                } else {
-                    0.0
-                };
-            });
+        scratch.head_gradient.par_iter_mut().enumerate().for_each(|(i, g)| {
+            *g = if p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0 {
+                let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
+                let v = corrected_gradient(i, neighbours.of(i), &p.position, &p.pressure, pair, refv, &consistent, [0.0; 2]);
+                v[0].hypot(v[1])
+            } else {
+                0.0
+            };
+        });
         true
     }
 
@@ -618,42 +428,16 @@ impl Simulation {
     fn solve_pressure(&mut self, body: &BodyForce) -> Result<crate::ppe::PpeInfo, Divergence> {
         let info = self
             .ppe
-            .solve(
-                &mut self.particles.pressure,
-                &self.particles.kind,
-                &self.params.ppe,
-            )
-            .map_err(|f| Divergence::PressureSolve {
-                iterations: f.iterations,
-                residual: f.residual,
-            })?;
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            scratch,
-            ..
-        } = self;
-        scratch
-            .source
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, s)| {
-                *s = if p.kind[i] == ParticleKind::DummyWall {
-                    interpolated_wall_pressure(
-                        i,
-                        neighbours.of(i),
-                        &p.position,
-                        &p.pressure,
-                        &p.density,
-                        &p.kind,
-                        body,
-                        refv,
-                    )
-                } else {
-                    p.pressure[i]
-                };
-            });
+            .solve(&mut self.particles.pressure, &self.particles.kind, &self.params.ppe)
+            .map_err(|f| Divergence::PressureSolve { iterations: f.iterations, residual: f.residual })?;
+        let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
+        scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
+            *s = if p.kind[i] == ParticleKind::DummyWall {
+                interpolated_wall_pressure(i, neighbours.of(i), &p.position, &p.pressure, &p.density, &p.kind, body, refv)
+            } else {
+                p.pressure[i]
+            };
+        });
         p.pressure.copy_from_slice(&scratch.source);
         self.record_solve(info.iterations, info.residual);
         Ok(info)
@@ -664,33 +448,16 @@ impl Simulation {
     /// PPE, and the matching position correction from x*, or x = x^n + dt u
     /// where the projection read the step's start.
     fn correct(&mut self, dt: f64, body: &BodyForce) {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            params,
-            scratch,
-            ..
-        } = self;
-        scratch
-            .delta
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, du)| {
-                *du = if p.kind[i] == ParticleKind::Fluid {
-                    let g = pressure_gradient_at(i, p, neighbours.of(i), refv, params, body);
-                    [-dt * g[0] / p.density[i], -dt * g[1] / p.density[i]]
-                } else {
-                    [0.0; 2]
-                };
-            });
-        apply_velocity_change(
-            &mut p.velocity,
-            &mut p.position,
-            &scratch.delta,
-            dt,
-            PositionUpdate::of_correction(params.projection_positions),
-        );
+        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
+        scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
+            *du = if p.kind[i] == ParticleKind::Fluid {
+                let g = pressure_gradient_at(i, p, neighbours.of(i), refv, params, body);
+                [-dt * g[0] / p.density[i], -dt * g[1] / p.density[i]]
+            } else {
+                [0.0; 2]
+            };
+        });
+        apply_velocity_change(&mut p.velocity, &mut p.position, &scratch.delta, dt, PositionUpdate::of_correction(params.projection_positions));
     }
 
     /// The largest acceleration of a fluid particle in the present state, m/s^2:
@@ -710,14 +477,7 @@ impl Simulation {
             .filter(|&i| p.kind[i] == ParticleKind::Fluid)
             .map(|i| {
                 let f = body.at(p.position[i]);
-                let g = pressure_gradient_at(
-                    i,
-                    p,
-                    self.neighbours.of(i),
-                    &self.refv,
-                    &self.params,
-                    &body,
-                );
+                let g = pressure_gradient_at(i, p, self.neighbours.of(i), &self.refv, &self.params, &body);
                 let a = [f[0] - g[0] / p.density[i], f[1] - g[1] / p.density[i]];
                 f[0].hypot(f[1]).max(a[0].hypot(a[1]))
             })
@@ -729,119 +489,65 @@ impl Simulation {
     /// the step are final. All changes come from the corrected velocities
     /// before any is applied, so the result does not depend on particle order.
     fn smooth_velocity(&mut self, epsilon: f64, scope: SmoothingScope) {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            scratch,
-            ..
-        } = self;
+        let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
         let (re, n0) = (refv.re_number_density, refv.n0_number_density);
         let surface_only = scope == SmoothingScope::FreeSurface;
-        scratch
-            .delta
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, du)| {
-                *du = if p.kind[i] == ParticleKind::Fluid
-                    && (!surface_only || p.free_surface[i] != 0)
-                {
-                    velocity_smoothing::velocity_change(
-                        i,
-                        neighbours.of(i),
-                        &p.position,
-                        &p.velocity,
-                        &p.density,
-                        &p.kind,
-                        re,
-                        n0,
-                        epsilon,
-                    )
-                } else {
-                    [0.0; 2]
-                };
-            });
-        p.velocity
-            .par_iter_mut()
-            .zip(scratch.delta.par_iter())
-            .for_each(|(u, du)| {
-                u[0] += du[0];
-                u[1] += du[1];
-            });
+        scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
+            *du = if p.kind[i] == ParticleKind::Fluid && (!surface_only || p.free_surface[i] != 0) {
+                velocity_smoothing::velocity_change(
+                    i,
+                    neighbours.of(i),
+                    &p.position,
+                    &p.velocity,
+                    &p.density,
+                    &p.kind,
+                    re,
+                    n0,
+                    epsilon,
+                )
+            } else {
+                [0.0; 2]
+            };
+        });
+        p.velocity.par_iter_mut().zip(scratch.delta.par_iter()).for_each(|(u, du)| {
+            u[0] += du[0];
+            u[1] += du[1];
+        });
     }
 
     /// Phase 7: every fluid particle moves down the concentration gradient
     /// by the step's `coefficient` A (in l0^2),
     /// all shifts computed from the positions before any is applied.
     fn shift_particles(&mut self, coefficient: f64) {
-        let Simulation {
-            particles: p,
-            neighbours,
-            refv,
-            scratch,
-            ..
-        } = self;
-        scratch
-            .concentration
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, c)| {
-                *c = if p.kind[i] == ParticleKind::Fluid {
-                    particle_shifting::concentration(
-                        i,
-                        neighbours.of(i),
-                        &p.position,
-                        &p.phase,
-                        &p.kind,
-                        &p.free_surface,
-                        refv,
-                    )
-                } else {
-                    particle_shifting::Concentration::default()
-                };
-            });
+        let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
+        scratch.concentration.par_iter_mut().enumerate().for_each(|(i, c)| {
+            *c = if p.kind[i] == ParticleKind::Fluid {
+                particle_shifting::concentration(i, neighbours.of(i), &p.position, &p.phase, &p.kind, &p.free_surface, refv)
+            } else {
+                particle_shifting::Concentration::default()
+            };
+        });
         let concentration = &scratch.concentration;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, s)| {
             *s = if p.kind[i] == ParticleKind::Fluid {
-                particle_shifting::shift(
-                    i,
-                    neighbours.of(i),
-                    &p.position,
-                    &p.kind,
-                    &p.free_surface,
-                    concentration,
-                    refv,
-                    coefficient,
-                )
+                particle_shifting::shift(i, neighbours.of(i), &p.position, &p.kind, &p.free_surface, concentration, refv, coefficient)
             } else {
                 [0.0; 2]
             };
         });
-        p.position
-            .par_iter_mut()
-            .zip(scratch.delta.par_iter())
-            .for_each(|(x, s)| {
-                x[0] += s[0];
-                x[1] += s[1];
-            });
+        p.position.par_iter_mut().zip(scratch.delta.par_iter()).for_each(|(x, s)| {
+            x[0] += s[0];
+            x[1] += s[1];
+        });
     }
 
     /// Fails on a non-finite state or a fluid particle outside the domain
     /// widened by `margin`, m.
     fn check_state(&mut self, margin: f64) -> Result<(), Divergence> {
         let p = &self.particles;
-        let d = [
-            self.domain[0] - margin,
-            self.domain[1] + margin,
-            self.domain[2] - margin,
-            self.domain[3] + margin,
-        ];
+        let d = [self.domain[0] - margin, self.domain[1] + margin, self.domain[2] - margin, self.domain[3] + margin];
         let bad_value = (0..p.len()).find(|&i| {
-            !(p.position[i]
-                .iter()
-                .chain(&p.velocity[i])
-                .all(|v| v.is_finite())
-                && p.pressure[i].is_finite())
+            !(p.position[i].iter().chain(&p.velocity[i]).all(|v| v.is_finite()) && p.pressure[i].is_finite())
         });
         if let Some(i) = bad_value {
             self.scratch.offender = Some(i);
@@ -849,8 +555,7 @@ impl Simulation {
         }
         let outside = (0..p.len()).find(|&i| {
             let x = p.position[i];
-            p.kind[i] == ParticleKind::Fluid
-                && !(x[0] >= d[0] && x[0] <= d[1] && x[1] >= d[2] && x[1] <= d[3])
+            p.kind[i] == ParticleKind::Fluid && !(x[0] >= d[0] && x[0] <= d[1] && x[1] >= d[2] && x[1] <= d[3])
         });
         if let Some(i) = outside {
             self.scratch.offender = Some(i);
@@ -862,20 +567,11 @@ impl Simulation {
 
 /// grad(p) at fluid particle `i` by the case's gradient model (eq. 13 or the
 /// corrected gradient) with the density weighting of the PPE.
-fn pressure_gradient_at(
-    i: usize,
-    p: &Particles,
-    nbr: &[u32],
-    refv: &ReferenceValues,
-    params: &SimulationParams,
-    body: &BodyForce,
-) -> [f64; 2] {
+fn pressure_gradient_at(i: usize, p: &Particles, nbr: &[u32], refv: &ReferenceValues, params: &SimulationParams, body: &BodyForce) -> [f64; 2] {
     let weighting = params.ppe.density_weighting;
     let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
     match &params.pressure_gradient {
-        PressureGradientModel::Modified => {
-            modified_gradient(i, nbr, &p.position, &p.pressure, pair, refv)
-        }
+        PressureGradientModel::Modified => modified_gradient(i, nbr, &p.position, &p.pressure, pair, refv),
         PressureGradientModel::Corrected(contact) => {
             // The hydrostatic gradient rho_i f matters only where the repulsion sheds part of the head.
             let head = if contact.head < 1.0 {
@@ -921,40 +617,27 @@ impl PositionUpdate {
 
 /// x += dt u for every particle.
 fn advect(position: &mut [[f64; 2]], velocity: &[[f64; 2]], dt: f64) {
-    position
-        .par_iter_mut()
-        .zip(velocity.par_iter())
-        .for_each(|(x, u)| {
-            x[0] += dt * u[0];
-            x[1] += dt * u[1];
-        });
+    position.par_iter_mut().zip(velocity.par_iter()).for_each(|(x, u)| {
+        x[0] += dt * u[0];
+        x[1] += dt * u[1];
+    });
 }
 
 /// u += du for every particle, and its position moved as `update` says.
-fn apply_velocity_change(
-    velocity: &mut [[f64; 2]],
-    position: &mut [[f64; 2]],
-    delta: &[[f64; 2]],
-    dt: f64,
-    update: PositionUpdate,
-) {
-    velocity
-        .par_iter_mut()
-        .zip(position.par_iter_mut())
-        .zip(delta.par_iter())
-        .for_each(|((u, x), du)| {
-            u[0] += du[0];
-            u[1] += du[1];
-            match update {
-                PositionUpdate::WithChange => {
-                    x[0] += dt * du[0];
-                    x[1] += dt * du[1];
-                }
-                PositionUpdate::Deferred => {}
-                PositionUpdate::Final => {
-                    x[0] += dt * u[0];
-                    x[1] += dt * u[1];
-                }
+fn apply_velocity_change(velocity: &mut [[f64; 2]], position: &mut [[f64; 2]], delta: &[[f64; 2]], dt: f64, update: PositionUpdate) {
+    velocity.par_iter_mut().zip(position.par_iter_mut()).zip(delta.par_iter()).for_each(|((u, x), du)| {
+        u[0] += du[0];
+        u[1] += du[1];
+        match update {
+            PositionUpdate::WithChange => {
+                x[0] += dt * du[0];
+                x[1] += dt * du[1];
             }
-        });
+            PositionUpdate::Deferred => {}
+            PositionUpdate::Final => {
+                x[0] += dt * u[0];
+                x[1] += dt * u[1];
+            }
+        }
+    });
 }

@@ -7,7 +7,7 @@
 //! eq. (22) from the liquid's own smoothed particle distribution (see
 //! [`free_surface_curvature`]).
 
-use crate::particles::ParticleKind;
+use crate::particles::{ParticleKind, Phase};
 
 /// Parameters of the surface-tension model.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,19 +38,12 @@ impl SurfaceTensionParams {
     /// against air, rho_ab the pair's mean density (half the phase's against
     /// air), m^3/s^2: what the capillary limit of the time step reads
     /// ([`crate::timestep::CAPILLARY_NUMBER`]).
-    pub fn tension_per_density_max(&self, phases: &[crate::particles::Phase]) -> f64 {
-        let density = |a: usize| phases.get(a).map_or(f64::INFINITY, |p| p.density);
+    pub fn tension_per_density_max(&self, phases: &[Phase]) -> f64 {
+        let mean_density = |a: usize, b: Option<usize>| 0.5 * (phases[a].density + b.map_or(0.0, |b| phases[b].density));
         let pairs = (0..self.phases)
             .flat_map(|a| (0..self.phases).map(move |b| (a, b)))
-            .map(|(a, b)| {
-                self.pair_tension[a * self.phases + b] / (0.5 * (density(a) + density(b)))
-            });
-        let air = self
-            .free_surface_tension
-            .iter()
-            .flatten()
-            .enumerate()
-            .map(|(a, sigma)| sigma / (0.5 * density(a)));
+            .map(|(a, b)| self.pair_tension[a * self.phases + b] / mean_density(a, Some(b)));
+        let air = self.free_surface_tension.iter().flatten().enumerate().map(|(a, sigma)| sigma / mean_density(a, None));
         pairs.chain(air).fold(0.0, f64::max)
     }
 }
@@ -67,14 +60,7 @@ fn gaussian(r2: f64, rs2: f64) -> f64 {
 /// [G, G_x, G_y, G_xx, G_xy, G_yy].
 #[inline]
 fn gaussian_derivatives(dx: f64, dy: f64, g: f64, c: f64) -> [f64; 6] {
-    [
-        g,
-        -c * dx * g,
-        -c * dy * g,
-        (c * c * dx * dx - c) * g,
-        c * c * dx * dy * g,
-        (c * c * dy * dy - c) * g,
-    ]
+    [g, -c * dx * g, -c * dy * g, (c * c * dx * dx - c) * g, c * c * dx * dy * g, (c * c * dy * dy - c) * g]
 }
 
 /// The same at r_j = r_i: the particle's own term of the sums.
@@ -178,14 +164,7 @@ pub fn acceleration(
 /// no particles, so the colour of eq. (19) cannot be a quotient here); zero
 /// where that gradient vanishes.
 #[inline]
-pub fn free_surface_normal(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    kind: &[ParticleKind],
-    params: &SurfaceTensionParams,
-    spacing: f64,
-) -> [f64; 2] {
+pub fn free_surface_normal(i: usize, nbr: &[u32], position: &[[f64; 2]], kind: &[ParticleKind], params: &SurfaceTensionParams, spacing: f64) -> [f64; 2] {
     let rs2 = (params.radius * spacing).powi(2);
     let c = 18.0 / rs2;
     let p = position[i];
@@ -272,11 +251,7 @@ pub fn free_surface_curvature(
     }
     let kappa = turn / spread;
     let edge = 1.0 + kappa * depth;
-    let kappa = if edge > 0.0 {
-        kappa / edge
-    } else {
-        f64::NEG_INFINITY
-    };
+    let kappa = if edge > 0.0 { kappa / edge } else { f64::NEG_INFINITY };
     kappa.clamp(-1.0 / spacing, 1.0 / spacing)
 }
 
@@ -309,12 +284,7 @@ mod tests {
         let n = pos.len();
         let density = vec![1000.0; n];
         let kind = vec![ParticleKind::Fluid; n];
-        let params = SurfaceTensionParams {
-            radius: 3.1,
-            pair_tension: vec![0.0, sigma, sigma, 0.0],
-            phases: 2,
-            free_surface_tension: None,
-        };
+        let params = SurfaceTensionParams { radius: 3.1, pair_tension: vec![0.0, sigma, sigma, 0.0], phases: 2, free_surface_tension: None };
         let rs = 3.1 * l0;
         let mut total = [0.0; 2];
         for k in 0..n {
@@ -323,21 +293,14 @@ mod tests {
                 continue;
             }
             let nbr: Vec<u32> = (0..n as u32)
-                .filter(|&j| {
-                    j as usize != k
-                        && (pos[j as usize][0] - p[0]).hypot(pos[j as usize][1] - p[1]) < rs
-                })
+                .filter(|&j| j as usize != k && (pos[j as usize][0] - p[0]).hypot(pos[j as usize][1] - p[1]) < rs)
                 .collect();
             let a = acceleration(k, &nbr, &pos, &phase, &density, &kind, &params, l0);
             total[0] += a[0] * density[k] * l0 * l0;
             total[1] += a[1] * density[k] * l0 * l0;
         }
         let expected = -2.0 * sigma;
-        assert!(
-            (total[0] - expected).abs() < 0.1 * expected.abs(),
-            "F_x = {} N/m against {expected}",
-            total[0]
-        );
+        assert!((total[0] - expected).abs() < 0.1 * expected.abs(), "F_x = {} N/m against {expected}", total[0]);
         assert!(total[1].abs() < 0.01 * expected.abs());
     }
 
@@ -360,24 +323,13 @@ mod tests {
             stagger += 0.5;
         }
         let near = |k: usize| -> Vec<u32> {
-            (0..pos.len() as u32)
-                .filter(|&j| {
-                    j as usize != k
-                        && (pos[j as usize][0] - pos[k][0]).hypot(pos[j as usize][1] - pos[k][1])
-                            < rs
-                })
-                .collect()
+            (0..pos.len() as u32).filter(|&j| j as usize != k && (pos[j as usize][0] - pos[k][0]).hypot(pos[j as usize][1] - pos[k][1]) < rs).collect()
         };
         (0..pos.len()).map(|k| (pos[k], near(k))).collect()
     }
 
     fn free_params() -> SurfaceTensionParams {
-        SurfaceTensionParams {
-            radius: 3.1,
-            pair_tension: vec![0.0],
-            phases: 1,
-            free_surface_tension: Some(vec![0.05]),
-        }
+        SurfaceTensionParams { radius: 3.1, pair_tension: vec![0.0], phases: 1, free_surface_tension: Some(vec![0.05]) }
     }
 
     #[test]
@@ -391,43 +343,14 @@ mod tests {
             let drop = free_drop(radius, l0, 3.1 * l0);
             let pos: Vec<[f64; 2]> = drop.iter().map(|(x, _)| *x).collect();
             let kind = vec![ParticleKind::Fluid; pos.len()];
-            let surface: Vec<u8> = pos
-                .iter()
-                .map(|x| u8::from(x[0].hypot(x[1]) > radius - l0))
-                .collect();
-            let normal: Vec<[f64; 2]> = (0..pos.len())
-                .map(|k| free_surface_normal(k, &drop[k].1, &pos, &kind, &params, l0))
-                .collect();
+            let surface: Vec<u8> = pos.iter().map(|x| u8::from(x[0].hypot(x[1]) > radius - l0)).collect();
+            let normal: Vec<[f64; 2]> = (0..pos.len()).map(|k| free_surface_normal(k, &drop[k].1, &pos, &kind, &params, l0)).collect();
             let edge: Vec<usize> = (0..pos.len()).filter(|&k| surface[k] != 0).collect();
-            let kappa: Vec<f64> = edge
-                .iter()
-                .map(|&k| {
-                    free_surface_curvature(
-                        k,
-                        &drop[k].1,
-                        &pos,
-                        &kind,
-                        &surface,
-                        &normal,
-                        &params,
-                        l0,
-                        0.5 * l0,
-                    )
-                })
-                .collect();
+            let kappa: Vec<f64> =
+                edge.iter().map(|&k| free_surface_curvature(k, &drop[k].1, &pos, &kind, &surface, &normal, &params, l0, 0.5 * l0)).collect();
             let mean = kappa.iter().sum::<f64>() / kappa.len() as f64;
-            assert!(
-                (mean * radius - 1.0).abs() < 0.01,
-                "R/l0 = {}: mean kappa R = {}",
-                radius / l0,
-                mean * radius
-            );
-            assert!(
-                kappa
-                    .iter()
-                    .all(|&k| (k * radius - mean * radius).abs() < 0.01),
-                "uniform along the edge"
-            );
+            assert!((mean * radius - 1.0).abs() < 0.01, "R/l0 = {}: mean kappa R = {}", radius / l0, mean * radius);
+            assert!(kappa.iter().all(|&k| (k * radius - mean * radius).abs() < 0.01), "uniform along the edge");
         }
     }
 
@@ -437,39 +360,17 @@ mod tests {
         let l0 = 0.001;
         // A block 21 wide and 8 deep, its top row at y = 0; the far left
         // column a wall.
-        let pos: Vec<[f64; 2]> = (0..21 * 8)
-            .map(|k| [(k % 21) as f64 * l0, -((k / 21) as f64) * l0])
-            .collect();
+        let pos: Vec<[f64; 2]> = (0..21 * 8).map(|k| [(k % 21) as f64 * l0, -((k / 21) as f64) * l0]).collect();
         let mut kind = vec![ParticleKind::Fluid; pos.len()];
         for k in (0..pos.len()).step_by(21) {
             kind[k] = ParticleKind::Wall;
         }
         let near = |k: usize| -> Vec<u32> {
-            (0..pos.len() as u32)
-                .filter(|&j| {
-                    j as usize != k
-                        && (pos[j as usize][0] - pos[k][0]).hypot(pos[j as usize][1] - pos[k][1])
-                            < 3.1 * l0
-                })
-                .collect()
+            (0..pos.len() as u32).filter(|&j| j as usize != k && (pos[j as usize][0] - pos[k][0]).hypot(pos[j as usize][1] - pos[k][1]) < 3.1 * l0).collect()
         };
         let surface: Vec<u8> = (0..pos.len()).map(|k| u8::from(k < 21)).collect();
-        let normal: Vec<[f64; 2]> = (0..pos.len())
-            .map(|k| free_surface_normal(k, &near(k), &pos, &kind, &params, l0))
-            .collect();
-        let kappa = |k: usize| {
-            free_surface_curvature(
-                k,
-                &near(k),
-                &pos,
-                &kind,
-                &surface,
-                &normal,
-                &params,
-                l0,
-                0.5 * l0,
-            )
-        };
+        let normal: Vec<[f64; 2]> = (0..pos.len()).map(|k| free_surface_normal(k, &near(k), &pos, &kind, &params, l0)).collect();
+        let kappa = |k: usize| free_surface_curvature(k, &near(k), &pos, &kind, &surface, &normal, &params, l0, 0.5 * l0);
         let (middle, beside_wall) = (10, 2);
         assert!(kappa(middle).abs() < 1e-9, "{}", kappa(middle));
         assert_eq!(kappa(beside_wall), 0.0);

@@ -66,10 +66,7 @@ impl VelocitySmoothing {
 
 impl Default for VelocitySmoothing {
     fn default() -> Self {
-        Self {
-            strength: Strength::PerStep(0.2),
-            scope: SmoothingScope::FreeSurface,
-        }
+        Self { strength: Strength::PerStep(0.2), scope: SmoothingScope::FreeSurface }
     }
 }
 

@@ -57,11 +57,7 @@ pub fn acceleration(
         let q = position[j];
         let w = weight_between(p, q, re);
         if w > 0.0 {
-            let mu = if kind[j] == ParticleKind::Fluid {
-                mean.pair(mu_i, viscosity[j])
-            } else {
-                mu_i
-            };
+            let mu = if kind[j] == ParticleKind::Fluid { mean.pair(mu_i, viscosity[j]) } else { mu_i };
             a[0] += mu * (velocity[j][0] - u[0]) * w;
             a[1] += mu * (velocity[j][1] - u[1]) * w;
         }

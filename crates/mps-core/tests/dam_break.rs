@@ -12,50 +12,18 @@ const G: f64 = 9.81;
 const A: f64 = 0.146;
 
 /// (T, x/a) read from Martin & Moyce (1952), fig. 2, n^2 = 2 column.
-const MARTIN_MOYCE: [(f64, f64); 8] = [
-    (1.19, 1.44),
-    (1.43, 1.67),
-    (1.63, 1.89),
-    (1.83, 2.11),
-    (1.98, 2.33),
-    (2.20, 2.56),
-    (2.32, 2.78),
-    (2.51, 3.00),
-];
+const MARTIN_MOYCE: [(f64, f64); 8] =
+    [(1.19, 1.44), (1.43, 1.67), (1.63, 1.89), (1.83, 2.11), (1.98, 2.33), (2.20, 2.56), (2.32, 2.78), (2.51, 3.00)];
 
 fn collapsing_column(spacing: f64) -> Simulation {
-    let tank = Tank {
-        length: 4.0 * A,
-        height: 3.0 * A,
-        baffles: vec![],
-    };
+    let tank = Tank { length: 4.0 * A, height: 3.0 * A, baffles: vec![] };
     let params = SimulationParams::default();
     let layers = params.radii.max().ceil() as usize;
-    let built = tank.particles(
-        spacing,
-        layers,
-        &[FluidRegion::rectangle([0.0, A], [0.0, 2.0 * A], 0)],
-    );
+    let built = tank.particles(spacing, layers, &[FluidRegion::rectangle([0.0, A], [0.0, 2.0 * A], 0)]);
     let n = built.position.len();
-    let phases = vec![Phase {
-        density: 1000.0,
-        viscosity: 1.0e-3,
-    }];
-    let particles = Particles::new(
-        built.position,
-        vec![[0.0; 2]; n],
-        built.kind,
-        built.phase,
-        &phases,
-    );
-    Simulation::new(
-        particles,
-        phases,
-        spacing,
-        params,
-        [0.0, 4.0 * A, 0.0, 3.0 * A],
-    )
-    .expect("valid scene")
+    let phases = vec![Phase { density: 1000.0, viscosity: 1.0e-3 }];
+    let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);
+    Simulation::new(particles, phases, spacing, params, [0.0, 4.0 * A, 0.0, 3.0 * A]).expect("valid scene")
 }
 
 /// Largest x of the fluid particles within two spacings of the bottom that
@@ -63,23 +31,10 @@ fn collapsing_column(spacing: f64) -> Simulation {
 /// spray, not the surge; the rule of the Python `front` probe), m.
 fn front(sim: &Simulation, spacing: f64) -> f64 {
     let p = sim.particles();
-    let fluid: Vec<[f64; 2]> = (0..p.len())
-        .filter(|&i| p.kind[i] == ParticleKind::Fluid)
-        .map(|i| p.position[i])
-        .collect();
+    let fluid: Vec<[f64; 2]> = (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).map(|i| p.position[i]).collect();
     let reach = 1.5 * spacing;
-    let in_contact = |q: &[f64; 2]| {
-        fluid
-            .iter()
-            .filter(|o| (o[0] - q[0]).hypot(o[1] - q[1]) < reach)
-            .count()
-            > 1
-    };
-    fluid
-        .iter()
-        .filter(|q| q[1] < 2.0 * spacing && in_contact(q))
-        .map(|q| q[0])
-        .fold(0.0, f64::max)
+    let in_contact = |q: &[f64; 2]| fluid.iter().filter(|o| (o[0] - q[0]).hypot(o[1] - q[1]) < reach).count() > 1;
+    fluid.iter().filter(|q| q[1] < 2.0 * spacing && in_contact(q)).map(|q| q[0]).fold(0.0, f64::max)
 }
 
 /// x/a at each time of the table, from one run at the coarse spacing a / 20.
@@ -90,13 +45,9 @@ fn fronts() -> Vec<(f64, f64, f64)> {
     MARTIN_MOYCE
         .iter()
         .map(|&(t_star, expected)| {
-            sim.advance(Advance::Until(time_of(t_star)))
-                .expect("stable");
+            sim.advance(Advance::Until(time_of(t_star))).expect("stable");
             let z = front(&sim, spacing) / A;
-            eprintln!(
-                "T {t_star:.2}: x/a {z:.3}, Martin & Moyce {expected:.2}, error {:+.1} %",
-                100.0 * (z / expected - 1.0)
-            );
+            eprintln!("T {t_star:.2}: x/a {z:.3}, Martin & Moyce {expected:.2}, error {:+.1} %", 100.0 * (z / expected - 1.0));
             (t_star, z, expected)
         })
         .collect()
@@ -105,13 +56,9 @@ fn fronts() -> Vec<(f64, f64, f64)> {
 /// Least-squares slope of z against T.
 fn slope(points: impl Iterator<Item = (f64, f64)> + Clone) -> f64 {
     let n = points.clone().count() as f64;
-    let (st, sz) = points
-        .clone()
-        .fold((0.0, 0.0), |(a, b), (t, z)| (a + t, b + z));
+    let (st, sz) = points.clone().fold((0.0, 0.0), |(a, b), (t, z)| (a + t, b + z));
     let (mt, mz) = (st / n, sz / n);
-    let (num, den) = points.fold((0.0, 0.0), |(a, b), (t, z)| {
-        (a + (t - mt) * (z - mz), b + (t - mt).powi(2))
-    });
+    let (num, den) = points.fold((0.0, 0.0), |(a, b), (t, z)| (a + (t - mt) * (z - mz), b + (t - mt).powi(2)));
     num / den
 }
 
@@ -128,15 +75,8 @@ fn surge_front_speed_follows_martin_and_moyce() {
     let simulated = slope(fronts.iter().map(|&(t, z, _)| (t, z)));
     let measured = slope(MARTIN_MOYCE.iter().copied());
     let error = simulated / measured - 1.0;
-    eprintln!(
-        "front speed dZ/dT {simulated:.3} against Martin & Moyce {measured:.3}: {:+.1} %",
-        100.0 * error
-    );
-    assert!(
-        error.abs() < 0.05,
-        "front speed off Martin & Moyce by {:+.1} %",
-        100.0 * error
-    );
+    eprintln!("front speed dZ/dT {simulated:.3} against Martin & Moyce {measured:.3}: {:+.1} %", 100.0 * error);
+    assert!(error.abs() < 0.05, "front speed off Martin & Moyce by {:+.1} %", 100.0 * error);
 }
 
 /// The requirement: x/a within 10% of Martin & Moyce for T in
@@ -154,13 +94,6 @@ fn surge_front_speed_follows_martin_and_moyce() {
 #[test]
 #[ignore = "known failure, tolerance kept: the front leads Martin & Moyce by +15.6% at T = 1.63 (a / 20)"]
 fn surge_front_follows_martin_and_moyce() {
-    let worst = fronts()
-        .iter()
-        .map(|&(_, z, expected)| (z / expected - 1.0).abs())
-        .fold(0.0, f64::max);
-    assert!(
-        worst < 0.10,
-        "front off Martin & Moyce by {:.1} %",
-        100.0 * worst
-    );
+    let worst = fronts().iter().map(|&(_, z, expected)| (z / expected - 1.0).abs()).fold(0.0, f64::max);
+    assert!(worst < 0.10, "front off Martin & Moyce by {:.1} %", 100.0 * worst);
 }

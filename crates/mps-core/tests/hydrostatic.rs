@@ -9,29 +9,12 @@ const RHO: f64 = 1000.0;
 const G: f64 = 9.81;
 
 fn still_tank(spacing: f64, depth: f64, params: SimulationParams) -> Simulation {
-    let tank = Tank {
-        length: 0.4,
-        height: 0.5,
-        baffles: vec![],
-    };
+    let tank = Tank { length: 0.4, height: 0.5, baffles: vec![] };
     let layers = params.radii.max().ceil() as usize;
-    let built = tank.particles(
-        spacing,
-        layers,
-        &[FluidRegion::rectangle([0.0, 0.4], [0.0, depth], 0)],
-    );
+    let built = tank.particles(spacing, layers, &[FluidRegion::rectangle([0.0, 0.4], [0.0, depth], 0)]);
     let n = built.position.len();
-    let phases = vec![Phase {
-        density: RHO,
-        viscosity: 1.0e-3,
-    }];
-    let particles = Particles::new(
-        built.position,
-        vec![[0.0; 2]; n],
-        built.kind,
-        built.phase,
-        &phases,
-    );
+    let phases = vec![Phase { density: RHO, viscosity: 1.0e-3 }];
+    let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);
     Simulation::new(particles, phases, spacing, params, [0.0, 0.4, 0.0, 0.5]).expect("valid scene")
 }
 
@@ -55,23 +38,18 @@ fn bottom_pressure_is_hydrostatic_and_water_stays_still() {
     sim.advance(Advance::Until(1.0)).expect("stable");
     let mut samples = Vec::new();
     for k in 1..=100 {
-        sim.advance(Advance::Until(1.0 + 0.01 * k as f64))
-            .expect("stable");
+        sim.advance(Advance::Until(1.0 + 0.01 * k as f64)).expect("stable");
         samples.push(probe(&sim, probe_at, 2.0 * spacing));
     }
     let mean = samples.iter().sum::<f64>() / samples.len() as f64;
-    let rms =
-        (samples.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / samples.len() as f64).sqrt();
+    let rms = (samples.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / samples.len() as f64).sqrt();
     let p = sim.particles();
     let speed = (0..p.len())
         .filter(|&i| p.kind[i] == ParticleKind::Fluid)
         .map(|i| p.velocity[i][0].hypot(p.velocity[i][1]))
         .fold(0.0, f64::max);
     eprintln!("mean {mean:.1} Pa, expected {expected:.1} Pa, rms {rms:.1} Pa, max speed {speed:.4} m/s, steps {}", sim.step_count());
-    assert!(
-        (mean - expected).abs() < 0.02 * expected,
-        "mean {mean} vs {expected}"
-    );
+    assert!((mean - expected).abs() < 0.02 * expected, "mean {mean} vs {expected}");
     assert!(rms < 0.05 * expected, "rms {rms}");
     assert!(speed < 0.05, "max speed {speed}");
 }
@@ -89,10 +67,7 @@ fn first_solve_is_hydrostatic_along_the_bottom() {
         let point = [x, 0.005];
         let expected = RHO * G * (depth - point[1]);
         let p = probe(&sim, point, 0.5 * spacing);
-        assert!(
-            (p - expected).abs() < 0.02 * expected,
-            "p({x}, 0.005) = {p:.1} Pa, hydrostatic {expected:.1} Pa"
-        );
+        assert!((p - expected).abs() < 0.02 * expected, "p({x}, 0.005) = {p:.1} Pa, hydrostatic {expected:.1} Pa");
     }
 }
 
@@ -114,23 +89,10 @@ fn pressure_gradient_head_of_still_water_is_the_hydrostatic_head() {
         .map(|i| p.pressure[i])
         .collect();
     let expected = RHO * G * spacing / 2.0;
-    assert!(
-        heads.len() >= 25,
-        "{} surface particles in the middle",
-        heads.len()
-    );
+    assert!(heads.len() >= 25, "{} surface particles in the middle", heads.len());
     let mean = heads.iter().sum::<f64>() / heads.len() as f64;
-    let worst = heads
-        .iter()
-        .map(|h| (h - expected).abs())
-        .fold(0.0, f64::max);
+    let worst = heads.iter().map(|h| (h - expected).abs()).fold(0.0, f64::max);
     eprintln!("{} surface heads: mean {mean:.2} Pa, worst off by {worst:.2} Pa, hydrostatic {expected:.2} Pa", heads.len());
-    assert!(
-        (mean - expected).abs() < 0.02 * expected,
-        "mean head {mean:.2} Pa against {expected:.2} Pa"
-    );
-    assert!(
-        worst < 0.10 * expected,
-        "worst head off by {worst:.2} Pa of {expected:.2} Pa"
-    );
+    assert!((mean - expected).abs() < 0.02 * expected, "mean head {mean:.2} Pa against {expected:.2} Pa");
+    assert!(worst < 0.10 * expected, "worst head off by {worst:.2} Pa of {expected:.2} Pa");
 }

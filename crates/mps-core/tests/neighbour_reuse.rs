@@ -15,54 +15,17 @@ const STEPS: u64 = 200;
 /// natural frequency: the slow flow of sloshing, with an interface.
 fn swayed_layers(skin: f64) -> Simulation {
     let (length, spacing) = (0.4, 0.01);
-    let tank = Tank {
-        length,
-        height: 0.3,
-        baffles: vec![],
-    };
-    let params = SimulationParams {
-        neighbour_skin: skin,
-        ..SimulationParams::default()
-    };
+    let tank = Tank { length, height: 0.3, baffles: vec![] };
+    let params = SimulationParams { neighbour_skin: skin, ..SimulationParams::default() };
     let layers = params.radii.max().ceil() as usize;
-    let regions = [
-        FluidRegion::rectangle([0.0, length], [0.0, 0.06], 0),
-        FluidRegion::rectangle([0.0, length], [0.06, 0.12], 1),
-    ];
+    let regions = [FluidRegion::rectangle([0.0, length], [0.0, 0.06], 0), FluidRegion::rectangle([0.0, length], [0.06, 0.12], 1)];
     let built = tank.particles(spacing, layers, &regions);
     let n = built.position.len();
-    let phases = vec![
-        Phase {
-            density: 1000.0,
-            viscosity: 1.0e-3,
-        },
-        Phase {
-            density: 780.0,
-            viscosity: 1.0e-3,
-        },
-    ];
-    let particles = Particles::new(
-        built.position,
-        vec![[0.0; 2]; n],
-        built.kind,
-        built.phase,
-        &phases,
-    );
-    let mut sim = Simulation::new(particles, phases, spacing, params, [0.0, length, 0.0, 0.3])
-        .expect("valid scene");
-    let sway = Harmonic {
-        dof: Dof::Sway,
-        amplitude: 0.01,
-        omega: 8.0,
-        phase: 0.0,
-    };
-    sim.set_motion(Some(TankMotion {
-        harmonics: vec![sway],
-        table: None,
-        center: [0.2, 0.06],
-        ramp_duration: 0.0,
-    }))
-    .expect("valid motion");
+    let phases = vec![Phase { density: 1000.0, viscosity: 1.0e-3 }, Phase { density: 780.0, viscosity: 1.0e-3 }];
+    let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);
+    let mut sim = Simulation::new(particles, phases, spacing, params, [0.0, length, 0.0, 0.3]).expect("valid scene");
+    let sway = Harmonic { dof: Dof::Sway, amplitude: 0.01, omega: 8.0, phase: 0.0 };
+    sim.set_motion(Some(TankMotion { harmonics: vec![sway], table: None, center: [0.2, 0.06], ramp_duration: 0.0 })).expect("valid motion");
     sim
 }
 
@@ -70,41 +33,14 @@ fn swayed_layers(skin: f64) -> Simulation {
 /// list must also be rebuilt within steps.
 fn collapsing_column(skin: f64) -> Simulation {
     let (a, spacing) = (0.1, 0.01);
-    let tank = Tank {
-        length: 4.0 * a,
-        height: 3.0 * a,
-        baffles: vec![],
-    };
-    let params = SimulationParams {
-        neighbour_skin: skin,
-        ..SimulationParams::default()
-    };
+    let tank = Tank { length: 4.0 * a, height: 3.0 * a, baffles: vec![] };
+    let params = SimulationParams { neighbour_skin: skin, ..SimulationParams::default() };
     let layers = params.radii.max().ceil() as usize;
-    let built = tank.particles(
-        spacing,
-        layers,
-        &[FluidRegion::rectangle([0.0, a], [0.0, 2.0 * a], 0)],
-    );
+    let built = tank.particles(spacing, layers, &[FluidRegion::rectangle([0.0, a], [0.0, 2.0 * a], 0)]);
     let n = built.position.len();
-    let phases = vec![Phase {
-        density: 1000.0,
-        viscosity: 1.0e-3,
-    }];
-    let particles = Particles::new(
-        built.position,
-        vec![[0.0; 2]; n],
-        built.kind,
-        built.phase,
-        &phases,
-    );
-    Simulation::new(
-        particles,
-        phases,
-        spacing,
-        params,
-        [0.0, 4.0 * a, 0.0, 3.0 * a],
-    )
-    .expect("valid scene")
+    let phases = vec![Phase { density: 1000.0, viscosity: 1.0e-3 }];
+    let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);
+    Simulation::new(particles, phases, spacing, params, [0.0, 4.0 * a, 0.0, 3.0 * a]).expect("valid scene")
 }
 
 /// Runs each skin for `STEPS` steps and checks that every state equals the
@@ -119,15 +55,8 @@ fn same_states_for_every_skin(scene: fn(f64) -> Simulation, skins: &[f64]) -> Ve
         })
         .collect();
     for (run, skin) in runs.iter().zip(skins).skip(1) {
-        assert_eq!(
-            run.time().to_bits(),
-            runs[0].time().to_bits(),
-            "time with skin {skin}"
-        );
-        assert!(
-            state_bits(run) == state_bits(&runs[0]),
-            "states differ with skin {skin}"
-        );
+        assert_eq!(run.time().to_bits(), runs[0].time().to_bits(), "time with skin {skin}");
+        assert!(state_bits(run) == state_bits(&runs[0]), "states differ with skin {skin}");
     }
     runs.iter().map(Simulation::neighbour_rebuilds).collect()
 }
@@ -135,13 +64,7 @@ fn same_states_for_every_skin(scene: fn(f64) -> Simulation, skins: &[f64]) -> Ve
 /// Bit patterns of a particle state, for exact comparison.
 fn state_bits(sim: &Simulation) -> Vec<u64> {
     let p = sim.particles();
-    p.position
-        .iter()
-        .chain(&p.velocity)
-        .flatten()
-        .chain(&p.pressure)
-        .map(|x| x.to_bits())
-        .collect()
+    p.position.iter().chain(&p.velocity).flatten().chain(&p.pressure).map(|x| x.to_bits()).collect()
 }
 
 #[test]
@@ -156,14 +79,9 @@ fn a_run_restored_halfway_goes_on_as_the_run_never_stopped() {
     // The restored run's list was built at the start positions, not where
     // the uninterrupted run last built its own.
     let mut restored = swayed_layers(0.2);
-    restored
-        .restore_state(&p.position, &p.velocity, &p.pressure, time, steps)
-        .expect("same scene");
+    restored.restore_state(&p.position, &p.velocity, &p.pressure, time, steps).expect("same scene");
     restored.advance(half).expect("stable");
-    assert!(
-        state_bits(&restored) == state_bits(&whole),
-        "the restored run differs"
-    );
+    assert!(state_bits(&restored) == state_bits(&whole), "the restored run differs");
 }
 
 #[test]
@@ -172,10 +90,7 @@ fn sloshing_layers_are_the_same_whatever_the_skin() {
     let rebuilds = same_states_for_every_skin(swayed_layers, &[0.0, 0.2, 0.5]);
     eprintln!("rebuilds over {STEPS} steps for skins 0, 0.2, 0.5: {rebuilds:?}");
     assert!(rebuilds[0] >= STEPS, "without skin every step rebuilds");
-    assert!(
-        rebuilds[1] < STEPS / 2,
-        "the default skin lasts several steps of sloshing"
-    );
+    assert!(rebuilds[1] < STEPS / 2, "the default skin lasts several steps of sloshing");
     assert!(rebuilds[2] < rebuilds[1]);
 }
 

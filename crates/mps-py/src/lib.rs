@@ -4,44 +4,27 @@
 use mps_core::collision::CollisionParams;
 use mps_core::geometry::{Baffle, FluidRegion, Tank, Wave};
 use mps_core::motion::{Dof, Harmonic, Kinematics, MotionTable, TankMotion};
-use mps_core::params::ProjectionPositions;
-use mps_core::particle_shifting::ParticleShifting;
 use mps_core::ppe::{DensityWeighting, PpePreconditioner, SurfaceHead};
-use mps_core::pressure_gradient::{ContactRepulsion, PressureGradientModel};
 use mps_core::step::StepPhase;
-use mps_core::strength::Strength;
 use mps_core::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
+use mps_core::pressure_gradient::{ContactRepulsion, PressureGradientModel};
+use mps_core::particle_shifting::ParticleShifting;
+use mps_core::params::ProjectionPositions;
+use mps_core::strength::Strength;
 use mps_core::velocity_smoothing::{SmoothingScope, VelocitySmoothing};
 use mps_core::viscosity::ViscosityMean;
 use mps_core::{Advance, Divergence, MpsError, ParticleKind, Particles, Phase, SimulationParams};
 use numpy::ndarray::{ArrayView1, ArrayView2};
-use numpy::{
-    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
-};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-create_exception!(
-    _core,
-    SloshError,
-    PyException,
-    "Base class of every error raised by the core."
-);
-create_exception!(
-    _core,
-    InputError,
-    SloshError,
-    "A parameter or an array handed to the core is invalid."
-);
-create_exception!(
-    _core,
-    DivergedError,
-    SloshError,
-    "The simulation stopped on a physical failure."
-);
+create_exception!(_core, SloshError, PyException, "Base class of every error raised by the core.");
+create_exception!(_core, InputError, SloshError, "A parameter or an array handed to the core is invalid.");
+create_exception!(_core, DivergedError, SloshError, "The simulation stopped on a physical failure.");
 
 /// The binding's view of a core error (the orphan rule forbids `From<MpsError> for PyErr` here).
 struct CoreError(MpsError);
@@ -57,12 +40,7 @@ impl From<CoreError> for PyErr {
         let message = e.to_string();
         match e {
             MpsError::InvalidInput(_) => InputError::new_err(message),
-            MpsError::Diverged {
-                reason,
-                step,
-                time,
-                particle_id,
-            } => Python::attach(|py| {
+            MpsError::Diverged { reason, step, time, particle_id } => Python::attach(|py| {
                 let err = DivergedError::new_err(message);
                 let value = err.value(py);
                 let reason = match reason {
@@ -96,10 +74,7 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("radius_laplacian", p.radii.laplacian)?;
     d.set_item("neighbour_skin", p.neighbour_skin)?;
     d.set_item("gamma", p.ppe.gamma)?;
-    d.set_item(
-        "density_relaxation_time_s",
-        p.ppe.density_relaxation_time.unwrap_or(0.0),
-    )?;
+    d.set_item("density_relaxation_time_s", p.ppe.density_relaxation_time.unwrap_or(0.0))?;
     d.set_item("free_surface_depth", p.ppe.free_surface_depth)?;
     d.set_item(
         "free_surface_head",
@@ -143,9 +118,7 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("particle_shifting", shifting)?;
     d.set_item("particle_shifting_rate_per_s", shifting_rate)?;
     // "auto": the scope the gradient model needs (`smoothing_scope`), what a case gets unless it says.
-    let scope = p
-        .velocity_smoothing
-        .map_or(p.pressure_gradient.smoothing_scope(), |v| v.scope);
+    let scope = p.velocity_smoothing.map_or(p.pressure_gradient.smoothing_scope(), |v| v.scope);
     d.set_item(
         "velocity_smoothing_scope",
         match scope {
@@ -163,23 +136,10 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     d.set_item("pressure_repulsion_stiffness", contact.stiffness)?;
     d.set_item("pressure_repulsion_head", contact.head)?;
     d.set_item("surface_tension", p.surface_tension.is_some())?;
-    d.set_item(
-        "surface_tension_radius",
-        p.surface_tension
-            .as_ref()
-            .map_or(DEFAULT_SURFACE_TENSION_RADIUS, |s| s.radius),
-    )?;
-    let table: Vec<Vec<f64>> = p.surface_tension.as_ref().map_or_else(Vec::new, |s| {
-        s.pair_tension
-            .chunks(s.phases)
-            .map(<[f64]>::to_vec)
-            .collect()
-    });
+    d.set_item("surface_tension_radius", p.surface_tension.as_ref().map_or(DEFAULT_SURFACE_TENSION_RADIUS, |s| s.radius))?;
+    let table: Vec<Vec<f64>> = p.surface_tension.as_ref().map_or_else(Vec::new, |s| s.pair_tension.chunks(s.phases).map(<[f64]>::to_vec).collect());
     d.set_item("interfacial_tension_n_m", table)?;
-    let free = p
-        .surface_tension
-        .as_ref()
-        .and_then(|s| s.free_surface_tension.clone());
+    let free = p.surface_tension.as_ref().and_then(|s| s.free_surface_tension.clone());
     d.set_item("free_surface_tension_n_m", free.unwrap_or_default())?;
     d.set_item("ppe_rel_tolerance", p.ppe.rel_tolerance)?;
     d.set_item("ppe_max_iterations", p.ppe.max_iterations)?;
@@ -192,12 +152,7 @@ fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<
     )?;
     let (dt, courant, viscous_number, dt_max, acceleration_number) = match p.time_step {
         TimeStepRule::Fixed(dt) => (dt, default_courant, default_viscous_number, dt, None),
-        TimeStepRule::Adaptive {
-            courant,
-            viscous_number,
-            dt_max,
-            acceleration_number,
-        } => (0.0, courant, viscous_number, dt_max, acceleration_number),
+        TimeStepRule::Adaptive { courant, viscous_number, dt_max, acceleration_number } => (0.0, courant, viscous_number, dt_max, acceleration_number),
     };
     d.set_item(
         "projection_positions",
@@ -227,8 +182,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
     let mut collision_on = true;
     let mut c = CollisionParams::default();
     let (courant0, viscous_number0, dt_max0) = TimeStepRule::DEFAULT_ADAPTIVE;
-    let (mut dt, mut courant, mut viscous_number, mut dt_max) =
-        (0.0, courant0, viscous_number0, dt_max0);
+    let (mut dt, mut courant, mut viscous_number, mut dt_max) = (0.0, courant0, viscous_number0, dt_max0);
     let mut acceleration_number = 0.0;
     let mut surface_tension_on = false;
     let mut surface_tension_radius = DEFAULT_SURFACE_TENSION_RADIUS;
@@ -236,8 +190,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
     let mut free_surface_tension = None;
     let (mut smoothing_epsilon, mut smoothing_rate, mut smoothing_scope) = (None, 0.0, None);
     let (mut shifting, mut shifting_rate) = (0.0, 0.0);
-    let (mut gradient_model, mut contact) =
-        (String::from("corrected"), ContactRepulsion::default());
+    let (mut gradient_model, mut contact) = (String::from("corrected"), ContactRepulsion::default());
     for (key, value) in d.iter() {
         let key: String = key.extract()?;
         let bad = |e: PyErr| input_error(format!("params.{key}: {e}"));
@@ -245,9 +198,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "gravity_m_s2" => {
                 let g: Vec<f64> = value.extract().map_err(bad)?;
                 if g.len() != 2 {
-                    return Err(input_error(
-                        "params.gravity_m_s2: needs two components [gx, gy]",
-                    ));
+                    return Err(input_error("params.gravity_m_s2: needs two components [gx, gy]"));
                 }
                 p.gravity = [g[0], g[1]];
             }
@@ -261,26 +212,18 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
                 p.ppe.density_relaxation_time = (tau != 0.0).then_some(tau);
             }
             "free_surface_depth" => p.ppe.free_surface_depth = value.extract().map_err(bad)?,
-            "free_surface_head" => p.ppe.free_surface_head = match value
-                .extract::<String>()
-                .map_err(bad)?
-                .as_str()
-            {
-                "body_force" => SurfaceHead::BodyForce,
-                "pressure_gradient" => SurfaceHead::PressureGradient,
-                other => return Err(input_error(format!(
-                    "params.free_surface_head: '{other}' is not body_force or pressure_gradient"
-                ))),
-            },
+            "free_surface_head" => {
+                p.ppe.free_surface_head = match value.extract::<String>().map_err(bad)?.as_str() {
+                    "body_force" => SurfaceHead::BodyForce,
+                    "pressure_gradient" => SurfaceHead::PressureGradient,
+                    other => return Err(input_error(format!("params.free_surface_head: '{other}' is not body_force or pressure_gradient"))),
+                }
+            }
             "ppe_density" => {
                 p.ppe.density_weighting = match value.extract::<String>().map_err(bad)?.as_str() {
                     "pair" => DensityWeighting::Pair,
                     "particle" => DensityWeighting::Particle,
-                    other => {
-                        return Err(input_error(format!(
-                            "params.ppe_density: '{other}' is not pair or particle"
-                        )))
-                    }
+                    other => return Err(input_error(format!("params.ppe_density: '{other}' is not pair or particle"))),
                 }
             }
             "surface_alpha" => p.free_surface.alpha = value.extract().map_err(bad)?,
@@ -291,11 +234,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
                 mean = match value.extract::<String>().map_err(bad)?.as_str() {
                     "harmonic" => ViscosityMean::Harmonic,
                     "arithmetic" => ViscosityMean::Arithmetic,
-                    other => {
-                        return Err(input_error(format!(
-                            "params.viscosity_mean: '{other}' is not harmonic or arithmetic"
-                        )))
-                    }
+                    other => return Err(input_error(format!("params.viscosity_mean: '{other}' is not harmonic or arithmetic"))),
                 }
             }
             "collision" => collision_on = value.extract().map_err(bad)?,
@@ -306,18 +245,14 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "velocity_smoothing_rate_per_s" => smoothing_rate = value.extract().map_err(bad)?,
             "particle_shifting" => shifting = value.extract().map_err(bad)?,
             "particle_shifting_rate_per_s" => shifting_rate = value.extract().map_err(bad)?,
-            "velocity_smoothing_scope" => smoothing_scope = match value
-                .extract::<String>()
-                .map_err(bad)?
-                .as_str()
-            {
-                "auto" => None,
-                "all" => Some(SmoothingScope::All),
-                "free_surface" => Some(SmoothingScope::FreeSurface),
-                other => return Err(input_error(format!(
-                    "params.velocity_smoothing_scope: '{other}' is not auto, all or free_surface"
-                ))),
-            },
+            "velocity_smoothing_scope" => {
+                smoothing_scope = match value.extract::<String>().map_err(bad)?.as_str() {
+                    "auto" => None,
+                    "all" => Some(SmoothingScope::All),
+                    "free_surface" => Some(SmoothingScope::FreeSurface),
+                    other => return Err(input_error(format!("params.velocity_smoothing_scope: '{other}' is not auto, all or free_surface"))),
+                }
+            }
             "pressure_gradient" => gradient_model = value.extract().map_err(bad)?,
             "pressure_repulsion_radius" => contact.radius = value.extract().map_err(bad)?,
             "pressure_repulsion_stiffness" => contact.stiffness = value.extract().map_err(bad)?,
@@ -334,9 +269,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
             "free_surface_tension_n_m" => {
                 let sigma: Vec<f64> = value.extract().map_err(bad)?;
                 if !sigma.is_empty() && sigma.len() != phases {
-                    return Err(input_error(format!(
-                        "params.free_surface_tension_n_m: needs {phases} values, one per phase"
-                    )));
+                    return Err(input_error(format!("params.free_surface_tension_n_m: needs {phases} values, one per phase")));
                 }
                 // All zeros is off: the model then costs nothing.
                 free_surface_tension = sigma.iter().any(|&s| s != 0.0).then_some(sigma);
@@ -347,11 +280,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
                 p.ppe.preconditioner = match value.extract::<String>().map_err(bad)?.as_str() {
                     "multigrid" => PpePreconditioner::SmoothedAggregation,
                     "jacobi" => PpePreconditioner::Jacobi,
-                    other => {
-                        return Err(input_error(format!(
-                            "params.ppe_preconditioner: '{other}' is not multigrid or jacobi"
-                        )))
-                    }
+                    other => return Err(input_error(format!("params.ppe_preconditioner: '{other}' is not multigrid or jacobi"))),
                 }
             }
             "dt_s" => dt = value.extract().map_err(bad)?,
@@ -364,11 +293,7 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
                 p.projection_positions = match name.as_str() {
                     "predicted" => ProjectionPositions::Predicted,
                     "start" => ProjectionPositions::Start,
-                    other => {
-                        return Err(input_error(format!(
-                            "params.projection_positions: '{other}' is not predicted or start"
-                        )))
-                    }
+                    other => return Err(input_error(format!("params.projection_positions: '{other}' is not predicted or start"))),
                 };
             }
             "threads" => p.threads = value.extract().map_err(bad)?,
@@ -380,61 +305,29 @@ fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult<Simulation
     p.pressure_gradient = match gradient_model.as_str() {
         "modified" => PressureGradientModel::Modified,
         "corrected" => PressureGradientModel::Corrected(contact),
-        other => {
-            return Err(input_error(format!(
-                "params.pressure_gradient: '{other}' is not modified or corrected"
-            )))
-        }
+        other => return Err(input_error(format!("params.pressure_gradient: '{other}' is not modified or corrected"))),
     };
     let scope = smoothing_scope.unwrap_or(p.pressure_gradient.smoothing_scope());
     // A rate per second, where given, takes the place of the share per step.
-    let strength = |share_key: &str, rate_key: &str, share: f64, rate: f64| {
-        match (share != 0.0, rate != 0.0) {
+    let strength = |share_key: &str, rate_key: &str, share: f64, rate: f64| match (share != 0.0, rate != 0.0) {
         (true, true) => Err(input_error(format!("params.{rate_key}: set {share_key} (a share per step) or {rate_key} (a rate per second), not both"))),
         (_, true) => Ok(Some(Strength::PerSecond(rate))),
         (true, false) => Ok(Some(Strength::PerStep(share))),
         (false, false) => Ok(None),
-    }
     };
     let epsilon = match smoothing_epsilon {
         Some(e) => e,
         None if smoothing_rate != 0.0 => 0.0,
         None => VelocitySmoothing::default().strength.value(),
     };
-    p.velocity_smoothing = strength(
-        "velocity_smoothing_epsilon",
-        "velocity_smoothing_rate_per_s",
-        epsilon,
-        smoothing_rate,
-    )?
-    .map(|strength| VelocitySmoothing { strength, scope });
-    p.particle_shifting = strength(
-        "particle_shifting",
-        "particle_shifting_rate_per_s",
-        shifting,
-        shifting_rate,
-    )?
-    .map(|coefficient| ParticleShifting { coefficient });
+    p.velocity_smoothing = strength("velocity_smoothing_epsilon", "velocity_smoothing_rate_per_s", epsilon, smoothing_rate)?.map(|strength| VelocitySmoothing { strength, scope });
+    p.particle_shifting = strength("particle_shifting", "particle_shifting_rate_per_s", shifting, shifting_rate)?.map(|coefficient| ParticleShifting { coefficient });
     if free_surface_tension.is_some() && !surface_tension_on {
-        return Err(input_error(
-            "params.free_surface_tension_n_m: tension at the free surface needs surface_tension on",
-        ));
+        return Err(input_error("params.free_surface_tension_n_m: tension at the free surface needs surface_tension on"));
     }
-    p.surface_tension = surface_tension_on.then(|| SurfaceTensionParams {
-        radius: surface_tension_radius,
-        pair_tension,
-        phases,
-        free_surface_tension,
-    });
-    p.time_step = if dt > 0.0 {
-        TimeStepRule::Fixed(dt)
-    } else {
-        TimeStepRule::Adaptive {
-            courant,
-            viscous_number,
-            dt_max,
-            acceleration_number: (acceleration_number != 0.0).then_some(acceleration_number),
-        }
+    p.surface_tension =
+        surface_tension_on.then(|| SurfaceTensionParams { radius: surface_tension_radius, pair_tension, phases, free_surface_tension });
+    p.time_step = if dt > 0.0 { TimeStepRule::Fixed(dt) } else { TimeStepRule::Adaptive { courant, viscous_number, dt_max, acceleration_number: (acceleration_number != 0.0).then_some(acceleration_number) }
     };
     p.validate().map_err(CoreError)?;
     Ok(p)
@@ -458,9 +351,7 @@ fn build_tank<'py>(
     baffles: Vec<(f64, f64, f64)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     if !(length_m > 0.0 && height_m > 0.0 && spacing_m > 0.0) {
-        return Err(input_error(
-            "build_tank: length_m, height_m and spacing_m must be > 0",
-        ));
+        return Err(input_error("build_tank: length_m, height_m and spacing_m must be > 0"));
     }
     if wall_layers == 0 {
         return Err(input_error("build_tank: wall_layers must be >= 1"));
@@ -468,19 +359,9 @@ fn build_tank<'py>(
     let tank = Tank {
         length: length_m,
         height: height_m,
-        baffles: baffles
-            .into_iter()
-            .map(|(x, height, thickness)| Baffle {
-                x,
-                height,
-                thickness,
-            })
-            .collect(),
+        baffles: baffles.into_iter().map(|(x, height, thickness)| Baffle { x, height, thickness }).collect(),
     };
-    let wave = |(amplitude, wavenumber): (f64, f64)| Wave {
-        amplitude,
-        wavenumber,
-    };
+    let wave = |(amplitude, wavenumber): (f64, f64)| Wave { amplitude, wavenumber };
     let regions: Vec<FluidRegion> = regions
         .into_iter()
         .map(|(x0, x1, y0, y1, phase, bottom, top)| FluidRegion {
@@ -496,10 +377,7 @@ fn build_tank<'py>(
     let d = PyDict::new(py);
     let flat: Vec<f64> = built.position.into_iter().flatten().collect();
     d.set_item("position", PyArray1::from_vec(py, flat).reshape([n, 2])?)?;
-    d.set_item(
-        "kind",
-        PyArray1::from_vec(py, built.kind.into_iter().map(|k| k as u8).collect()),
-    )?;
+    d.set_item("kind", PyArray1::from_vec(py, built.kind.into_iter().map(|k| k as u8).collect()))?;
     d.set_item("phase", PyArray1::from_vec(py, built.phase))?;
     Ok(d)
 }
@@ -520,8 +398,7 @@ fn motion_table(d: &Bound<'_, PyDict>) -> PyResult<MotionTable> {
     }
     let t = column("t_s")?.ok_or_else(|| input_error("motion table: t_s is missing"))?;
     let (x, y, theta) = (column("x_m")?, column("y_m")?, column("theta_rad")?);
-    MotionTable::new(&t, x.as_deref(), y.as_deref(), theta.as_deref())
-        .map_err(|e| CoreError(e).into())
+    MotionTable::new(&t, x.as_deref(), y.as_deref(), theta.as_deref()).map_err(|e| CoreError(e).into())
 }
 
 /// The motion of `Simulation.set_motion`'s arguments; None for a tank at rest.
@@ -539,18 +416,9 @@ fn tank_motion(
                 "sway" => Dof::Sway,
                 "heave" => Dof::Heave,
                 "roll" => Dof::Roll,
-                other => {
-                    return Err(input_error(format!(
-                        "motion[{k}].dof: '{other}' is not sway, heave or roll"
-                    )))
-                }
+                other => return Err(input_error(format!("motion[{k}].dof: '{other}' is not sway, heave or roll"))),
             };
-            Ok(Harmonic {
-                dof,
-                amplitude,
-                omega,
-                phase,
-            })
+            Ok(Harmonic { dof, amplitude, omega, phase })
         })
         .collect::<PyResult<Vec<_>>>()?;
     let table = table.map(|t| motion_table(&t)).transpose()?;
@@ -564,31 +432,11 @@ fn tank_motion(
 }
 
 /// The names of [`kinematics_values`], as `Simulation.tank_kinematics` gives them.
-const KINEMATICS_NAMES: [&str; 9] = [
-    "x_m",
-    "y_m",
-    "theta_rad",
-    "vx_m_s",
-    "vy_m_s",
-    "omega_rad_s",
-    "ax_m_s2",
-    "ay_m_s2",
-    "alpha_rad_s2",
-];
+const KINEMATICS_NAMES: [&str; 9] = ["x_m", "y_m", "theta_rad", "vx_m_s", "vy_m_s", "omega_rad_s", "ax_m_s2", "ay_m_s2", "alpha_rad_s2"];
 
 /// Displacement, angle, their rates and accelerations, in the order of [`KINEMATICS_NAMES`].
 fn kinematics_values(k: &Kinematics) -> [f64; 9] {
-    [
-        k.x.value,
-        k.y.value,
-        k.theta.value,
-        k.x.rate,
-        k.y.rate,
-        k.theta.rate,
-        k.x.acceleration,
-        k.y.acceleration,
-        k.theta.acceleration,
-    ]
+    [k.x.value, k.y.value, k.theta.value, k.x.rate, k.y.rate, k.theta.rate, k.x.acceleration, k.y.acceleration, k.theta.acceleration]
 }
 
 /// The tank's kinematics at the times `t_s` for `Simulation.set_motion`'s arguments (see `_core.pyi`).
@@ -609,20 +457,11 @@ fn tank_kinematics_history<'py>(
     let rows: Vec<[f64; 9]> = t_s
         .as_array()
         .iter()
-        .map(|&t| {
-            kinematics_values(
-                &motion
-                    .as_ref()
-                    .map_or_else(Kinematics::default, |m| m.at(t)),
-            )
-        })
+        .map(|&t| kinematics_values(&motion.as_ref().map_or_else(Kinematics::default, |m| m.at(t))))
         .collect();
     let d = PyDict::new(py);
     for (c, name) in KINEMATICS_NAMES.iter().enumerate() {
-        d.set_item(
-            *name,
-            PyArray1::from_iter(py, rows.iter().map(|row| row[c])),
-        )?;
+        d.set_item(*name, PyArray1::from_iter(py, rows.iter().map(|row| row[c])))?;
     }
     Ok(d)
 }
@@ -650,8 +489,7 @@ fn column_view<'py, T: numpy::Element>(
     let column = pick(this.inner.particles());
     // SAFETY: the store's columns are allocated once and never reallocated,
     // and `slf` becomes the array's base object, so the memory outlives the view.
-    let array =
-        unsafe { PyArray1::borrow_from_array(&ArrayView1::from(column), slf.clone().into_any()) };
+    let array = unsafe { PyArray1::borrow_from_array(&ArrayView1::from(column), slf.clone().into_any()) };
     frozen(array)
 }
 
@@ -684,30 +522,19 @@ impl Simulation {
         domain_m: (f64, f64, f64, f64),
     ) -> PyResult<Self> {
         let n = position.shape()[0];
-        if position.shape()[1] != 2
-            || velocity.shape() != [n, 2]
-            || kind.len() != n
-            || phase.len() != n
-        {
+        if position.shape()[1] != 2 || velocity.shape() != [n, 2] || kind.len() != n || phase.len() != n {
             return Err(input_error(format!(
                 "Simulation: position and velocity must be (N, 2) and kind, phase (N,), with N = {n}"
             )));
         }
         let pairs = |a: &PyReadonlyArray2<'_, f64>| -> Vec<[f64; 2]> {
-            a.as_array()
-                .rows()
-                .into_iter()
-                .map(|r| [r[0], r[1]])
-                .collect()
+            a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect()
         };
         let kinds = kind
             .as_array()
             .iter()
             .enumerate()
-            .map(|(i, &k)| {
-                ParticleKind::from_code(k)
-                    .ok_or_else(|| input_error(format!("kind[{i}]: {k} is not 0, 1 or 2")))
-            })
+            .map(|(i, &k)| ParticleKind::from_code(k).ok_or_else(|| input_error(format!("kind[{i}]: {k} is not 0, 1 or 2"))))
             .collect::<PyResult<Vec<_>>>()?;
         let phases = phases
             .iter()
@@ -719,18 +546,12 @@ impl Simulation {
                         .extract()
                         .map_err(|e| input_error(format!("phases[{k}].{key}: {e}")))
                 };
-                Ok(Phase {
-                    density: get("density_kg_m3")?,
-                    viscosity: get("viscosity_pa_s")?,
-                })
+                Ok(Phase { density: get("density_kg_m3")?, viscosity: get("viscosity_pa_s")? })
             })
             .collect::<PyResult<Vec<_>>>()?;
         let phase = phase.as_array().to_vec();
         if let Some(i) = phase.iter().position(|&p| p as usize >= phases.len()) {
-            return Err(input_error(format!(
-                "phase[{i}]: {} is not an index into phases",
-                phase[i]
-            )));
+            return Err(input_error(format!("phase[{i}]: {} is not an index into phases", phase[i])));
         }
         let params = params_from_dict(&params, phases.len())?;
         let particles = Particles::new(pairs(&position), pairs(&velocity), kinds, phase, &phases);
@@ -743,20 +564,11 @@ impl Simulation {
 
     /// Advance by `steps` steps or until `until_s`; releases the GIL.
     #[pyo3(signature = (steps=None, until_s=None))]
-    fn advance<'py>(
-        &mut self,
-        py: Python<'py>,
-        steps: Option<u64>,
-        until_s: Option<f64>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    fn advance<'py>(&mut self, py: Python<'py>, steps: Option<u64>, until_s: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
         let how = match (steps, until_s) {
             (Some(n), None) => Advance::Steps(n),
             (None, Some(t)) if t.is_finite() => Advance::Until(t),
-            _ => {
-                return Err(input_error(
-                    "advance: give exactly one of steps or until_s (finite)",
-                ))
-            }
+            _ => return Err(input_error("advance: give exactly one of steps or until_s (finite)")),
         };
         let info = py.detach(|| self.inner.advance(how)).map_err(CoreError)?;
         let d = PyDict::new(py);
@@ -764,14 +576,7 @@ impl Simulation {
         d.set_item("time_s", self.inner.time())?;
         d.set_item("dt_s", info.dt)?;
         let solves = info.solves;
-        d.set_item(
-            "cg_iterations_mean",
-            if solves.solves > 0 {
-                solves.iterations as f64 / solves.solves as f64
-            } else {
-                0.0
-            },
-        )?;
+        d.set_item("cg_iterations_mean", if solves.solves > 0 { solves.iterations as f64 / solves.solves as f64 } else { 0.0 })?;
         d.set_item("cg_iterations_max", solves.max_iterations)?;
         d.set_item("cg_residual_max", solves.max_residual)?;
         Ok(d)
@@ -787,9 +592,7 @@ impl Simulation {
         table: Option<Bound<'_, PyDict>>,
     ) -> PyResult<()> {
         let motion = tank_motion(harmonics, center_m, ramp_s, table)?;
-        self.inner
-            .set_motion(motion)
-            .map_err(|e| CoreError(e).into())
+        self.inner.set_motion(motion).map_err(|e| CoreError(e).into())
     }
 
     /// Put back a checkpointed state of the same scene (see `_core.pyi`).
@@ -803,30 +606,19 @@ impl Simulation {
     ) -> PyResult<()> {
         let pairs = |a: &PyReadonlyArray2<'_, f64>| -> PyResult<Vec<[f64; 2]>> {
             if a.shape()[1] != 2 {
-                return Err(input_error(
-                    "restore_state: position and velocity must be (N, 2)",
-                ));
+                return Err(input_error("restore_state: position and velocity must be (N, 2)"));
             }
-            Ok(a.as_array()
-                .rows()
-                .into_iter()
-                .map(|r| [r[0], r[1]])
-                .collect())
+            Ok(a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect())
         };
         let (x, u) = (pairs(&position)?, pairs(&velocity)?);
         let p = pressure.as_array().to_vec();
-        self.inner
-            .restore_state(&x, &u, &p, time_s, steps)
-            .map_err(|e| CoreError(e).into())
+        self.inner.restore_state(&x, &u, &p, time_s, steps).map_err(|e| CoreError(e).into())
     }
 
     /// Displacement, angle and their rates at `t_s` (see `_core.pyi`).
     fn tank_kinematics<'py>(&self, py: Python<'py>, t_s: f64) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (name, value) in KINEMATICS_NAMES
-            .iter()
-            .zip(kinematics_values(&self.inner.tank_kinematics(t_s)))
-        {
+        for (name, value) in KINEMATICS_NAMES.iter().zip(kinematics_values(&self.inner.tank_kinematics(t_s))) {
             d.set_item(name, value)?;
         }
         Ok(d)
@@ -899,9 +691,7 @@ impl Simulation {
     #[getter]
     fn kind<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u8>>> {
         // SAFETY: ParticleKind is repr(u8), so the column reads as a valid [u8].
-        column_view(&slf, |p| unsafe {
-            std::slice::from_raw_parts(p.kind.as_ptr().cast::<u8>(), p.kind.len())
-        })
+        column_view(&slf, |p| unsafe { std::slice::from_raw_parts(p.kind.as_ptr().cast::<u8>(), p.kind.len()) })
     }
 
     /// Totals since construction.
@@ -909,14 +699,7 @@ impl Simulation {
         let d = PyDict::new(py);
         let s = self.inner.solve_stats();
         d.set_item("steps", self.inner.step_count())?;
-        d.set_item(
-            "cg_iterations_mean",
-            if s.solves > 0 {
-                s.iterations as f64 / s.solves as f64
-            } else {
-                0.0
-            },
-        )?;
+        d.set_item("cg_iterations_mean", if s.solves > 0 { s.iterations as f64 / s.solves as f64 } else { 0.0 })?;
         d.set_item("cg_iterations_max", s.max_iterations)?;
         d.set_item("cg_residual_max", s.max_residual)?;
         let phases = PyDict::new(py);

@@ -174,8 +174,13 @@ def damping_measure(out_dir: Path, case: Case) -> Measurement:
     return Measurement(kept, theory, kept / theory - 1, facts, damping_ratio=decay.damping_ratio)
 
 
+def _damping_record_s() -> float:
+    """The record of the damping and step-halving checks: DAMPING_PERIODS natural periods, s."""
+    return DAMPING_PERIODS * period_s(internal_scene(INTERNAL_LAYER_M / 8, 1.0), 1)
+
+
 def damping_runs(quick: bool) -> list[Run]:
-    end = DAMPING_PERIODS * period_s(internal_scene(INTERNAL_LAYER_M / 8, 1.0), 1)
+    end = _damping_record_s()
     return [Run("internal_damping", INTERNAL_LAYER_M / n, f"{n}/layer", end) for n in ((8,) if quick else tuple(DAMPING_LIMITS))]
 
 
@@ -186,7 +191,7 @@ def damping_notes(series: list[dict[str, Any]]) -> list[str]:
         laminar = detail(r).get("laminar_damping_ratio")
         if r.get("damping_ratio") is None or laminar is None:
             continue
-        limit = DAMPING_LIMITS.get(int(r["resolution"].split("/")[0]))
+        limit = DAMPING_LIMITS.get(round(INTERNAL_LAYER_M / r["spacing_m"]))
         verdict = "" if limit is None else f", limit {limit:g}: {'within' if r['damping_ratio'] <= limit else 'outside'}"
         cells.append(f"{r['resolution']} {r['damping_ratio']:.4f} ({r['damping_ratio'] / laminar:.1f} times laminar{verdict})")
     if not cells:
@@ -195,8 +200,7 @@ def damping_notes(series: list[dict[str, Any]]) -> list[str]:
 
 
 def halving_runs(quick: bool) -> list[Run]:
-    spacing = INTERNAL_LAYER_M / 8
-    end = DAMPING_PERIODS * period_s(internal_scene(spacing, 1.0), 1)
+    spacing, end = INTERNAL_LAYER_M / 8, _damping_record_s()
     fixed = lambda dt: ("solver.time_step.rule=fixed", f"solver.time_step.dt_s={dt:g}")  # noqa: E731
     return [Run("internal_step_halving", spacing, f"8/layer, dt {dt * 1e3:g} ms", end, overrides=fixed(dt)) for dt in HALVED_STEPS_S]
 
@@ -206,12 +210,12 @@ def halving_notes(series: list[dict[str, Any]]) -> list[str]:
     measured = [r for r in series if r.get("measured") is not None and r.get("damping_ratio") is not None]
     if len(measured) != 2:
         return ["Halving the step: not measured on both steps."]
-    coarse, fine = measured
+    coarse, fine = sorted(measured, key=lambda r: -r["dt_s"])
     frequency = fine["measured"] / coarse["measured"] - 1
     damping = fine["damping_ratio"] / coarse["damping_ratio"] - 1 if coarse["damping_ratio"] > 0 else math.inf
     verdict = lambda x, limit: "within" if abs(x) < limit else "outside"  # noqa: E731
     return [
-        f"Halving the step from {coarse['resolution'].split('dt ')[1]} to {fine['resolution'].split('dt ')[1]} moves the "
+        f"Halving the step from {coarse['dt_s'] * 1e3:g} ms to {fine['dt_s'] * 1e3:g} ms moves the "
         f"frequency by {frequency:+.2%} ({verdict(frequency, HALVING_FREQUENCY_SPREAD)} {HALVING_FREQUENCY_SPREAD:.0%}) and "
         f"the damping ratio by {damping:+.0%} ({verdict(damping, HALVING_DAMPING_SPREAD)} {HALVING_DAMPING_SPREAD:.0%})."
     ]

@@ -10,40 +10,12 @@ pub fn tank(n: usize, params: SimulationParams) -> Simulation {
     let length = 1.0;
     let spacing = (length * length / 2.0 / n as f64).sqrt() * 0.96;
     let layers = params.radii.max().ceil() as usize;
-    let t = Tank {
-        length,
-        height: 0.6 * length,
-        baffles: vec![],
-    };
-    let built = t.particles(
-        spacing,
-        layers,
-        &[FluidRegion::rectangle(
-            [0.0, length],
-            [0.0, 0.5 * length],
-            0,
-        )],
-    );
+    let t = Tank { length, height: 0.6 * length, baffles: vec![] };
+    let built = t.particles(spacing, layers, &[FluidRegion::rectangle([0.0, length], [0.0, 0.5 * length], 0)]);
     let count = built.position.len();
-    let phases = vec![Phase {
-        density: 1000.0,
-        viscosity: 1.0e-3,
-    }];
-    let particles = Particles::new(
-        built.position,
-        vec![[0.0; 2]; count],
-        built.kind,
-        built.phase,
-        &phases,
-    );
-    let mut sim = Simulation::new(
-        particles,
-        phases,
-        spacing,
-        params,
-        [0.0, length, 0.0, 0.6 * length],
-    )
-    .expect("valid");
+    let phases = vec![Phase { density: 1000.0, viscosity: 1.0e-3 }];
+    let particles = Particles::new(built.position, vec![[0.0; 2]; count], built.kind, built.phase, &phases);
+    let mut sim = Simulation::new(particles, phases, spacing, params, [0.0, length, 0.0, 0.6 * length]).expect("valid");
     sim.advance(Advance::Steps(5)).expect("stable");
     sim
 }

@@ -42,11 +42,7 @@ impl Harmonic {
     fn at(&self, t: f64) -> Derivatives {
         let (s, c) = (self.omega * t + self.phase).sin_cos();
         let a = self.amplitude;
-        Derivatives {
-            value: a * s,
-            rate: a * self.omega * c,
-            acceleration: -a * self.omega * self.omega * s,
-        }
+        Derivatives { value: a * s, rate: a * self.omega * c, acceleration: -a * self.omega * self.omega * s }
     }
 }
 
@@ -62,33 +58,19 @@ pub struct MotionTable {
 impl MotionTable {
     /// A table of times `t` (s, strictly increasing, two or more) and any of
     /// the displacement columns `x`, `y` (m) and the angle `theta` (rad).
-    pub fn new(
-        t: &[f64],
-        x: Option<&[f64]>,
-        y: Option<&[f64]>,
-        theta: Option<&[f64]>,
-    ) -> Result<Self, MpsError> {
+    pub fn new(t: &[f64], x: Option<&[f64]>, y: Option<&[f64]>, theta: Option<&[f64]>) -> Result<Self, MpsError> {
         let invalid = |m: &str| Err(MpsError::InvalidInput(format!("motion table: {m}")));
         if t.len() < 2 || !t.iter().all(|v| v.is_finite()) || t.windows(2).any(|w| w[1] <= w[0]) {
             return invalid("t_s needs two or more finite, strictly increasing times");
         }
-        let spline =
-            |name: &str, column: Option<&[f64]>| -> Result<Option<CubicSpline>, MpsError> {
-                match column {
-                    None => Ok(None),
-                    Some(c) if c.len() == t.len() && c.iter().all(|v| v.is_finite()) => {
-                        Ok(Some(CubicSpline::new(t, c)))
-                    }
-                    Some(_) => Err(MpsError::InvalidInput(format!(
-                        "motion table: {name} needs one finite value per time"
-                    ))),
-                }
-            };
-        let table = Self {
-            x: spline("x_m", x)?,
-            y: spline("y_m", y)?,
-            theta: spline("theta_rad", theta)?,
+        let spline = |name: &str, column: Option<&[f64]>| -> Result<Option<CubicSpline>, MpsError> {
+            match column {
+                None => Ok(None),
+                Some(c) if c.len() == t.len() && c.iter().all(|v| v.is_finite()) => Ok(Some(CubicSpline::new(t, c))),
+                Some(_) => Err(MpsError::InvalidInput(format!("motion table: {name} needs one finite value per time"))),
+            }
         };
+        let table = Self { x: spline("x_m", x)?, y: spline("y_m", y)?, theta: spline("theta_rad", theta)? };
         if table.x.is_none() && table.y.is_none() && table.theta.is_none() {
             return invalid("needs one or more of x_m, y_m, theta_rad");
         }
@@ -123,35 +105,14 @@ pub struct TankMotion {
 impl TankMotion {
     /// Checks every number; the error names the bad one.
     pub fn validate(&self) -> Result<(), MpsError> {
-        let require = |ok: bool, m: String| {
-            if ok {
-                Ok(())
-            } else {
-                Err(MpsError::InvalidInput(m))
-            }
-        };
+        let require = |ok: bool, m: String| if ok { Ok(()) } else { Err(MpsError::InvalidInput(m)) };
         for (k, h) in self.harmonics.iter().enumerate() {
-            require(
-                h.amplitude.is_finite(),
-                format!("motion[{k}].amplitude: must be finite"),
-            )?;
-            require(
-                h.omega.is_finite() && h.omega >= 0.0,
-                format!("motion[{k}].omega_rad_s: must be finite and >= 0"),
-            )?;
-            require(
-                h.phase.is_finite(),
-                format!("motion[{k}].phase_rad: must be finite"),
-            )?;
+            require(h.amplitude.is_finite(), format!("motion[{k}].amplitude: must be finite"))?;
+            require(h.omega.is_finite() && h.omega >= 0.0, format!("motion[{k}].omega_rad_s: must be finite and >= 0"))?;
+            require(h.phase.is_finite(), format!("motion[{k}].phase_rad: must be finite"))?;
         }
-        require(
-            self.center.iter().all(|c| c.is_finite()),
-            "motion.center_m: must be finite".into(),
-        )?;
-        require(
-            self.ramp_duration.is_finite() && self.ramp_duration >= 0.0,
-            "ramp.duration_s: must be >= 0".into(),
-        )
+        require(self.center.iter().all(|c| c.is_finite()), "motion.center_m: must be finite".into())?;
+        require(self.ramp_duration.is_finite() && self.ramp_duration >= 0.0, "ramp.duration_s: must be >= 0".into())
     }
 
     /// The tank's kinematics at time `t`, s.
@@ -166,43 +127,28 @@ impl TankMotion {
             add(channel, h.at(t));
         }
         if let Some(table) = &self.table {
-            for (channel, spline) in [
-                (&mut k.x, &table.x),
-                (&mut k.y, &table.y),
-                (&mut k.theta, &table.theta),
-            ] {
+            for (channel, spline) in [(&mut k.x, &table.x), (&mut k.y, &table.y), (&mut k.theta, &table.theta)] {
                 if let Some(s) = spline {
                     add(channel, s.at(t));
                 }
             }
         }
         let r = self.ramp(t);
-        Kinematics {
-            x: ramped(r, k.x),
-            y: ramped(r, k.y),
-            theta: ramped(r, k.theta),
-        }
+        Kinematics { x: ramped(r, k.x), y: ramped(r, k.y), theta: ramped(r, k.theta) }
     }
 
     /// The ramp factor and its derivatives.
     fn ramp(&self, t: f64) -> Derivatives {
         let duration = self.ramp_duration;
         if duration <= 0.0 || t >= duration {
-            return Derivatives {
-                value: 1.0,
-                ..Derivatives::default()
-            };
+            return Derivatives { value: 1.0, ..Derivatives::default() };
         }
         if t <= 0.0 {
             return Derivatives::default();
         }
         let w = std::f64::consts::PI / duration;
         let (s, c) = (w * t).sin_cos();
-        Derivatives {
-            value: 0.5 * (1.0 - c),
-            rate: 0.5 * w * s,
-            acceleration: 0.5 * w * w * c,
-        }
+        Derivatives { value: 0.5 * (1.0 - c), rate: 0.5 * w * s, acceleration: 0.5 * w * w * c }
     }
 }
 
@@ -228,18 +174,8 @@ mod tests {
     fn sway_and_roll(ramp_duration: f64) -> TankMotion {
         TankMotion {
             harmonics: vec![
-                Harmonic {
-                    dof: Dof::Sway,
-                    amplitude: 0.01,
-                    omega: 3.62,
-                    phase: 0.3,
-                },
-                Harmonic {
-                    dof: Dof::Roll,
-                    amplitude: 1f64.to_radians(),
-                    omega: 1.83,
-                    phase: 0.0,
-                },
+                Harmonic { dof: Dof::Sway, amplitude: 0.01, omega: 3.62, phase: 0.3 },
+                Harmonic { dof: Dof::Roll, amplitude: 1f64.to_radians(), omega: 1.83, phase: 0.0 },
             ],
             table: None,
             center: [0.5, 0.0],
@@ -251,10 +187,7 @@ mod tests {
     fn harmonic_components_are_a_sin_omega_t_plus_phase() {
         let k = sway_and_roll(0.0).at(0.7);
         assert!((k.x.value - 0.01 * (3.62f64 * 0.7 + 0.3).sin()).abs() < 1e-15);
-        assert!(
-            (k.theta.acceleration + 1f64.to_radians() * 1.83 * 1.83 * (1.83f64 * 0.7).sin()).abs()
-                < 1e-15
-        );
+        assert!((k.theta.acceleration + 1f64.to_radians() * 1.83 * 1.83 * (1.83f64 * 0.7).sin()).abs() < 1e-15);
         assert_eq!(k.y, Derivatives::default());
     }
 
@@ -267,14 +200,8 @@ mod tests {
         for t in [0.4, 1.1, 1.9] {
             let (lo, mid, hi) = (motion.at(t - h), motion.at(t), motion.at(t + h));
             for (l, m, u) in [(lo.x, mid.x, hi.x), (lo.theta, mid.theta, hi.theta)] {
-                assert!(
-                    ((u.value - l.value) / (2.0 * h) - m.rate).abs() < 1e-8,
-                    "rate at {t}"
-                );
-                assert!(
-                    ((u.rate - l.rate) / (2.0 * h) - m.acceleration).abs() < 1e-7,
-                    "acceleration at {t}"
-                );
+                assert!(((u.value - l.value) / (2.0 * h) - m.rate).abs() < 1e-8, "rate at {t}");
+                assert!(((u.rate - l.rate) / (2.0 * h) - m.acceleration).abs() < 1e-7, "acceleration at {t}");
             }
         }
     }
@@ -283,10 +210,7 @@ mod tests {
     fn a_table_adds_to_the_harmonics() {
         let t = [0.0, 1.0, 2.0, 3.0];
         let table = MotionTable::new(&t, Some(&[0.0, 0.1, 0.2, 0.3]), None, None).unwrap();
-        let motion = TankMotion {
-            table: Some(table),
-            ..sway_and_roll(0.0)
-        };
+        let motion = TankMotion { table: Some(table), ..sway_and_roll(0.0) };
         let alone = sway_and_roll(0.0).at(1.5);
         assert!((motion.at(1.5).x.value - alone.x.value - 0.15).abs() < 1e-12);
         assert_eq!(motion.at(1.5).theta, alone.theta);
@@ -299,10 +223,6 @@ mod tests {
         assert!(MotionTable::new(&[0.0, 1.0], None, None, None).is_err());
         let mut motion = sway_and_roll(1.0);
         motion.harmonics[1].omega = f64::NAN;
-        assert!(motion
-            .validate()
-            .unwrap_err()
-            .to_string()
-            .contains("motion[1].omega_rad_s"));
+        assert!(motion.validate().unwrap_err().to_string().contains("motion[1].omega_rad_s"));
     }
 }

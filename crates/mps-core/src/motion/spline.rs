@@ -26,10 +26,7 @@ impl CubicSpline {
     /// at least two samples (the caller checks it and names the field).
     pub fn new(t: &[f64], y: &[f64]) -> Self {
         let n = t.len();
-        assert!(
-            n >= 2 && y.len() == n,
-            "a spline needs two or more (t, y) samples"
-        );
+        assert!(n >= 2 && y.len() == n, "a spline needs two or more (t, y) samples");
         // The tridiagonal system of the knot second derivatives for the
         // natural end conditions, solved by the Thomas algorithm.
         let mut m = vec![0.0; n];
@@ -50,27 +47,17 @@ impl CubicSpline {
                 m[k] = (rhs[k] - h[k] * m[k + 1]) / diag[k];
             }
         }
-        Self {
-            t: t.to_vec(),
-            y: y.to_vec(),
-            m,
-        }
+        Self { t: t.to_vec(), y: y.to_vec(), m }
     }
 
     /// Value and derivatives at time `s`.
     pub fn at(&self, s: f64) -> Derivatives {
         let last = self.t.len() - 1;
         if s <= self.t[0] {
-            return Derivatives {
-                value: self.y[0],
-                ..Derivatives::default()
-            };
+            return Derivatives { value: self.y[0], ..Derivatives::default() };
         }
         if s >= self.t[last] {
-            return Derivatives {
-                value: self.y[last],
-                ..Derivatives::default()
-            };
+            return Derivatives { value: self.y[last], ..Derivatives::default() };
         }
         let k = self.t.partition_point(|&tk| tk <= s) - 1;
         let h = self.t[k + 1] - self.t[k];
@@ -97,42 +84,20 @@ mod tests {
         for (tk, yk) in t.iter().zip(&y) {
             assert!((s.at(*tk).value - yk).abs() < 1e-12);
         }
-        assert_eq!(
-            s.at(-1.0),
-            Derivatives {
-                value: 0.0,
-                rate: 0.0,
-                acceleration: 0.0
-            }
-        );
-        assert_eq!(
-            s.at(9.0),
-            Derivatives {
-                value: 0.4,
-                rate: 0.0,
-                acceleration: 0.0
-            }
-        );
+        assert_eq!(s.at(-1.0), Derivatives { value: 0.0, rate: 0.0, acceleration: 0.0 });
+        assert_eq!(s.at(9.0), Derivatives { value: 0.4, rate: 0.0, acceleration: 0.0 });
     }
 
     #[test]
     fn derivatives_match_finite_differences() {
-        let t: Vec<f64> = (0..12)
-            .map(|k| 0.1 * k as f64 + 0.01 * (k * k) as f64)
-            .collect();
+        let t: Vec<f64> = (0..12).map(|k| 0.1 * k as f64 + 0.01 * (k * k) as f64).collect();
         let y: Vec<f64> = t.iter().map(|&s| (3.0 * s).sin()).collect();
         let s = CubicSpline::new(&t, &y);
         let h = 1e-5;
         for probe in [0.05, 0.33, 0.71, 1.2, 1.9] {
             let (lo, mid, hi) = (s.at(probe - h), s.at(probe), s.at(probe + h));
-            assert!(
-                ((hi.value - lo.value) / (2.0 * h) - mid.rate).abs() < 1e-6,
-                "rate at {probe}"
-            );
-            assert!(
-                ((hi.rate - lo.rate) / (2.0 * h) - mid.acceleration).abs() < 1e-5,
-                "acceleration at {probe}"
-            );
+            assert!(((hi.value - lo.value) / (2.0 * h) - mid.rate).abs() < 1e-6, "rate at {probe}");
+            assert!(((hi.rate - lo.rate) / (2.0 * h) - mid.acceleration).abs() < 1e-5, "acceleration at {probe}");
         }
     }
 
@@ -147,10 +112,7 @@ mod tests {
         let peak = 0.01 * omega * omega;
         for probe in [2.0, 4.337, 6.5] {
             let exact = -peak * (omega * probe).sin();
-            assert!(
-                (s.at(probe).acceleration - exact).abs() < 1e-3 * peak,
-                "at {probe}"
-            );
+            assert!((s.at(probe).acceleration - exact).abs() < 1e-3 * peak, "at {probe}");
         }
     }
 }
