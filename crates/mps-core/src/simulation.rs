@@ -432,3 +432,26 @@ impl Simulation {
         self.neighbour_rebuilds
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{FluidRegion, Tank};
+    use crate::surface_tension::SurfaceTensionParams;
+
+    #[test]
+    fn a_tension_table_for_other_phases_is_an_input_error() {
+        let spacing = 0.02;
+        let tank = Tank { length: 0.2, height: 0.2, baffles: vec![] };
+        let built = tank.particles(spacing, 4, &[FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0), FluidRegion::rectangle([0.0, 0.2], [0.05, 0.1], 1)]);
+        let phases = vec![Phase { density: 1300.0, viscosity: 1e-3 }, Phase { density: 1000.0, viscosity: 1e-3 }];
+        let n = built.position.len();
+        let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);
+        let one_phase = SurfaceTensionParams { radius: 3.1, pair_tension: vec![0.0], phases: 1, free_surface_tension: None };
+        let params = SimulationParams { surface_tension: Some(one_phase), ..SimulationParams::default() };
+        match Simulation::new(particles, phases, spacing, params, [0.0, 0.2, 0.0, 0.2]) {
+            Err(MpsError::InvalidInput(m)) => assert!(m.starts_with("interfacial_tension_n_m"), "{m}"),
+            other => panic!("expected an input error, got {:?}", other.err()),
+        }
+    }
+}
