@@ -95,6 +95,32 @@ def test_internal_frequency_within_3_percent(decays):
     assert all(abs(m.error) < 0.03 for m in decays.values()), [f"{m.error:+.2%}" for m in decays.values()]
 
 
+@pytest.fixture(scope="module")
+def other_stacks(tmp_path_factory):
+    """The internal decay of issue 16's two other stacks (`free_decay.OTHER_STACKS`), 8 across
+    the thinner layer, PERIODS natural periods on the scheme's adaptive step, one thread."""
+    tmp, measured = tmp_path_factory.mktemp("stacks"), {}
+    for name, two_layers in decay.OTHER_STACKS.items():
+        end = PERIODS * decay.period_s(two_layers.scene(PER_LAYER, 1.0), 1)
+        scene = two_layers.scene(PER_LAYER, end)
+        thinner = min(two_layers.lower_m, two_layers.upper_m) / PER_LAYER
+        case = build_case(scene, Run("internal_decay", thinner, f"{PER_LAYER}/layer", end, overrides=(*PER_UNIT_TIME, "solver.threads=1")))
+        run(case, tmp / name, progress=False)
+        measured[name] = decay.INTERNAL.measure(tmp / name, case)
+    return measured
+
+
+def test_internal_damping_on_other_stacks_within_the_issue_limit(other_stacks):
+    # Issue 16's 0.02 at 8 per layer. Measured: light_deep 0.009 (laminar 0.0070), heavy_shallow
+    # 0.005 (laminar 0.0073).
+    assert all(m.damping_ratio <= 0.02 for m in other_stacks.values()), {k: f"{m.damping_ratio:.4f}" for k, m in other_stacks.items()}
+
+
+def test_internal_frequency_on_other_stacks_within_3_percent(other_stacks):
+    # Measured: light_deep -0.04%, heavy_shallow +0.4%.
+    assert all(abs(m.error) < 0.03 for m in other_stacks.values()), {k: f"{m.error:+.2%}" for k, m in other_stacks.items()}
+
+
 FREE_SURFACE_PER_DEPTH = 20
 FREE_SURFACE_PERIODS = 4.0
 FREE_SURFACE_DAMPING = 0.005

@@ -20,6 +20,7 @@ the notes).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -112,6 +113,34 @@ def internal_flat_scene(spacing_m: float, end_s: float) -> dict[str, Any]:
 
 def internal_scene(spacing_m: float, end_s: float) -> dict[str, Any]:
     return excited(internal_flat_scene(spacing_m, end_s), 1, INTERNAL_AMPLITUDE * INTERNAL_LAYER_M)
+
+
+@dataclass(frozen=True)
+class TwoLayerStack:
+    """Water over a heavier liquid of `density_kg_m3` (water's viscosity, assumed) in a tank
+    `length_m` long: two layers unlike the validation stack's in density ratio and depth ratio."""
+
+    density_kg_m3: float
+    lower_m: float
+    upper_m: float
+    length_m: float
+
+    def scene(self, per_layer: int, end_s: float) -> dict[str, Any]:
+        """The stack at `per_layer` particles across its thinner layer, its interface displaced by
+        INTERNAL_AMPLITUDE of that layer in the internal mode's shape."""
+        thinner = min(self.lower_m, self.upper_m)
+        layers = [("heavy", self.lower_m), ("water", self.upper_m)]
+        flat = layers_scene("internal decay, another stack", self.length_m, layers, "water/heavy", thinner / per_layer, end_s)
+        flat["fluids"] = {"heavy": {"density_kg_m3": self.density_kg_m3, "viscosity_pa_s": 1.0e-3, "surface_tension_n_m": 0.03}}
+        return excited(flat, 1, INTERNAL_AMPLITUDE * thinner)
+
+
+OTHER_STACKS = {
+    "light_deep": TwoLayerStack(1150.0, 0.08, 0.04, 0.4),
+    "heavy_shallow": TwoLayerStack(1450.0, 0.04, 0.08, 0.4),
+}
+"""Issue 16's two stacks beside the validation stack (density ratio 1.3, equal layers): ratio
+1.15 with the lower layer twice the upper, and 1.45 with it half."""
 
 
 def period_s(scene: dict[str, Any], branch: int) -> float:
