@@ -59,7 +59,7 @@ def test_halving_the_step_keeps_the_internal_frequency(decays):
     assert shift < FREQUENCY_SPREAD, f"omega {fine.measured:.4f} at 1.25 ms, {coarse.measured:.4f} at 2.5 ms"
 
 
-@pytest.mark.xfail(strict=True, reason="the internal wave's damping still rises as the step shrinks: zeta 0.018 at 1.25 ms, 0.010 at 2.5 ms (0.028 / 0.012 before the divergence relaxation; docs/stabilisation.md)")
+@pytest.mark.xfail(strict=True, reason="the internal wave's damping still rises as the step shrinks: zeta 0.009 at 1.25 ms, 0.002 at 2.5 ms (0.018 / 0.010 with the lattice time at half the scheme's step, 0.028 / 0.012 before the divergence relaxation; docs/stabilisation.md)")
 def test_halving_the_step_keeps_the_internal_damping(decays):
     # The issue's dt independence. With the scheme's earlier settings (the predicted positions,
     # density smoothing on) the two read 0.040 and 0.041, alike because the lattice's noise damped
@@ -70,22 +70,22 @@ def test_halving_the_step_keeps_the_internal_damping(decays):
 
 
 def test_internal_damping_is_a_fifth_of_the_per_step_schemes_or_less(tmp_path):
-    # Each on its own adaptive step, as a user runs them. Measured: 0.0072 (laminar 0.0045)
-    # against the per-step scheme's 0.30. Run without the key: the scheme is the default.
+    # Each on its own adaptive step, as a user runs them. Measured: 0.0031 (laminar 0.0045;
+    # 0.0072 with the lattice time at half the scheme's step) against the per-step scheme's 0.30. Run without the key: the scheme is the default.
     scheme, per_step = internal_decay(tmp_path, None, ()), internal_decay(tmp_path, None, PER_STEP)
     assert scheme.damping_ratio < 0.2 * per_step.damping_ratio, f"{scheme.damping_ratio:.4f} against {per_step.damping_ratio:.4f}"
 
 
 def test_internal_damping_within_the_issue_limit(decays):
-    # Issue 16's 0.02 at 8 per layer, on every step. Measured 0.018 at 1.25 ms and 0.010 at
-    # 2.5 ms; 0.028 at 1.25 ms before the lattice-scale divergence error was projected per unit
+    # Issue 16's 0.02 at 8 per layer, on every step. Measured 0.009 at 1.25 ms and 0.002 at
+    # 2.5 ms (0.018 / 0.010 with the lattice time at half the scheme's step); 0.028 at 1.25 ms before the lattice-scale divergence error was projected per unit
     # time (`divergence_relaxation_time_s`).
     assert max(m.damping_ratio for m in decays.values()) <= 0.02, [f"{m.damping_ratio:.4f}" for m in decays.values()]
 
 
 def test_internal_damping_on_a_short_step_falls_with_the_divergence_relaxation(tmp_path, decays):
     # The same decay on the fixed 1.25 ms step with the relaxation off (every step projects all
-    # of the lattice-scale error, as eq. 9): measured 0.028 against 0.018 with it.
+    # of the lattice-scale error, as eq. 9): measured 0.028 against 0.009 with it.
     off = internal_decay(tmp_path, 0.00125, (*PER_UNIT_TIME, "physics.divergence_relaxation_time_s=0"))
     assert decays[0.00125].damping_ratio < 0.8 * off.damping_ratio, f"{decays[0.00125].damping_ratio:.4f} against {off.damping_ratio:.4f}"
 
@@ -111,13 +111,13 @@ def other_stacks(tmp_path_factory):
 
 
 def test_internal_damping_on_other_stacks_within_the_issue_limit(other_stacks):
-    # Issue 16's 0.02 at 8 per layer. Measured: light_deep 0.009 (laminar 0.0070), heavy_shallow
-    # 0.005 (laminar 0.0073).
+    # Issue 16's 0.02 at 8 per layer. Measured: light_deep 0.010 (laminar 0.0070), heavy_shallow
+    # 0.001 (laminar 0.0073); at 16 per layer (not run here) 0.009 and 0.007.
     assert all(m.damping_ratio <= 0.02 for m in other_stacks.values()), {k: f"{m.damping_ratio:.4f}" for k, m in other_stacks.items()}
 
 
 def test_internal_frequency_on_other_stacks_within_3_percent(other_stacks):
-    # Measured: light_deep -0.04%, heavy_shallow +0.4%.
+    # Measured: light_deep -0.9%, heavy_shallow +0.7%.
     assert all(abs(m.error) < 0.03 for m in other_stacks.values()), {k: f"{m.error:+.2%}" for k, m in other_stacks.items()}
 
 

@@ -210,22 +210,37 @@ pub fn smooth_number_density(i: usize, nbr: &[u32], position: &[[f64; 2]], h: f6
 /// i included, weighted by the smooth kernel
 /// ([`crate::kernel::smooth_weight`]). Zero for a field that is uniform over
 /// the neighbourhood; a field that alternates from particle to particle
-/// keeps most of its value.
+/// keeps most of its value. `None` where a particle within `h` is `open` (on
+/// the free surface): beside it the average is one-sided, and a smooth field
+/// would read a lattice-scale part.
 #[inline]
-pub fn lattice_scale_part(i: usize, nbr: &[u32], position: &[[f64; 2]], phi: &[f64], counts: impl Fn(usize) -> bool, h: f64) -> f64 {
+pub fn lattice_scale_part(
+    i: usize,
+    nbr: &[u32],
+    position: &[[f64; 2]],
+    phi: &[f64],
+    counts: impl Fn(usize) -> bool,
+    open: impl Fn(usize) -> bool,
+    h: f64,
+) -> Option<f64> {
     let p = position[i];
     let (mut weights, mut sum) = (1.0, phi[i]);
     for &j in nbr {
         let j = j as usize;
         let q = position[j];
         let r2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
-        if r2 < h * h && counts(j) {
-            let w = smooth_weight(r2.sqrt(), h);
-            weights += w;
-            sum += w * phi[j];
+        if r2 < h * h {
+            if open(j) {
+                return None;
+            }
+            if counts(j) {
+                let w = smooth_weight(r2.sqrt(), h);
+                weights += w;
+                sum += w * phi[j];
+            }
         }
     }
-    phi[i] - sum / weights
+    Some(phi[i] - sum / weights)
 }
 
 /// The square lattice blocks the operator and pressure-gradient tests build on.
@@ -330,7 +345,7 @@ mod tests {
     fn lattice_scale_part_keeps_an_alternating_field_and_drops_a_smooth_one() {
         let (pos, refv, list) = lattice_with_neighbours(15);
         let (centre, h) = (7 * 15 + 7, refv.re_laplacian);
-        let part = |phi: &[f64]| lattice_scale_part(centre, list.of(centre), &pos, phi, |_| true, h);
+        let part = |phi: &[f64]| lattice_scale_part(centre, list.of(centre), &pos, phi, |_| true, |_| false, h).unwrap();
         let uniform = vec![0.7; pos.len()];
         assert!(part(&uniform).abs() < 1e-12);
         // A linear field averages to its centre value over the symmetric neighbourhood.
@@ -341,8 +356,21 @@ mod tests {
         let kept = part(&alternating) / alternating[centre];
         assert!(kept > 0.8 && kept < 1.0, "{kept}");
         // Only the particles counted enter the average.
-        let only_self = lattice_scale_part(centre, list.of(centre), &pos, &alternating, |_| false, h);
-        assert_eq!(only_self, 0.0);
+        let only_self = lattice_scale_part(centre, list.of(centre), &pos, &alternating, |_| false, |_| false, h);
+        assert_eq!(only_self, Some(0.0));
+    }
+
+    #[test]
+    fn lattice_scale_part_is_not_read_beside_the_free_surface() {
+        // The top row of the block is free surface: three rows below it the Laplacian's radius
+        // (3.1 l0) still reaches it, four rows below it does not.
+        let (pos, refv, list) = test_lattice::block(15, 15, |refv| refv.re_laplacian);
+        let h = refv.re_laplacian;
+        let open = |j: usize| j / 15 == 14;
+        let linear: Vec<f64> = pos.iter().map(|q| 3.0 * q[0] - 2.0 * q[1]).collect();
+        let at_row = |row: usize| lattice_scale_part(row * 15 + 7, list.of(row * 15 + 7), &pos, &linear, |_| true, open, h);
+        assert_eq!(at_row(11), None);
+        assert!(at_row(10).is_some_and(|part| part.abs() < 1e-12), "{:?}", at_row(10));
     }
 
     #[test]

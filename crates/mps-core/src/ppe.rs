@@ -128,7 +128,8 @@ pub enum SurfaceHead {
 /// and so grows as the step shrinks (docs/stabilisation.md, "The lattice's
 /// divergence error projected per unit time"). Where a relaxation time
 /// theta is set, a step of length dt < theta projects the share dt / theta
-/// of that lattice-scale part, and all of the rest (with gamma, of the
+/// of that lattice-scale part wherever its average is two-sided (no free
+/// surface within the radius), and all of the rest (with gamma, of the
 /// error (1 - gamma) div(u*) less the target; gamma's own push of the
 /// number density stays whole). On approximate
 /// projections, whose discrete divergence of the discrete gradient is not

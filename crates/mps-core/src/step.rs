@@ -404,11 +404,14 @@ impl Simulation {
         };
         if carried > 0.0 {
             scratch.source.par_iter_mut().zip(scratch.divergence_error.par_iter_mut()).enumerate().for_each(|(i, (s, e))| (*s, *e) = source_and_error(i));
-            // The lattice-scale part of the error is projected by the share 1 - carried only.
+            // The lattice-scale part of the error is projected by the share 1 - carried only,
+            // where the free surface leaves its average two-sided.
             let error = &scratch.divergence_error;
+            let on_surface = |j: usize| p.kind[j] == ParticleKind::Fluid && p.free_surface[j] != 0;
             scratch.source.par_iter_mut().enumerate().filter(|&(i, _)| in_ppe(i)).for_each(|(i, s)| {
-                let rough = lattice_scale_part(i, neighbours.of(i), &p.position, error, in_ppe, refv.re_laplacian);
-                *s -= p.density[i] / dt * carried * rough;
+                if let Some(rough) = lattice_scale_part(i, neighbours.of(i), &p.position, error, in_ppe, on_surface, refv.re_laplacian) {
+                    *s -= p.density[i] / dt * carried * rough;
+                }
             });
         } else {
             scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| *s = source_and_error(i).0);

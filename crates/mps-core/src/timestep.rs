@@ -13,19 +13,30 @@
 /// on 0.5 ms (this limit: 0.45 ms) 6.9 Pa and the mean within 2%.
 pub const CAPILLARY_NUMBER: f64 = 0.25;
 
-/// The share of the per-unit-time scheme's adaptive step that
-/// [`lattice_time`] is. At 1 a step evened out to an output time (which can
-/// take it down to half) already carries part of the error, and the coarse
-/// hydrostatic stack of `slosh validate` (5 per layer, 5 ms steps against
-/// the scheme's 8 ms) reads its cyclohexane-water pressure +3.3% high
-/// (limit 3%; +2.5% with the relaxation off); at 0.5 it reads +2.5% and a
-/// drop striking a pool keeps its closest pair at the collision distance
-/// (docs/stabilisation.md).
-pub const LATTICE_TIME_SHARE: f64 = 0.5;
+/// The share of the per-unit-time scheme's adaptive step, less its capillary
+/// limit, that [`lattice_time`] is. Above 1, the scheme's own adaptive steps
+/// carry part of the lattice-scale error (1 - 1 / share of it at a step of
+/// the rule), so that the internal wave's energy is not taken per step where
+/// the resolution shortens the step: at 0.5, where no adaptive step carried
+/// any, the internal decay at 16 per layer read a damping ratio of 0.016
+/// (issue 16's limit 0.01, laminar 0.0045) and 0.002 at 2. At 2 the coarse
+/// hydrostatic stack of `slosh validate` (5 per layer) reads its
+/// cyclohexane-water pressure +2.6% (limit 3%) once the free surface's
+/// neighbourhood is left whole (+3.3% without; docs/stabilisation.md).
+pub const LATTICE_TIME_SHARE: f64 = 2.0;
+
+/// The share of the capillary limit ([`CAPILLARY_NUMBER`]) that
+/// [`lattice_time`] is at most. That limit is the explicit surface force's
+/// stability limit, not a share of a flow's time: a tense interface's lattice
+/// moves on each such step, so a step of it projects all of the error. At
+/// [`LATTICE_TIME_SHARE`] instead, the Laplace drop of
+/// `tests/test_laplace.py` read its jump -20% (limit 10%, snapshot scatter
+/// 11 Pa against the jump's 4.4 Pa).
+pub const CAPILLARY_LATTICE_SHARE: f64 = 0.5;
 
 /// The adaptive rule of the per-unit-time scheme, without its cap: the
-/// default Courant and viscous numbers, the capillary limit, and the
-/// acceleration number the front-end sets (`slosh.scene.PER_UNIT_TIME_STEP`).
+/// default Courant and viscous numbers and the acceleration number the
+/// front-end sets (`slosh.scene.PER_UNIT_TIME_STEP`).
 const SCHEME_RULE: TimeStepRule = TimeStepRule::Adaptive {
     courant: TimeStepRule::DEFAULT_ADAPTIVE.0,
     viscous_number: TimeStepRule::DEFAULT_ADAPTIVE.1,
@@ -35,14 +46,20 @@ const SCHEME_RULE: TimeStepRule = TimeStepRule::Adaptive {
 
 /// The lattice's response time, s: [`LATTICE_TIME_SHARE`] of the step the
 /// per-unit-time scheme's adaptive rule gives the present state (arguments
-/// as in [`TimeStepRule::step`], the speed not floored): the time in which
-/// the flow's speed, its accelerations (an impact's pressure among them),
-/// viscosity or the shortest capillary wave rearrange the lattice. The time
-/// of [`crate::ppe::DivergenceRelaxation::Lattice`]: a step shorter than it
-/// (a fixed step, a smaller Courant or acceleration number) resolves nothing
-/// of the lattice that it does not.
+/// as in [`TimeStepRule::step`], the speed not floored) without its capillary
+/// limit, and at most [`CAPILLARY_LATTICE_SHARE`] of that limit: the time in
+/// which the flow's speed, its accelerations (an impact's pressure among
+/// them), viscosity or the shortest capillary wave rearrange the lattice. The
+/// time of [`crate::ppe::DivergenceRelaxation::Lattice`]: a step shorter than
+/// it (a fixed step, a smaller Courant or acceleration number, the scheme's
+/// own step) leaves the next step part of the lattice-scale error.
 pub fn lattice_time(spacing: f64, speed: f64, kinematic_viscosity: f64, acceleration: f64, tension_per_density: f64) -> f64 {
-    LATTICE_TIME_SHARE * SCHEME_RULE.step(spacing, speed, kinematic_viscosity, acceleration, tension_per_density)
+    let flow = LATTICE_TIME_SHARE * SCHEME_RULE.step(spacing, speed, kinematic_viscosity, acceleration, 0.0);
+    if tension_per_density > 0.0 {
+        flow.min(CAPILLARY_LATTICE_SHARE * capillary_limit(spacing, tension_per_density))
+    } else {
+        flow
+    }
 }
 
 /// C_a sqrt(l0 / |a|): the step in which |a| moves a particle from rest by C_a^2 l0 / 2.
@@ -179,17 +196,29 @@ mod tests {
     }
 
     #[test]
-    fn the_lattice_time_is_half_the_scheme_s_step_and_follows_the_flow() {
+    fn the_lattice_time_is_twice_the_scheme_s_step_and_follows_the_flow() {
         let rule = TimeStepRule::Adaptive { courant: 0.15, viscous_number: 0.125, dt_max: 0.02, acceleration_number: Some(0.25) };
         let (l0, nu) = (0.00625, 1e-6);
-        // At rest: half of 0.25 sqrt(l0 / g), the scheme's step.
-        assert_eq!(lattice_time(l0, 0.0, nu, 9.81, 0.0), 0.5 * rule.step(l0, 0.0, nu, 9.81, 0.0));
-        assert!((lattice_time(l0, 0.0, nu, 9.81, 0.0) - 0.125 * (l0 / 9.81f64).sqrt()).abs() < 1e-15);
+        // At rest: twice 0.25 sqrt(l0 / g), the scheme's step.
+        assert_eq!(lattice_time(l0, 0.0, nu, 9.81, 0.0), 2.0 * rule.step(l0, 0.0, nu, 9.81, 0.0));
+        assert!((lattice_time(l0, 0.0, nu, 9.81, 0.0) - 0.5 * (l0 / 9.81f64).sqrt()).abs() < 1e-15);
         // An impact's pressure at 16 g: a quarter of the time; a fast flow: its Courant time.
         assert!((lattice_time(l0, 0.0, nu, 16.0 * 9.81, 0.0) - 0.25 * lattice_time(l0, 0.0, nu, 9.81, 0.0)).abs() < 1e-15);
-        assert!((lattice_time(l0, 2.0, nu, 9.81, 0.0) - 0.5 * 0.15 * l0 / 2.0).abs() < 1e-15);
+        assert!((lattice_time(l0, 2.0, nu, 9.81, 0.0) - 2.0 * 0.15 * l0 / 2.0).abs() < 1e-15);
         // A liquid of 3 Pa s and 1220 kg/m^3 diffuses across the spacing first (2 ms against 6.3).
-        assert!((lattice_time(l0, 0.0, 3.0 / 1220.0, 9.81, 0.0) - 0.5 * 0.125 * l0 * l0 * 1220.0 / 3.0).abs() < 1e-15);
+        assert!((lattice_time(l0, 0.0, 3.0 / 1220.0, 9.81, 0.0) - 2.0 * 0.125 * l0 * l0 * 1220.0 / 3.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn under_surface_tension_the_lattice_time_is_at_most_half_the_capillary_limit() {
+        // Water against water at 0.05 N/m, l0 = 1 mm: the capillary limit 0.446 ms rules the step,
+        // and a step of it projects all of the lattice-scale error.
+        let (l0, tension) = (1e-3, 0.05 / 1000.0);
+        let theta = lattice_time(l0, 0.0, 1e-6, 9.81, tension);
+        assert!((theta - 0.5 * capillary_limit(l0, tension)).abs() < 1e-15, "{theta}");
+        assert!(theta < SCHEME_RULE.step(l0, 0.0, 1e-6, 9.81, tension));
+        // A weak tension leaves the flow's time: 2 x 0.25 sqrt(l0 / g).
+        assert_eq!(lattice_time(l0, 0.0, 1e-6, 9.81, 1e-9), lattice_time(l0, 0.0, 1e-6, 9.81, 0.0));
     }
 
     #[test]
