@@ -7,9 +7,9 @@ docs/paper.md with the figures and a summary in docs/paper/.
 
 `run` runs every case not yet completed in DIR (default runs/paper) one after another, each on
 all cores; `report` reads them back (a run still going or killed is read up to its last sample).
-Cases 1 and 2 and the violent case run at `--spacing` (default 0.0125 m, 16 particles per 0.2 m
-layer; the seed's figures are at 0.005 m), the baffle study at 0.02 m, the two-layer case at
-twice the seed's 0.002 m.
+Cases 1 and 2 run at `--spacing` (default 0.0125 m, 16 particles per 0.2 m layer; the seed's
+figures are at 0.005 m), the violent case at 0.0125 m (its breaking shortens the step), the baffle
+study at 0.02 m, the two-layer case at twice the seed's 0.002 m.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ from slosh.rundir import RunDir, open_run
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ROOT / "cases"
 THREE_LAYER_SPACING_M = 0.0125
+VIOLENT_SPACING_M = 0.0125
 TWO_LAYER_SPACING_M = 0.004
 BAFFLE_SPACING_M = 0.02
 MODE_COLUMNS = 40
@@ -69,7 +70,8 @@ PAPER_CASES = [
     PaperCase("two_layer", "two_layer_xue.yaml", "two-layer sway (Figs. 2-3)", 20.0, snapshot_times_s=(4.0, 8.0, 12.0, 16.0), spacing_m=TWO_LAYER_SPACING_M),
     PaperCase("roll", "three_layer_roll.yaml", "case 1: roll 1 deg at 1.83 rad/s (Figs. 5, 7-9)", 90.0, snapshot_times_s=(30.0, 60.0, 84.0, 90.0)),
     PaperCase("sway", "three_layer_sway.yaml", "case 2: sway 0.01 m at 3.62 rad/s (Figs. 6-9)", 90.0, snapshot_times_s=(30.0, 60.0, 84.0, 90.0)),
-    PaperCase("violent", "three_layer_violent.yaml", "violent: sway 0.04 m + roll 3 deg (Figs. 10-11)", 90.0, snapshot_times_s=(30.0, 60.0, 80.0, 90.0)),
+    PaperCase("violent", "three_layer_violent.yaml", "violent: sway 0.04 m + roll 3 deg (Figs. 10-11)", 90.0, snapshot_times_s=(30.0, 60.0, 80.0, 90.0),
+              spacing_m=VIOLENT_SPACING_M),
     PaperCase("roll3", "three_layer_roll.yaml", "roll 3 deg at 1.83 rad/s, no baffle (Figs. 13-14)", 60.0,
               ("motion.0.amplitude_deg=3.0", "name=three-layer roll 3 deg, no baffle"), BAFFLE_SPACING_M, snapshot_times_s=(60.0,)),
     *(
@@ -551,8 +553,8 @@ the paper's claims beside our number. Regenerate with
     python benchmarks/paper.py report --spacing {spacing_m}
 
 What differs from the paper, and why:
-- **Resolution.** Cases 1 and 2 and the violent case run at {spacing_m} m ({round(0.2 / spacing_m)} particles per
-  0.2 m layer), the baffle study at {BAFFLE_SPACING_M} m ({round(0.2 / BAFFLE_SPACING_M)} per layer) and the two-layer case at
+- **Resolution.** Cases 1 and 2 run at {spacing_m} m ({round(0.2 / spacing_m)} particles per
+  0.2 m layer), the violent case at {VIOLENT_SPACING_M} m, the baffle study at {BAFFLE_SPACING_M} m ({round(0.2 / BAFFLE_SPACING_M)} per layer) and the two-layer case at
   {TWO_LAYER_SPACING_M} m, against the paper's 0.005 m and 0.002 m: the runs had to fit a two-core machine. At 8 particles per layer our internal-wave frequency is within 3% of linear
   theory (tests/test_free_decay.py), so the modes are resolved; breaking and splashes are coarser.
 - **Geometry.** The tank length, layer depths and roll centre are not in the paper; the case files
