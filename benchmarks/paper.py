@@ -555,7 +555,7 @@ the paper's claims beside our number. Regenerate with
 What differs from the paper, and why:
 - **Resolution.** Cases 1 and 2 run at {spacing_m} m ({round(0.2 / spacing_m)} particles per
   0.2 m layer), the violent case at {VIOLENT_SPACING_M} m, the baffle study at {BAFFLE_SPACING_M} m ({round(0.2 / BAFFLE_SPACING_M)} per layer) and the two-layer case at
-  {TWO_LAYER_SPACING_M} m, against the paper's 0.005 m and 0.002 m: the runs had to fit a two-core machine. At 8 particles per layer our internal-wave frequency is within 3% of linear
+  {TWO_LAYER_SPACING_M} m, against the paper's 0.005 m and 0.002 m: the coarser runs had to fit a two-core machine. At 8 particles per layer our internal-wave frequency is within 3% of linear
   theory (tests/test_free_decay.py), so the modes are resolved; breaking and splashes are coarser.
 - **Geometry.** The tank length, layer depths and roll centre are not in the paper; the case files
   give the values assumed and why (shared/physics.md section 1). The baffle is two spacings thick.
