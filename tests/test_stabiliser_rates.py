@@ -59,7 +59,7 @@ def test_halving_the_step_keeps_the_internal_frequency(decays):
     assert shift < FREQUENCY_SPREAD, f"omega {fine.measured:.4f} at 1.25 ms, {coarse.measured:.4f} at 2.5 ms"
 
 
-@pytest.mark.xfail(strict=True, reason="the internal wave's damping still rises as the step shrinks: zeta 0.009 at 1.25 ms, 0.002 at 2.5 ms (0.018 / 0.010 with the lattice time at half the scheme's step, 0.028 / 0.012 before the divergence relaxation): the surface particles' XSPH feeds the free surface on short steps; with it off 0.0051 / 0.0051, but the still tanks and the heavy drop then fail (docs/stabilisation.md)")
+@pytest.mark.xfail(strict=True, reason="the internal wave's damping still rises as the step shrinks: three realisations read 0.009-0.016 at 1.25 ms against 0.002-0.005 at 2.5 ms; the surface particles' XSPH with the surface head feeds the waves on short steps, and one run scatters by about half its damping (docs/stabilisation.md)")
 def test_halving_the_step_keeps_the_internal_damping(decays):
     # The issue's dt independence. With the scheme's earlier settings (the predicted positions,
     # density smoothing on) the two read 0.040 and 0.041, alike because the lattice's noise damped
