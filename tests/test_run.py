@@ -109,3 +109,17 @@ def test_every_case_runs(tmp_path, case: Path | None):
     result = run_slosh(*args, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert json.loads((tmp_path / "out" / "run.json").read_text())["status"] == "completed"
+
+
+def test_every_error_slosh_raises_derives_from_slosherror():
+    # Issue 17's one error tree: the front-end's errors and the core's, all exported from slosh.
+    import slosh
+    from slosh.errors import ClusterError, UsageError
+    from slosh.validation.spec import MeasurementError
+
+    for error in (slosh.CaseError, slosh.OutputError, slosh.InputError, slosh.DivergedError, ClusterError, UsageError, MeasurementError):
+        assert issubclass(error, slosh.SloshError), error
+    from slosh import _core
+
+    with pytest.raises(slosh.SloshError, match="spacing_m must be > 0"):
+        _core.build_tank(1.0, 1.0, -0.01, 1, [], [])

@@ -2,22 +2,29 @@
 
 The curated API: `load_case` reads and validates a case file, `run` runs it into an
 output directory, `Simulation` is the compiled solver (imported on first use, so case
-handling works without it), `__version__` the package version.
+handling works without it), `__version__` the package version. Errors: `SloshError` is the
+base of every error slosh raises; `CaseError` (a case file), `OutputError` (a folder the output
+commands cannot use), and the core's `InputError` (a value the core refuses) and
+`DivergedError` (a run stopped on a physical failure) derive from it.
 """
 
 from typing import Any
 
 from ._version import __version__
 from .case import Case, load_case
-from .errors import CaseError
+from .errors import CaseError, OutputError, SloshError
 from .runner import RunResult, run
 
-__all__ = ["Case", "CaseError", "RunResult", "Simulation", "__version__", "load_case", "run"]
+__all__ = [
+    "Case", "CaseError", "DivergedError", "InputError", "OutputError", "RunResult", "Simulation", "SloshError",
+    "__version__", "load_case", "run",
+]  # fmt: skip
+_FROM_CORE = ("Simulation", "InputError", "DivergedError")
 
 
 def __getattr__(name: str) -> Any:
-    if name == "Simulation":
-        from ._core import Simulation
+    if name in _FROM_CORE:
+        from . import _core
 
-        return Simulation
+        return getattr(_core, name)
     raise AttributeError(f"module 'slosh' has no attribute {name!r}")

@@ -9,6 +9,8 @@ from typing import Any, TypedDict
 import numpy as np
 import numpy.typing as npt
 
+from .errors import SloshError as SloshError
+
 __version__: str
 
 FLUID: int
@@ -17,9 +19,6 @@ WALL: int
 """`kind` code of a wall particle of the first type, which joins the PPE (1)."""
 DUMMY_WALL: int
 """`kind` code of a wall particle of the second type, pressure interpolated (2)."""
-
-class SloshError(Exception):
-    """Base class of every error raised by the core."""
 
 class InputError(SloshError):
     """A parameter or an array handed to the core is invalid; the message names it."""

@@ -29,6 +29,7 @@ import math
 
 import numpy as np
 
+from .errors import UsageError
 from .modes import Mode, Stack
 
 LAMINAR = "laminar"
@@ -38,7 +39,7 @@ LAMINAR = "laminar"
 def laminar_damping_ratio(s: Stack, mode: Mode) -> float:
     """zeta of `mode` (one of `s`'s) from Stokes layers at the walls and interfaces and the interior."""
     if s.viscosity_pa_s is None:
-        raise ValueError("the laminar damping needs the layers' viscosities")
+        raise UsageError("the laminar damping needs the layers' viscosities")
     k, omega, length = mode.n * math.pi / s.length_m, mode.omega_rad_s, s.length_m
     rho, mu, h = s.density_kg_m3, s.viscosity_pa_s, s.depth_m
     # Vertical velocity amplitude of each interface (free surface first), and zero at the bottom.

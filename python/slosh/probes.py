@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .case import ElevationProbe, FrontProbe, PressureProbe, Probe
+from .errors import UsageError
 from .kinds import FLUID, WALL
 
 SURFACE_GAP_BINS = 2
@@ -206,7 +207,7 @@ class ProbeSet:
             if isinstance(p, ElevationProbe) and p.interface != "free_surface":
                 upper, lower = p.interface.split("/")
                 if upper not in phases or lower not in phases:
-                    raise ValueError(f"probe {p.name}: {p.interface} names a fluid not among the phases {phases}")
+                    raise UsageError(f"probe {p.name}: {p.interface} names a fluid not among the phases {phases}")
                 self._pairs.append((phases.index(upper), phases.index(lower)))
             else:
                 self._pairs.append(None)

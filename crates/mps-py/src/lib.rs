@@ -17,14 +17,15 @@ use mps_core::viscosity::ViscosityMean;
 use mps_core::{Advance, Divergence, MpsError, ParticleKind, Particles, Phase, SimulationParams};
 use numpy::ndarray::{ArrayView1, ArrayView2};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::create_exception;
-use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
+use pyo3::{create_exception, import_exception};
 use pyo3::types::PyDict;
 
-create_exception!(_core, SloshError, PyException, "Base class of every error raised by the core.");
-create_exception!(_core, InputError, SloshError, "A parameter or an array handed to the core is invalid.");
-create_exception!(_core, DivergedError, SloshError, "The simulation stopped on a physical failure.");
+// The root of the package's one error tree, defined in Python so that the front-end's errors
+// derive from it without the compiled core.
+import_exception!(slosh.errors, SloshError);
+create_exception!(slosh._core, InputError, SloshError, "A parameter or an array handed to the core is invalid.");
+create_exception!(slosh._core, DivergedError, SloshError, "The simulation stopped on a physical failure.");
 
 /// The binding's view of a core error (the orphan rule forbids `From<MpsError> for PyErr` here).
 struct CoreError(MpsError);

@@ -11,6 +11,7 @@ from typing import Any
 
 from ..analysis import analyze_run
 from ..case import Case
+from ..errors import SloshError
 from ..runner import run
 from .store import mark_finished, read_finished
 
@@ -33,7 +34,7 @@ def run_point(
 ) -> dict[str, Any]:
     """Run `case` with `settings` into `run_dir`, write its point.json and return it.
 
-    Raises RuntimeError when the run ends otherwise than completed or diverged, so the point
+    Raises SloshError when the run ends otherwise than completed or diverged, so the point
     counts as failed and is run again by the next sweep. A point already finished is not run
     again: Dask recomputes a task whose result was held by a worker that died, and the result
     is the point.json on disk.
@@ -44,7 +45,7 @@ def run_point(
     solver = case.solver.model_copy(update={"threads": settings.threads})
     result = run(case.model_copy(update={"solver": solver}), run_dir, progress=False)
     if result.status not in FINAL_STATUSES:
-        raise RuntimeError(f"the run ended {result.status}")
+        raise SloshError(f"the run ended {result.status}")
     summary = {
         "point_id": point_id,
         "parameters": parameters,

@@ -12,7 +12,7 @@ import pyarrow.parquet as pq
 import yaml
 
 from ..case import Case, parse_case
-from ..errors import OutputError
+from ..errors import OutputError, SloshError
 from ..rundir import open_run
 
 
@@ -61,7 +61,7 @@ class Measurement:
     broken: str | None = None
 
 
-class MeasurementError(ValueError):
+class MeasurementError(SloshError, ValueError):
     """A completed run whose outputs do not give the quantity (no decay, no linear window)."""
 
 
