@@ -49,7 +49,7 @@ def record(python: str, out: Path, end_time_s: float, threads: int, cases: list[
             "--set", f"time.snapshot_interval_s={end_time_s / SNAPSHOTS_PER_RUN!r}",
             "--out", str(target),
         ]  # fmt: skip
-        done = subprocess.run(command, capture_output=True, text=True)
+        done = subprocess.run(command, capture_output=True, text=True, check=False)
         status = json.loads((target / "run.json").read_text()).get("status") if (target / "run.json").exists() else None
         print(f"{case.stem}: exit {done.returncode}, {status}")
         if done.returncode != 0 and status is None:

@@ -11,16 +11,15 @@ import pytest
 from conftest import CASES, run_slosh
 from hypothesis import given
 from hypothesis import strategies as st
-from slosh import CaseError, _core, load_case
+from slosh import _core, load_case
 from slosh.case import ElevationProbe
 from slosh.diagnostics import layer_bands, wrong_side
 from slosh.kinds import FLUID
 from slosh.probes import ProbeSet, interface_height, interface_heights
-from slosh.scene import MULTIPHASE_PARAMS, build_scene, core_params
+from slosh.scene import build_scene, core_params
 
-# The installed core, which has the multiphase models, and an older core without them.
+# The installed core's parameters and defaults.
 MULTIPHASE_CORE = _core.default_params()
-OLDER_CORE = {k: v for k, v in MULTIPHASE_CORE.items() if k not in MULTIPHASE_PARAMS}
 G = 9.81
 
 # The seed paper's three-layer stack (section 2.2): L = 1 m, 0.2 m per layer.
@@ -214,18 +213,6 @@ def test_one_phase_turns_the_multiphase_models_off(write_case):
     assert not models["density_smoothing"]["enabled"] and "one phase" in models["density_smoothing"]["why"]
     assert not models["surface_tension"]["enabled"] and params["density_smoothing"] is False
     assert params["interfacial_tension_n_m"] == [[0.0]]
-
-
-def test_a_core_without_the_models_is_told_nothing_about_them(write_case):
-    case = load_case(write_case(PAPER_STACK), ["physics.stabilisation=per_step"])
-    params, models = core_params(case, OLDER_CORE)
-    assert set(params) == set(OLDER_CORE)
-    assert not models["density_smoothing"]["enabled"] and "no such model yet" in models["density_smoothing"]["why"]
-    with pytest.raises(CaseError) as err:
-        core_params(load_case(write_case(PAPER_STACK), ["physics.density_smoothing=on"]), OLDER_CORE)
-    assert err.value.issues == [
-        ("physics.density_smoothing", "on, but the installed solver core has no such model yet")
-    ]
 
 
 def test_model_parameters_reach_the_core(write_case):

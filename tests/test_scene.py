@@ -4,17 +4,20 @@ from __future__ import annotations
 
 import pytest
 from conftest import MINIMAL_CASE
-from slosh import load_case
-from slosh import _core
-from slosh.scene import MULTIPHASE_PARAMS, build_scene, core_params
+from slosh import _core, load_case
+from slosh.scene import build_scene, core_params
 
 # The core's parameter names and defaults, from the installed core itself so they cannot drift.
 CORE_DEFAULTS = _core.default_params()
 
 
+SCENE_DERIVED = ("density_smoothing", "surface_tension", "surface_tension_radius", "interfacial_tension_n_m", "free_surface_tension_n_m")
+"""The multiphase parameters a scene derives from its fluids (tests/test_multiphase.py checks them)."""
+
+
 def generic(params: dict) -> dict:
     """The parameters every scene sets, without the multiphase ones a one-phase scene fills in."""
-    return {k: v for k, v in params.items() if k not in MULTIPHASE_PARAMS}
+    return {k: v for k, v in params.items() if k not in SCENE_DERIVED}
 
 
 def test_layers_and_blocks_become_regions(write_case):

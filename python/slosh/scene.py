@@ -1,8 +1,7 @@
 """From a validated case to what the core takes: regions, phases, parameters and model choices.
 
 Each `auto` switch is decided here from the scene, and the decision and its reason go to
-run.json's `models`. The multiphase parameters are passed only to a core that has them (see
-`MULTIPHASE_PARAMS`); a model asked for `on` that the installed core lacks is refused by field.
+run.json's `models`.
 """
 
 from __future__ import annotations
@@ -12,7 +11,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from .case import STABILISER_RATES, Case
-from .errors import CaseError
 from .fluids import FluidProperties, antonov_tension
 
 # Case physics keys that map one to one onto core parameters of the same name.
@@ -76,15 +74,6 @@ PER_UNIT_TIME_STEP = {"acceleration_number": 0.25, "dt_max_s": 0.02}
 """The adaptive step of that scheme: the body force's limit in place of the free-fall floor, and
 a cap that leaves the step to the flow. A key the case sets wins."""
 _RADII = ("radius_number_density", "radius_gradient", "radius_laplacian")
-
-MULTIPHASE_PARAMS = (
-    "density_smoothing",
-    "surface_tension",
-    "surface_tension_radius",
-    "interfacial_tension_n_m",
-    "free_surface_tension_n_m",
-)
-"""Core parameters that only a core with the multiphase models has; left out for an older core."""
 
 BOND_LIMIT = 1000.0
 """Surface tension is switched on by `auto` when an interface's Bond number is below this.
@@ -234,10 +223,7 @@ def pair_tension(case: Case, a: str, b: str) -> tuple[float, str]:
 
 
 def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
-    """The core's parameter dict (its `defaults` overridden by the case) and the `auto` decisions.
-
-    Raises CaseError for a model set `on` that the core in `defaults` does not have.
-    """
+    """The core's parameter dict (its `defaults` overridden by the case) and the `auto` decisions."""
     params = dict(defaults)
     physics, solver, step = case.physics, case.solver, case.solver.time_step
 
@@ -303,21 +289,8 @@ def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], d
         }
         for c in contacts
     ]
-    for key in ("viscosity", "collision"):
+    for key in ("viscosity", "collision", "density_smoothing", "surface_tension"):
         put(key, models[key]["enabled"])
-
-    issues = []
-    for key in ("density_smoothing", "surface_tension"):
-        decision = models[key]
-        if key in params:
-            params[key] = decision["enabled"]
-        elif decision["setting"] == "on":
-            issues.append((f"physics.{key}", "on, but the installed solver core has no such model yet"))
-        elif decision["enabled"]:
-            decision["enabled"] = False
-            decision["why"] += "; but the installed solver core has no such model yet, so it is off"
-    if issues:
-        raise CaseError(case.source, issues)
 
     fluids = case.fluid_table()
     # Every pair, touching or not: phases apart at the start may meet later.
@@ -328,8 +301,7 @@ def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], d
         ("interfacial_tension_n_m", tension),
         ("free_surface_tension_n_m", free),
     ):
-        if key in params and value is not None:
-            params[key] = value
+        put(key, value)
     return params, models
 
 
@@ -368,12 +340,12 @@ def _decide(switch: str, auto_on: bool, why_auto: str) -> dict[str, Any]:
 
 
 def build_scene(case: Case, defaults: dict[str, Any]) -> Scene:
-    """The core's inputs for `case`, with `defaults` the core's `default_params()`; CaseError if unsupported."""
+    """The core's inputs for `case`, with `defaults` the core's `default_params()`."""
     fluid_table = case.fluid_table()
     phases = phase_names(case)
     params, models = core_params(case, defaults)
     radii = [params[key] for key in _RADII]
-    if params.get("surface_tension") and "surface_tension_radius" in params:
+    if params["surface_tension"]:
         radii.append(params["surface_tension_radius"])
     return Scene(
         phases=phases,
