@@ -558,7 +558,7 @@ What differs from the paper, and why:
   {TWO_LAYER_SPACING_M} m, against the paper's 0.005 m and 0.002 m: the coarser runs had to fit a two-core machine. At 8 particles per layer our internal-wave frequency is within 3% of linear
   theory (tests/test_free_decay.py), so the modes are resolved; breaking and splashes are coarser.
 - **Geometry.** The tank length, layer depths and roll centre are not in the paper; the case files
-  give the values assumed and why (shared/physics.md section 1). The baffle is two spacings thick.
+  give the values assumed and why (docs/theory.md section 1). The baffle is two spacings thick.
 - **Data.** The experiments' and the IVOF series could not be retrieved, so where the paper compares
   with them we compare with linear theory from rest (`slosh.transient`, the modes of `slosh modes`
   with the same ramp), inviscid and with damping ratio {THEORY_DAMPING}.

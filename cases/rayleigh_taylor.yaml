@@ -1,7 +1,7 @@
 # Rayleigh-Taylor instability: heavy fluid over light, with a small standing-wave perturbation
-# of the interface; the early growth rate against linear theory (physics.md section 3.4).
+# of the interface; the early growth rate against linear theory (docs/theory.md section 3.4).
 #
-# The Grenier-type set-up of physics.md 3.4, in SI units with g = 1 m/s^2 so the numbers are
+# The Grenier-type set-up of docs/theory.md 3.4, in SI units with g = 1 m/s^2 so the numbers are
 # its dimensionless ones:
 #   wavelength 1 m: the tank is 1 m long and the wave is its mode 2, cos(2 pi x / L), so
 #     k = 2 pi rad/m (a crest at each wall, a trough mid-tank);
@@ -11,7 +11,7 @@
 #     viscosities 1.0/420 and 1.8/420 Pa s;
 #   no surface tension (both fluids 0 against air, so the pair's tension is 0 and the
 #     surface-tension model stays off).
-# Theory, growth rate n of a(t) = a0 cosh(n t) from rest (physics.md 3.4, semi-infinite fluids):
+# Theory, growth rate n of a(t) = a0 cosh(n t) from rest (docs/theory.md 3.4, semi-infinite fluids):
 #   inviscid n = sqrt(A g k) = 1.3398 1/s; exact viscous (Chandrasekhar's relation) 1.1446 1/s.
 #   Finite layers: each 0.5 m deep, k h = pi; between rigid walls the inviscid n changes by the
 #   factor coth(pi)^(-1/2), -0.19%; the free surface above the heavy layer couples through
@@ -22,7 +22,7 @@
 #   interface. Mode 2 puts the probe `mid` at a trough, half a wavelength from the walls.
 # 0.1 m of air under the lid: a tank filled to the lid would leave the pressure solve without
 #   a free surface to fix the pressure level.
-# Spacing 0.025 m: 40 particles per wavelength (physics.md 3.4 asks for at least 20).
+# Spacing 0.025 m: 40 particles per wavelength (docs/theory.md 3.4 asks for at least 20).
 # Time step: the default cap of 1 ms is lifted to 10 ms so that the Courant limit
 #   0.15 l0 / U (U floored by the free-fall speed of the fluid column, about 1.5 m/s) sets it,
 #   2.5 ms: with g = 1 the flow is slow, and the cap would only add steps.

@@ -2,7 +2,7 @@
 # at 1.83 rad/s with a bottom-mounted baffle at mid-length, 0.225 m tall (the seed's heights
 # are 0.075 / 0.225 / 0.490 m). Fluids and probes as in three_layer_roll.yaml.
 # ASSUMED besides: baffle thickness 0.01 m (two spacings; not in the seed).
-# ASSUMED, as in three_layer_roll.yaml (see shared/physics.md section 1.2): tank 1.0 m long and
+# ASSUMED, as in three_layer_roll.yaml (see docs/theory.md section 1.2): tank 1.0 m long and
 # 0.8 m tall, three 0.20 m layers, roll centre (where there is roll) at the middle of the
 # bottom [0.5, 0.0] m, a two-period ramp, spacing 0.005 m, probes 0.01 m from the walls.
 name: three-layer roll 3 deg with a 0.225 m baffle

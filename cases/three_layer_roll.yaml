@@ -8,7 +8,7 @@
 #     close to the first internal mode of the middle layer;
 #   elevations of the free surface (FS) and of the cyclohexane/water (CW) and
 #     water/dichloromethane (WD) interfaces at the left wall.
-# ASSUMED (not stated in the paper; see shared/physics.md section 1.2):
+# ASSUMED (not stated in the paper; see docs/theory.md section 1.2):
 #   tank length 1.0 m and three 0.20 m layers (the only geometry that puts both 1.83 and
 #     3.62 rad/s on the in-phase internal modes: n = 1 at 1.869 rad/s, n = 3 at 3.623 rad/s);
 #   tank height 0.8 m (any height that keeps the liquid off the lid);

@@ -3,7 +3,7 @@
 # on the n = 3 in-phase internal mode (3.623 rad/s in linear theory): near-resonant, so the
 # interface response is set by damping (linear theory with zeta = 0.02: FS / CW / WD 12.7 /
 # 15.2 / 14.6 mm at the left wall). Fluids and probes as in three_layer_roll.yaml.
-# ASSUMED, as in three_layer_roll.yaml (see shared/physics.md section 1.2): tank 1.0 m long and
+# ASSUMED, as in three_layer_roll.yaml (see docs/theory.md section 1.2): tank 1.0 m long and
 # 0.8 m tall, three 0.20 m layers, roll centre (where there is roll) at the middle of the
 # bottom [0.5, 0.0] m, a two-period ramp, spacing 0.005 m, probes 0.01 m from the walls.
 name: three-layer sway (Molin tank, case 2)

@@ -2,7 +2,7 @@
 # at 3.62 rad/s and roll 3 deg at 1.83 rad/s applied together (the seed's violent case);
 # the interfaces break and mix, and even modes appear through nonlinearity. Fluids and probes
 # as in three_layer_roll.yaml.
-# ASSUMED, as in three_layer_roll.yaml (see shared/physics.md section 1.2): tank 1.0 m long and
+# ASSUMED, as in three_layer_roll.yaml (see docs/theory.md section 1.2): tank 1.0 m long and
 # 0.8 m tall, three 0.20 m layers, roll centre (where there is roll) at the middle of the
 # bottom [0.5, 0.0] m, a two-period ramp, spacing 0.005 m, probes 0.01 m from the walls.
 name: three-layer violent (sway 0.04 m at 3.62 rad/s + roll 3 deg at 1.83 rad/s)

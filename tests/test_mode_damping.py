@@ -1,4 +1,4 @@
-"""The laminar damping of linear modes (slosh.mode_damping) against the closed form and shared/physics.md 2.9."""
+"""The laminar damping of linear modes (slosh.mode_damping) against the closed form and docs/theory.md 2.9."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ def stack_of(length: float, fluids: list[str], h: list[float]) -> Stack:
 
 @pytest.mark.parametrize(("length", "h"), [(0.57, 0.15), (1.0, 0.6), (0.2, 0.02)])
 def test_one_layer_is_the_closed_form(length: float, h: float) -> None:
-    """physics.md 3: gamma = 2 nu k^2 + sqrt(nu omega / 2) [k / sinh 2kh + (1 - 2kh / sinh 2kh) / L]."""
+    """docs/theory.md 3.5: gamma = 2 nu k^2 + sqrt(nu omega / 2) [k / sinh 2kh + (1 - 2kh / sinh 2kh) / L]."""
     s = stack_of(length, ["water"], [h])
     nu = BUILTIN_FLUIDS["water"].viscosity_pa_s / BUILTIN_FLUIDS["water"].density_kg_m3
     for mode in natural_modes(s, 4):
@@ -46,7 +46,7 @@ def test_one_layer_is_the_closed_form(length: float, h: float) -> None:
     ],
 )  # fmt: skip
 def test_multilayer_tanks_match_the_tabulated_zeta_bl(length, fluids, h, table) -> None:
-    """physics.md 2.9, the Molin tank (3 x 0.20 m) and the Xue tank, n = 1..5, every branch, to the table's digits."""
+    """docs/theory.md 2.9, the Molin tank (3 x 0.20 m) and the Xue tank, n = 1..5, every branch, to the table's digits."""
     s = stack_of(length, fluids, h)
     assert [round(laminar_damping_ratio(s, mode), 4) for mode in natural_modes(s, 5)] == table
 
@@ -59,7 +59,7 @@ def test_multilayer_tanks_match_the_tabulated_zeta_bl(length, fluids, h, table) 
     ],
 )
 def test_molin_wall_response_with_laminar_damping_matches_the_table(motion, omega, table_mm, digits_mm) -> None:
-    """physics.md 2.9, left wall, each mode damped at its own zeta_BL: the resonant sway's interfaces
+    """docs/theory.md 2.9, left wall, each mode damped at its own zeta_BL: the resonant sway's interfaces
     139 / 144 mm (326 / 339 undamped), the off-resonant roll as undamped."""
     s = stack_of(1.0, ["cyclohexane", "water", "dichloromethane"], [0.2, 0.2, 0.2])
     z = steady_elevation(s, 0.0, omega, damping=lambda mode: laminar_damping_ratio(s, mode), **motion)

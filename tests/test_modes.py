@@ -1,4 +1,4 @@
-"""Linear modes of stacked layers (slosh.modes) against closed forms and shared/physics.md 2.9."""
+"""Linear modes of stacked layers (slosh.modes) against closed forms and docs/theory.md 2.9."""
 
 from __future__ import annotations
 
@@ -47,13 +47,13 @@ def test_equal_densities_leave_no_internal_frequency() -> None:
     h, k = 0.2, math.pi
     for delta in (1e-2, 1e-4, 1e-6):
         barotropic, internal = omegas(layers(1.0, [1000.0, 1000.0 * (1 + delta)], [h, h]), 1)
-        rigid_lid = G * k * math.tanh(k * h) * delta / (2 + delta)  # physics.md 2.3, equal depths
+        rigid_lid = G * k * math.tanh(k * h) * delta / (2 + delta)  # docs/theory.md 2.3, equal depths
         assert internal**2 == pytest.approx(rigid_lid, rel=2 * delta)
     assert barotropic == pytest.approx(math.sqrt(G * k * math.tanh(2 * k * h)), rel=1e-5)
 
 
 def test_molin_tank_matches_the_tabulated_modes() -> None:
-    """physics.md 2.9: L = 1 m, 3 x 0.20 m, 780/1000/1300 kg/m^3."""
+    """docs/theory.md 2.9: L = 1 m, 3 x 0.20 m, 780/1000/1300 kg/m^3."""
     s = layers(1.0, [780.0, 1000.0, 1300.0], [0.2, 0.2, 0.2])
     assert [round(w, 3) for w in omegas(s, 1)] == [5.377, 1.869, 1.235]
     assert [round(w, 3) for w in omegas(s, 3)] == [9.615, 3.623, 3.119]
@@ -64,7 +64,7 @@ def test_molin_tank_matches_the_tabulated_modes() -> None:
 
 @pytest.mark.parametrize("omega", [2.0, 4.3, 9.0])
 def test_one_layer_sway_response_is_the_modal_sum(omega: float) -> None:
-    """Undamped; 101 odd terms with the static part in closed form: a few 1e-5 relative (physics.md 2.4)."""
+    """Undamped; 101 odd terms with the static part in closed form: a few 1e-5 relative (docs/theory.md 2.4)."""
     length, h, amplitude = 0.5, 0.2, 0.01
     s = layers(length, [1000.0], [h])
     n = np.arange(1, 4_000_001, 2)  # the plain series converges like 1/n: its tail is below 1e-7
@@ -75,7 +75,7 @@ def test_one_layer_sway_response_is_the_modal_sum(omega: float) -> None:
 
 
 def test_molin_wall_response_matches_the_table() -> None:
-    """physics.md 2.9, left wall, inviscid: roll 1 deg @ 1.83 about z_R = 0: 3.8/42.4/37.9 mm."""
+    """docs/theory.md 2.9, left wall, inviscid: roll 1 deg @ 1.83 about z_R = 0: 3.8/42.4/37.9 mm."""
     s = layers(1.0, [780.0, 1000.0, 1300.0], [0.2, 0.2, 0.2])
     z = steady_elevation(s, 0.0, 1.83, roll_rad=math.radians(1.0), center_z_m=0.0)
     assert [round(1e3 * abs(v), 1) for v in z] == [3.8, 42.4, 37.9]
@@ -100,7 +100,7 @@ def test_cli_laminar_damping_damps_each_mode_at_its_own_ratio() -> None:
     assert {r["damping"] for r in laminar["response"]} == {"laminar"}
     undamped = json.loads(run_slosh("modes", case, "--modes", "1", "--json", "--damping", "0", cwd=REPO).stdout)
     by_probe = {r["probe"]: r["amplitude_m"] for r in undamped["response"]}
-    # the resonant sway (physics.md 2.9): laminar damping holds the interfaces below the undamped response
+    # the resonant sway (docs/theory.md 2.9): laminar damping holds the interfaces below the undamped response
     assert all(0 < r["amplitude_m"] < by_probe[r["probe"]] for r in laminar["response"] if r["interface"] != "free_surface")
     bad = run_slosh("modes", case, "--damping", "-0.1", cwd=REPO)
     assert bad.returncode == 2 and "--damping" in bad.stderr

@@ -17,10 +17,10 @@ from slosh.validation.rayleigh_taylor import MIN_WINDOW_S, case_growth_rate, gro
 
 CASE = CASES / "rayleigh_taylor.yaml"
 EXACT_VISCOUS = 1.1446
-"""Growth rate, 1/s: A = 0.2857, k = 2 pi, g = 1, nu = 1/420, Chandrasekhar's viscous relation (physics.md 3.4);
+"""Growth rate, 1/s: A = 0.2857, k = 2 pi, g = 1, nu = 1/420, Chandrasekhar's viscous relation (docs/theory.md 3.4);
 `viscous_growth_rate` gives it from the case's own numbers."""
 INVISCID = 1.3398
-"""sqrt(A g k), 1/s, the same set-up without viscosity (physics.md 3.4)."""
+"""sqrt(A g k), 1/s, the same set-up without viscosity (docs/theory.md 3.4)."""
 TOLERANCE = 0.15
 """The issue's requirement: the early growth rate within 15% of linear theory."""
 

@@ -1,6 +1,6 @@
 """Small-amplitude sway far from resonance: the steady free-surface amplitude at the walls
 against linear potential theory, within 10%. The set-up and the theory are those of
-`slosh.validation.sway` (physics.md section 2.4): omega = 0.6 omega_1, so damping changes the
+`slosh.validation.sway` (docs/theory.md section 2.4): omega = 0.6 omega_1, so damping changes the
 amplitude by well under 1%.
 """
 

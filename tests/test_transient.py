@@ -1,5 +1,5 @@
 """The linear transient from rest (slosh.transient) against the steady theory it must tend to, and
-the beat of a detuned resonance (shared/physics.md sections 2.4 and 2.6)."""
+the beat of a detuned resonance (docs/theory.md sections 2.4 and 2.6)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The 2-D laminar damping of a linear sloshing mode, by the energy method of physics.md 2.7.
+"""The 2-D laminar damping of a linear sloshing mode, by the energy method of docs/theory.md 2.7.
 
 The inviscid mode of `slosh.modes` gives, in layer j (top first, depth h_j, local height s
 from the layer's bottom), the potential phi_j = cos(k x) (A_j cosh k s + B_j sinh k s) / k,
@@ -10,14 +10,14 @@ area,
   b = rho sqrt(nu omega / 2), u_t the inviscid tangential velocity there (Landau & Lifshitz
   section 24);
 * in the pair of Stokes layers at a liquid-liquid interface: 1/2 |delta u_t|^2 b_a b_b / (b_a + b_b),
-  delta u_t the jump of the inviscid tangential velocity across it (physics.md 2.7);
+  delta u_t the jump of the inviscid tangential velocity across it (docs/theory.md 2.7);
 
 and in the interior of each layer 4 nu_j k^2 E_j, E_j the layer's share of the mode's energy E
 (for a potential flow of one wave number, 2 mu e:e integrates to 2 k^2 mu |grad phi|^2), which
 for one layer is the classical amplitude decay 2 nu k^2. The amplitude decays at
 gamma = <D> / (2 E) and the damping ratio is gamma / omega. The free surface is stress-free and
 takes nothing; there are no front and back walls (2-D). For one layer this is the closed form
-of physics.md section 3: 2 nu k^2 + sqrt(nu omega / 2) [k / sinh 2kh + (1 - 2kh / sinh 2kh) / L].
+of docs/theory.md section 3.5: 2 nu k^2 + sqrt(nu omega / 2) [k / sinh 2kh + (1 - 2kh / sinh 2kh) / L].
 
 The Stokes layers are about sqrt(2 nu / omega) = 1 mm thick, far below an MPS spacing, so a run
 cannot show this damping; it is the physical floor to hold a run's measured damping against.

@@ -1,6 +1,6 @@
 """Linear sloshing modes of N stacked inviscid layers and their steady response to sway and roll.
 
-Linear potential theory of shared/physics.md section 2: for each standing mode cos(k x),
+Linear potential theory of docs/theory.md section 2: for each standing mode cos(k x),
 k = n pi / L, the interface elevations zeta (top to bottom, free surface first) obey the
 tridiagonal system M zeta'' + K zeta = F of section 2.2,
 
@@ -31,11 +31,11 @@ from .case import GRAVITY_M_S2, Case, ElevationProbe, Roll, Sway, gravity_or_def
 from .errors import CaseError
 
 SERIES_MODES = 101
-"""Highest odd mode summed for the forced response (physics.md 2.4: about 1e-5 relative)."""
+"""Highest odd mode summed for the forced response (docs/theory.md 2.4: about 1e-5 relative)."""
 
 DEFAULT_DAMPING = 0.01
 """Modal damping ratio of the forced response when none is given: an undamped response is infinite
-at resonance, and 0.01 is a few times the 2-D laminar estimate (physics.md 2.7), below what
+at resonance, and 0.01 is a few times the 2-D laminar estimate (docs/theory.md 2.7), below what
 experiments and MPS runs show."""
 
 

@@ -2,7 +2,7 @@
 
 `slosh.modes` gives the steady response to one harmonic; a run starts from rest behind a ramp,
 and near an internal resonance its elevations beat for minutes before any steady state (the seed's
-roll case still grows at 90 s). This is the same linear theory (shared/physics.md sections 2.4
+roll case still grows at 90 s). This is the same linear theory (docs/theory.md sections 2.4
 and 2.6) in the time domain. For each odd mode n (k = n pi / L) and branch, with the
 M-orthonormal eigenvectors v of `modes.eigen`, the modal coordinate q obeys
 

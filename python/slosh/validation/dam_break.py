@@ -1,4 +1,4 @@
-"""Dam break: the surge front of a collapsing column against Martin & Moyce (1952), physics.md 3.1.
+"""Dam break: the surge front of a collapsing column against Martin & Moyce (1952), docs/theory.md 3.1.
 
 The set-up of `cases/dam_break.yaml`: a water column a = 0.146 m wide and 2a high against the
 left wall of a tank 4a long, Martin & Moyce's column of aspect ratio n^2 = 2. The front Z = x / a

@@ -1,5 +1,5 @@
 """Free decay of one standing mode, n = 1, against the natural frequency of linear theory
-(`slosh modes`, physics.md 2.2): the free-surface mode of one water layer, and the internal mode
+(`slosh modes`, docs/theory.md 2.2): the free-surface mode of one water layer, and the internal mode
 of water over dichloromethane (the seed paper's lower interface).
 
 The layers start at rest with every interface displaced by a v_i cos(pi x / L), v the mode's
@@ -7,7 +7,7 @@ shape from `slosh.modes`, so only that mode is excited (to within the lattice's 
 probe near the left wall reads the displaced interface; its decay gives the damped frequency
 omega_d and the damping ratio zeta by the logarithmic decrement (`slosh.signals.free_decay`),
 so the undamped omega_n = omega_d / sqrt(1 - zeta^2) is what is compared with the inviscid
-theory; zeta is reported beside the mode's laminar damping ratio (`slosh.mode_damping`, physics.md
+theory; zeta is reported beside the mode's laminar damping ratio (`slosh.mode_damping`, docs/theory.md
 2.7). When the oscillation dies too fast for a decrement, a least-squares damped cosine gives
 both, if it is an oscillation at all (FIT_MIN_R2, MAX_DAMPING, MIN_PERIODS).
 
@@ -187,7 +187,7 @@ def laminar_notes(series: list[dict[str, Any]]) -> list[str]:
         return []
     ratios = ", ".join(f"{zeta / laminar:.1f} at {name}" for name, zeta, laminar in pairs)
     return [
-        f"The mode's 2-D laminar damping ratio (`slosh modes`' zeta_BL, physics.md 2.7) is {pairs[0][2]:.4f}; "
+        f"The mode's 2-D laminar damping ratio (`slosh modes`' zeta_BL, docs/theory.md 2.7) is {pairs[0][2]:.4f}; "
         f"the runs' damping ratios are {ratios} times it."
     ]
 

@@ -1,5 +1,5 @@
 """Hydrostatic layers: the seed paper's three liquids at rest, bottom and interface pressures
-against p(y) = sum over the layers above y of rho_i g h_i (physics.md 3.2).
+against p(y) = sum over the layers above y of rho_i g h_i (docs/theory.md 3.2).
 
 The stack of `cases/three_layer_rest.yaml`: dichloromethane, water and cyclohexane
 (1300 / 1000 / 780 kg/m^3), 0.05 m each, in a 0.2 m x 0.2 m tank. The probes sit midway

@@ -1,5 +1,5 @@
 """Laplace pressure: a square drop of one liquid inside another relaxes to a circle, and the
-pressure jump across its interface is sigma / R in 2-D (Young-Laplace; physics.md 3.3).
+pressure jump across its interface is sigma / R in 2-D (Young-Laplace; docs/theory.md 3.3).
 
 The drop, of side SIDE_M, relaxes to a circle of radius R = SIDE_M / sqrt(pi). Both liquids
 have the density of water, so gravity only adds the hydrostatic background that keeps the gauge

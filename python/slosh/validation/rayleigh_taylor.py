@@ -1,5 +1,5 @@
 """Rayleigh-Taylor instability: the early growth rate of a standing-wave perturbation against
-Chandrasekhar's viscous linear theory (physics.md 3.4).
+Chandrasekhar's viscous linear theory (docs/theory.md 3.4).
 
 The set-up of `cases/rayleigh_taylor.yaml` (its header gives every number's source): g = 1 m/s^2,
 densities 1.0 and 1.8 kg/m^3 (Atwood number 0.2857), nu = 1/420 m^2/s, wavelength 1 m as the

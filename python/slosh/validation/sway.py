@@ -1,5 +1,5 @@
 """Off-resonant sway: the steady free-surface amplitude at the walls against linear potential
-theory (`slosh modes`, physics.md 2.4).
+theory (`slosh modes`, docs/theory.md 2.4).
 
 One layer of water, depth 0.2 m, in a tank 0.5 m long, swayed by x = 0.01 sin(4.3 t): omega is
 0.6 omega_1, so damping changes the amplitude by well under 1% and the undamped theory holds.
