@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mps_core::motion::frame::BodyForce;
 use mps_core::neighbours::NeighbourList;
-use mps_core::ppe::{mixed_source, PpeParams, PpePreconditioner, PressureSystem};
+use mps_core::pressure::{mixed_source, PpeParams, PpePreconditioner, PressureSystem};
 use mps_core::{Advance, SimulationParams};
 
 #[path = "common/tank.rs"]

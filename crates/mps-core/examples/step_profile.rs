@@ -10,9 +10,9 @@
 use std::time::Instant;
 
 use mps_core::motion::frame::BodyForce;
-use mps_core::multigrid::Hierarchy;
-use mps_core::ppe::{mixed_source, PpeParams, PpePreconditioner, PressureSystem};
-use mps_core::step::StepPhase;
+use mps_core::pressure::linalg::multigrid::Hierarchy;
+use mps_core::pressure::{mixed_source, PpeParams, PpePreconditioner, PressureSystem};
+use mps_core::simulation::StepPhase;
 use mps_core::{Advance, Simulation, SimulationParams};
 
 #[path = "../benches/common/tank.rs"]

@@ -1,34 +1,29 @@
 //! `mps-core`: a 2-D multiphase moving particle semi-implicit (MPS) solver
 //! for layered-liquid sloshing, after Wen, Zhao & Wan, "Numerical simulations
 //! of multi-layer-liquid sloshing by multiphase MPS method", J. Hydrodynamics
-//! (2021). Each module holds one model of the paper's section 1; equation
-//! numbers in the doc comments refer to that paper.
+//! (2021). Equation numbers in the doc comments refer to that paper.
+//!
+//! The layout follows the method: the particle store ([`particles`]), its
+//! neighbour search ([`neighbours`]) and the tank that fills it ([`tank`]);
+//! the MPS operators and their reference values ([`operators`], with the
+//! [`kernel`]); one module per physical model of section 1 ([`models`]); the
+//! pressure Poisson equation and the linear algebra that solves it
+//! ([`pressure`]); the tank's motion ([`motion`]); and the simulation that
+//! steps them in time ([`simulation`], with the step rule of [`timestep`]).
 
-pub mod collision;
-pub mod conjugate_gradient;
 pub mod error;
-pub mod free_surface;
-pub mod geometry;
-pub mod hierarchy_reuse;
 pub mod kernel;
+pub mod models;
 pub mod motion;
-pub mod multigrid;
 pub mod neighbours;
 pub mod operators;
 pub mod params;
-pub mod particle_shifting;
 pub mod particles;
-pub mod ppe;
-pub mod pressure_gradient;
+pub mod pressure;
 pub mod simulation;
-pub mod smoothing;
-pub mod sparse;
-pub mod step;
 pub mod strength;
-pub mod surface_tension;
+pub mod tank;
 pub mod timestep;
-pub mod velocity_smoothing;
-pub mod viscosity;
 
 pub use error::{Divergence, MpsError};
 pub use params::SimulationParams;

@@ -116,7 +116,7 @@ impl ReferenceValues {
 /// neighbours `nbr` within the gradient radius, with `phi_ref` in place of
 /// phi_i (eq. (13) passes the neighbourhood minimum here) and each pair's
 /// difference multiplied by `pair(j)` (1 for the plain model; the pressure
-/// gradient passes the density weighting of [`crate::ppe::DensityWeighting`]).
+/// gradient passes the density weighting of [`crate::pressure::DensityWeighting`]).
 #[inline]
 pub fn gradient(
     i: usize,

@@ -1,17 +1,17 @@
 //! Every model switch and parameter of a simulation, with defaults.
 
-use crate::collision::CollisionParams;
+use crate::models::collision::CollisionParams;
 use crate::error::MpsError;
-use crate::free_surface::FreeSurfaceParams;
+use crate::models::free_surface::FreeSurfaceParams;
 use crate::operators::Radii;
-use crate::particle_shifting::ParticleShifting;
-use crate::ppe::PpeParams;
-use crate::pressure_gradient::{ContactRepulsion, PressureGradientModel};
+use crate::models::particle_shifting::ParticleShifting;
+use crate::pressure::PpeParams;
+use crate::models::pressure_gradient::{ContactRepulsion, PressureGradientModel};
 use crate::strength::Strength;
-use crate::surface_tension::SurfaceTensionParams;
+use crate::models::surface_tension::SurfaceTensionParams;
 use crate::timestep::TimeStepRule;
-use crate::velocity_smoothing::VelocitySmoothing;
-use crate::viscosity::ViscosityMean;
+use crate::models::xsph::VelocitySmoothing;
+use crate::models::viscosity::ViscosityMean;
 
 /// Parameters of a simulation. A model set to `None` is off and costs nothing.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,14 +47,14 @@ pub struct SimulationParams {
     pub surface_tension: Option<SurfaceTensionParams>,
     /// XSPH velocity smoothing (Monaghan 1989) after the correction, the
     /// stabilisation of eq. (13) against row sliding of the lattice; `None`
-    /// for off. See [`crate::velocity_smoothing`].
+    /// for off. See [`crate::models::xsph`].
     pub velocity_smoothing: Option<VelocitySmoothing>,
     /// Particle shifting (Lind et al. 2012) at the end of each step; `None`
-    /// for off. See [`crate::particle_shifting`].
+    /// for off. See [`crate::models::particle_shifting`].
     pub particle_shifting: Option<ParticleShifting>,
     /// Pressure-gradient model of the correction: the corrected gradient
     /// with contact repulsion by default, eq. (13) as an option. See
-    /// [`crate::pressure_gradient`] and docs/stabilisation.md.
+    /// [`crate::models::pressure_gradient`] and docs/stabilisation.md.
     pub pressure_gradient: PressureGradientModel,
     /// Where the pressure projection reads the particles: at the predicted
     /// positions (the seed's order) or at the step's start. See
@@ -138,7 +138,7 @@ impl SimulationParams {
         require(fs.beta1 > 0.0 && fs.beta1 <= fs.beta2 && fs.beta2 <= 1.0, "surface_beta1/surface_beta2", "need 0 < beta1 <= beta2 <= 1")?;
         require(fs.alpha > 0.0, "surface_alpha", "must be > 0")?;
         require((0.0..1.0).contains(&self.ppe.gamma), "gamma", "must be in [0, 1)")?;
-        if let crate::ppe::DivergenceRelaxation::Time(theta) = self.ppe.divergence_relaxation {
+        if let crate::pressure::DivergenceRelaxation::Time(theta) = self.ppe.divergence_relaxation {
             require(theta.is_finite() && theta > 0.0, "divergence_relaxation_time_s", "must be > 0 s, 0 for off, or auto")?;
         }
         if let Some(tau) = self.ppe.density_relaxation_time {

@@ -50,7 +50,7 @@ const SCHEME_RULE: TimeStepRule = TimeStepRule::Adaptive {
 /// limit, and at most [`CAPILLARY_LATTICE_SHARE`] of that limit: the time in
 /// which the flow's speed, its accelerations (an impact's pressure among
 /// them), viscosity or the shortest capillary wave rearrange the lattice. The
-/// time of [`crate::ppe::DivergenceRelaxation::Lattice`]: a step shorter than
+/// time of [`crate::pressure::DivergenceRelaxation::Lattice`]: a step shorter than
 /// it (a fixed step, a smaller Courant or acceleration number, the scheme's
 /// own step) leaves the next step part of the lattice-scale error.
 pub fn lattice_time(spacing: f64, speed: f64, kinematic_viscosity: f64, acceleration: f64, tension_per_density: f64) -> f64 {

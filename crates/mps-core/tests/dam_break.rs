@@ -4,7 +4,7 @@
 //! position within 10% (a known failure, kept and ignored, see its test). Run
 //! on an optimised build (`cargo test --release`).
 
-use mps_core::geometry::{FluidRegion, Tank};
+use mps_core::tank::{FluidRegion, Tank};
 use mps_core::{Advance, ParticleKind, Particles, Phase, Simulation, SimulationParams};
 
 const G: f64 = 9.81;

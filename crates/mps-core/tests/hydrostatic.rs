@@ -2,7 +2,7 @@
 //! and the water must stay at rest. Run on an optimised build
 //! (`cargo test --release`); the debug build skips it, being too slow.
 
-use mps_core::geometry::{FluidRegion, Tank};
+use mps_core::tank::{FluidRegion, Tank};
 use mps_core::{Advance, ParticleKind, Particles, Phase, Simulation, SimulationParams};
 
 const RHO: f64 = 1000.0;
@@ -79,7 +79,7 @@ fn first_solve_is_hydrostatic_along_the_bottom() {
 fn pressure_gradient_head_of_still_water_is_the_hydrostatic_head() {
     let (spacing, depth) = (0.01, 0.3);
     let mut params = SimulationParams::default();
-    params.ppe.free_surface_head = mps_core::ppe::SurfaceHead::PressureGradient;
+    params.ppe.free_surface_head = mps_core::pressure::SurfaceHead::PressureGradient;
     let mut sim = still_tank(spacing, depth, params);
     sim.advance(Advance::Steps(20)).expect("stable");
     let p = sim.particles();

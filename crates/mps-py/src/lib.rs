@@ -1,19 +1,19 @@
 //! `slosh._core`: thin PyO3 bindings of `mps-core`. Conversion, error mapping
 //! and GIL handling only; all physics lives in the core.
 
-use mps_core::collision::CollisionParams;
-use mps_core::geometry::{Baffle, FluidRegion, Tank, Wave};
+use mps_core::models::collision::CollisionParams;
+use mps_core::tank::{Baffle, FluidRegion, Tank, Wave};
 use mps_core::motion::{Dof, Harmonic, Kinematics, MotionTable, TankMotion};
-use mps_core::ppe::{DensityWeighting, DivergenceRelaxation, PpePreconditioner, SurfaceHead};
-use mps_core::step::StepPhase;
-use mps_core::surface_tension::SurfaceTensionParams;
+use mps_core::pressure::{DensityWeighting, DivergenceRelaxation, PpePreconditioner, SurfaceHead};
+use mps_core::simulation::StepPhase;
+use mps_core::models::surface_tension::SurfaceTensionParams;
 use mps_core::timestep::TimeStepRule;
-use mps_core::pressure_gradient::{ContactRepulsion, PressureGradientModel};
-use mps_core::particle_shifting::ParticleShifting;
+use mps_core::models::pressure_gradient::{ContactRepulsion, PressureGradientModel};
+use mps_core::models::particle_shifting::ParticleShifting;
 use mps_core::params::ProjectionPositions;
 use mps_core::strength::Strength;
-use mps_core::velocity_smoothing::{SmoothingScope, VelocitySmoothing};
-use mps_core::viscosity::ViscosityMean;
+use mps_core::models::xsph::{SmoothingScope, VelocitySmoothing};
+use mps_core::models::viscosity::ViscosityMean;
 use mps_core::{Advance, Divergence, MpsError, ParticleKind, Particles, Phase, SimulationParams};
 use numpy::ndarray::{ArrayView1, ArrayView2};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};

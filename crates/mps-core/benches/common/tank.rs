@@ -1,6 +1,6 @@
 //! The still-water tank the benchmarks and the step profile run on.
 
-use mps_core::geometry::{FluidRegion, Tank};
+use mps_core::tank::{FluidRegion, Tank};
 use mps_core::{Advance, Particles, Phase, Simulation, SimulationParams};
 
 /// A tank twice as long as the water is deep, with about `n` particles in

@@ -38,8 +38,8 @@ use faer::linalg::solvers::Solve;
 use faer::{ColMut, Mat, Side};
 use rayon::prelude::*;
 
-use crate::conjugate_gradient::Preconditioner;
-use crate::sparse::{row_dot, Csr};
+use crate::pressure::linalg::cg::Preconditioner;
+use crate::pressure::linalg::sparse::{row_dot, Csr};
 
 /// theta on the finest level. On the MPS Laplacian of a lattice (radius
 /// 3.1 l0, weight r_e / r - 1) the diagonal is about 19, the weights at
@@ -474,9 +474,9 @@ impl Smoother {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::conjugate_gradient::{self as cg, CgParams, CgWork, Jacobi};
-    use crate::ppe::tests::lattice_system;
-    use crate::sparse::dot;
+    use crate::pressure::linalg::cg::{self as cg, CgParams, CgWork, Jacobi};
+    use crate::pressure::tests::lattice_system;
+    use crate::pressure::linalg::sparse::dot;
 
     /// Reproducible vectors with entries in [-1, 1) (a linear congruential
     /// generator; the tests need variety, not statistical quality).

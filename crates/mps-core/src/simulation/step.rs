@@ -26,103 +26,24 @@
 //!    with the correction);
 //! 7. particle shifting (Lind et al. 2012), if on: positions only.
 
-use std::time::Instant;
-
 use rayon::prelude::*;
 
-use crate::collision;
+use crate::models::collision;
 use crate::error::{Divergence, MpsError};
-use crate::free_surface::{asymmetry, is_free_surface};
+use crate::models::free_surface::{asymmetry, is_free_surface};
 use crate::motion::frame::BodyForce;
 use crate::operators::{divergence, lattice_scale_part, number_density, smooth_number_density};
 use crate::operators::ReferenceValues;
 use crate::params::{ProjectionPositions, SimulationParams};
 use crate::particles::{ParticleKind, Particles};
-use crate::particle_shifting;
-use crate::ppe::{mixed_source, projected_share, relaxation_source, relaxation_target, DivergenceRelaxation, SurfaceHead};
-use crate::pressure_gradient::{corrected_gradient, interpolated_wall_pressure, modified_gradient, ContactRepulsion, PressureGradientModel};
-use crate::simulation::Simulation;
-use crate::velocity_smoothing::{self, SmoothingScope};
-use crate::viscosity;
-use crate::{smoothing, surface_tension};
-
-/// The timed phases of a step, in order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum StepPhase {
-    Neighbours,
-    Density,
-    SurfaceTension,
-    ExplicitForces,
-    Collision,
-    NumberDensity,
-    PpeAssembly,
-    PpeSolve,
-    Correction,
-    ParticleShifting,
-}
-
-impl StepPhase {
-    /// All phases in step order.
-    pub const ALL: [StepPhase; 10] = [
-        StepPhase::Neighbours,
-        StepPhase::Density,
-        StepPhase::SurfaceTension,
-        StepPhase::ExplicitForces,
-        StepPhase::Collision,
-        StepPhase::NumberDensity,
-        StepPhase::PpeAssembly,
-        StepPhase::PpeSolve,
-        StepPhase::Correction,
-        StepPhase::ParticleShifting,
-    ];
-
-    /// Name used in run summaries.
-    pub fn name(self) -> &'static str {
-        match self {
-            StepPhase::Neighbours => "neighbours",
-            StepPhase::Density => "density",
-            StepPhase::SurfaceTension => "surface_tension",
-            StepPhase::ExplicitForces => "explicit_forces",
-            StepPhase::Collision => "collision",
-            StepPhase::NumberDensity => "number_density",
-            StepPhase::PpeAssembly => "ppe_assembly",
-            StepPhase::PpeSolve => "ppe_solve",
-            StepPhase::Correction => "correction",
-            StepPhase::ParticleShifting => "particle_shifting",
-        }
-    }
-}
-
-/// Accumulated wall seconds per phase.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct PhaseTimes {
-    seconds: [f64; StepPhase::ALL.len()],
-}
-
-impl PhaseTimes {
-    /// Seconds spent in `phase` so far.
-    pub fn get(&self, phase: StepPhase) -> f64 {
-        self.seconds[phase as usize]
-    }
-
-    fn time<T>(&mut self, phase: StepPhase, f: impl FnOnce() -> T) -> T {
-        let start = Instant::now();
-        let out = f();
-        self.seconds[phase as usize] += start.elapsed().as_secs_f64();
-        out
-    }
-}
-
-/// What one step did.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct StepInfo {
-    /// Time step taken, s.
-    pub dt: f64,
-    /// Pressure-solve iterations.
-    pub cg_iterations: usize,
-    /// Final relative residual of the pressure solve.
-    pub cg_residual: f64,
-}
+use crate::models::particle_shifting;
+use crate::pressure::{mixed_source, projected_share, relaxation_source, relaxation_target, DivergenceRelaxation, SurfaceHead};
+use crate::models::pressure_gradient::{corrected_gradient, interpolated_wall_pressure, modified_gradient, ContactRepulsion, PressureGradientModel};
+use super::counters::{PhaseTimes, StepInfo, StepPhase};
+use super::Simulation;
+use crate::models::xsph::{self, SmoothingScope};
+use crate::models::viscosity;
+use crate::models::{density_smoothing, surface_tension};
 
 impl Simulation {
     /// Takes one step of length `dt`. On failure the particle store is put back
@@ -219,10 +140,10 @@ impl Simulation {
             let nbr = neighbours.of(i);
             *rho = match kind[i] {
                 ParticleKind::Fluid if smoothing => {
-                    smoothing::smoothed_density(i, nbr, position, phase, kind, phase_density, re)
+                    density_smoothing::smoothed_density(i, nbr, position, phase, kind, phase_density, re)
                 }
                 ParticleKind::Fluid => phase_density[phase[i] as usize],
-                _ => smoothing::wall_density(i, nbr, position, phase, kind, phase_density, re, phase_density[phase[i] as usize]),
+                _ => density_smoothing::wall_density(i, nbr, position, phase, kind, phase_density, re, phase_density[phase[i] as usize]),
             };
         });
     }
@@ -448,7 +369,7 @@ impl Simulation {
 
     /// Phase 5b: the pressure solve, then the interpolated pressure of wall
     /// particles of the second type.
-    fn solve_pressure(&mut self, body: &BodyForce) -> Result<crate::ppe::PpeInfo, Divergence> {
+    fn solve_pressure(&mut self, body: &BodyForce) -> Result<crate::pressure::PpeInfo, Divergence> {
         let info = self
             .ppe
             .solve(&mut self.particles.pressure, &self.particles.kind, &self.params.ppe)
@@ -517,7 +438,7 @@ impl Simulation {
         let surface_only = scope == SmoothingScope::FreeSurface;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
             *du = if p.kind[i] == ParticleKind::Fluid && (!surface_only || p.free_surface[i] != 0) {
-                velocity_smoothing::velocity_change(
+                xsph::velocity_change(
                     i,
                     neighbours.of(i),
                     &p.position,

@@ -20,8 +20,8 @@
 //! input of the rule is a deterministic function of the state, so the
 //! pressure stays reproducible for a given thread count.
 
-use crate::multigrid::{Hierarchy, NotPositiveDefinite, NEW_ROW};
-use crate::sparse::Csr;
+use crate::pressure::linalg::multigrid::{Hierarchy, NotPositiveDefinite, NEW_ROW};
+use crate::pressure::linalg::sparse::Csr;
 
 /// Solves one hierarchy serves at most. At the default Courant number a
 /// particle moves about 0.15 spacings per step, so after 20 steps the
@@ -116,7 +116,7 @@ impl HierarchyReuse {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ppe::tests::lattice_system;
+    use crate::pressure::tests::lattice_system;
 
     const NONE: u32 = u32::MAX;
 

@@ -12,103 +12,14 @@ use crate::neighbours::NeighbourList;
 use crate::operators::ReferenceValues;
 use crate::params::SimulationParams;
 use crate::particles::{ParticleKind, Particles, Phase};
-use crate::ppe::{DivergenceRelaxation, PressureSystem};
-use crate::step::{PhaseTimes, StepInfo};
+use crate::pressure::{DivergenceRelaxation, PressureSystem};
 
-/// Per-step work buffers, sized once.
-#[derive(Debug, Default)]
-pub(crate) struct Scratch {
-    /// A per-particle vector: acceleration or velocity change.
-    pub delta: Vec<[f64; 2]>,
-    /// A per-particle scalar: PPE source, then interpolated pressures.
-    pub source: Vec<f64>,
-    /// Surface-tension acceleration, m/s^2; empty where surface tension is
-    /// off, which the parameters fix for the simulation's life.
-    pub surface: Vec<[f64; 2]>,
-    /// Young-Laplace pressure sigma kappa of each free-surface fluid
-    /// particle, Pa, added to its Dirichlet pressure; empty where tension at
-    /// the free surface is off.
-    pub capillary: Vec<f64>,
-    /// Outward normal of the liquid's edge at each free-surface fluid
-    /// particle, zero elsewhere; empty where tension at the free surface is
-    /// off.
-    pub surface_normal: Vec<[f64; 2]>,
-    /// Concentration gradient, interface normal and nearness to the free
-    /// surface of each particle; empty where particle shifting is off.
-    pub concentration: Vec<crate::particle_shifting::Concentration>,
-    /// Magnitude of the previous pressure's gradient at each free-surface
-    /// fluid particle, Pa/m, zero elsewhere: the gradient its Dirichlet head
-    /// is taken along; empty unless that head is
-    /// [`crate::ppe::SurfaceHead::PressureGradient`].
-    pub head_gradient: Vec<f64>,
-    /// Each PPE particle's divergence error, 1/s: the share 1 - gamma of the
-    /// divergence of u* less the density relaxation's target; empty where
-    /// [`crate::ppe::DivergenceRelaxation`] is off.
-    pub divergence_error: Vec<f64>,
-    saved_position: Vec<[f64; 2]>,
-    saved_velocity: Vec<[f64; 2]>,
-    saved_pressure: Vec<f64>,
-    /// Index of the particle that failed the last state check.
-    pub offender: Option<usize>,
-}
+mod counters;
+mod scratch;
+mod step;
 
-impl Scratch {
-    fn new(n: usize, params: &SimulationParams) -> Self {
-        let surface_tension = params.surface_tension.as_ref();
-        let free_surface_tension = surface_tension.is_some_and(|st| st.free_surface_tension.is_some());
-        Self {
-            delta: vec![[0.0; 2]; n],
-            source: vec![0.0; n],
-            surface: if surface_tension.is_some() { vec![[0.0; 2]; n] } else { Vec::new() },
-            capillary: if free_surface_tension { vec![0.0; n] } else { Vec::new() },
-            surface_normal: if free_surface_tension { vec![[0.0; 2]; n] } else { Vec::new() },
-            concentration: if params.particle_shifting.is_some() { vec![Default::default(); n] } else { Vec::new() },
-            head_gradient: if params.ppe.free_surface_head == crate::ppe::SurfaceHead::PressureGradient { vec![0.0; n] } else { Vec::new() },
-            divergence_error: if params.ppe.divergence_relaxation != DivergenceRelaxation::Off { vec![0.0; n] } else { Vec::new() },
-            saved_position: vec![[0.0; 2]; n],
-            saved_velocity: vec![[0.0; 2]; n],
-            saved_pressure: vec![0.0; n],
-            offender: None,
-        }
-    }
-
-    pub fn save(&mut self, p: &Particles) {
-        self.saved_position.copy_from_slice(&p.position);
-        self.saved_velocity.copy_from_slice(&p.velocity);
-        self.saved_pressure.copy_from_slice(&p.pressure);
-        self.offender = None;
-    }
-
-    pub fn restore(&self, p: &mut Particles) {
-        p.position.copy_from_slice(&self.saved_position);
-        p.velocity.copy_from_slice(&self.saved_velocity);
-        p.pressure.copy_from_slice(&self.saved_pressure);
-    }
-}
-
-/// Totals of the pressure solves.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SolveStats {
-    /// Number of solves.
-    pub solves: u64,
-    /// Sum of iterations.
-    pub iterations: u64,
-    /// Largest iteration count of one solve.
-    pub max_iterations: usize,
-    /// Largest final relative residual.
-    pub max_residual: f64,
-}
-
-/// What [`Simulation::advance`] did.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AdvanceInfo {
-    /// Steps taken.
-    pub steps: u64,
-    /// Last step length, s.
-    pub dt: f64,
-    /// Pressure-solve totals over these steps.
-    pub solves: SolveStats,
-}
+pub use counters::{AdvanceInfo, PhaseTimes, SolveStats, StepInfo, StepPhase};
+use scratch::Scratch;
 
 /// How far to advance.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -295,7 +206,7 @@ impl Simulation {
     /// state and the error says where and why.
     ///
     /// The first pressure solve of every advance builds its multigrid
-    /// hierarchy afresh (see [`crate::hierarchy_reuse`]), so that what a run
+    /// hierarchy afresh (see [`crate::pressure::linalg::reuse`]), so that what a run
     /// computes never depends on state older than the last advance: a run
     /// restored from a checkpoint taken between advances goes on exactly as
     /// the run that was never stopped.
@@ -408,7 +319,7 @@ impl Simulation {
     /// continued run is bitwise identical to one never stopped (same thread
     /// count). The neighbour list is not state: each phase finds in it every
     /// pair within its radius, whenever the list was built (see
-    /// [`crate::step`]), so a list built at other positions than the
+    /// [`crate::simulation`]), so a list built at other positions than the
     /// uninterrupted run's gives the same sums, only its rebuild count differs.
     pub fn restore_state(&mut self, position: &[[f64; 2]], velocity: &[[f64; 2]], pressure: &[f64], time: f64, steps: u64) -> Result<(), MpsError> {
         let n = self.particles.len();
@@ -455,8 +366,8 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{FluidRegion, Tank};
-    use crate::surface_tension::SurfaceTensionParams;
+    use crate::tank::{FluidRegion, Tank};
+    use crate::models::surface_tension::SurfaceTensionParams;
 
     #[test]
     fn a_tension_table_for_other_phases_is_an_input_error() {

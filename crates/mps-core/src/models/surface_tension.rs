@@ -201,7 +201,7 @@ pub fn free_surface_normal(i: usize, nbr: &[u32], position: &[[f64; 2]], kind: &
 /// particle's own bump in f, and gives several times 1 / R. The circle
 /// through the particles' centres runs `depth` (m) inside the edge (a
 /// particle stands for the cell of side l0 around it, as for the surface
-/// head of [`crate::ppe::surface_pressure`]); the edge, parallel to it, has
+/// head of [`crate::pressure::surface_pressure`]); the edge, parallel to it, has
 /// the curvature kappa / (1 + kappa depth), which removes an error of
 /// l0 / 2R.
 ///

@@ -13,7 +13,7 @@
 //! particle. With eq. (13) it must act on every particle
 //! ([`SmoothingScope::All`]), and then it damps every flow too.
 //!
-//! The default corrected gradient ([`crate::pressure_gradient`]) puts no
+//! The default corrected gradient ([`crate::models::pressure_gradient`]) puts no
 //! prestress on the bulk, which stays still unsmoothed. What is left is the
 //! free surface, where the particles hold p = 0 and so feel no pressure
 //! force from their neighbours along the surface: there the smoothing acts

@@ -11,16 +11,18 @@
 //! [`PpeParams::free_surface_depth`]), and wall particles of the second type
 //! do not take part (their pressure is interpolated afterwards).
 
+pub mod linalg;
+
 use rayon::prelude::*;
 
-use crate::conjugate_gradient::{self as cg, CgError, CgParams, CgWork, Jacobi};
-use crate::hierarchy_reuse::HierarchyReuse;
+use crate::pressure::linalg::cg::{self as cg, CgError, CgParams, CgWork, Jacobi};
+use crate::pressure::linalg::reuse::HierarchyReuse;
 use crate::kernel::weight;
 use crate::motion::frame::BodyForce;
-use crate::multigrid::Hierarchy;
+use crate::pressure::linalg::multigrid::Hierarchy;
 use crate::operators::ReferenceValues;
 use crate::particles::ParticleKind;
-use crate::sparse::Csr;
+use crate::pressure::linalg::sparse::Csr;
 
 /// The preconditioner of the conjugate gradients.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -29,8 +31,8 @@ pub enum PpePreconditioner {
     /// the iterations grow as the square root of the unknowns.
     Jacobi,
     /// A V-cycle of smoothed-aggregation algebraic multigrid (Vanek, Mandel
-    /// & Brezina 1996), see [`crate::multigrid`], rebuilt when the rule of
-    /// [`crate::hierarchy_reuse`] says the last one has gone stale.
+    /// & Brezina 1996), see [`crate::pressure::linalg::multigrid`], rebuilt when the rule of
+    /// [`crate::pressure::linalg::reuse`] says the last one has gone stale.
     /// Iterations grow only with the number of levels, about one more per
     /// doubling of the particles per side. Its smoother works on one block
     /// of rows per thread, so the pressure is reproducible for a given

@@ -7,7 +7,7 @@
 
 use rayon::prelude::*;
 
-use crate::sparse::{dot, Csr};
+use crate::pressure::linalg::sparse::{dot, Csr};
 
 /// Entries of one chunk of the fused vector updates.
 const CHUNK: usize = 4096;

@@ -6,7 +6,7 @@ use crate::kernel::{weight, weight_of_squared};
 use crate::motion::frame::BodyForce;
 use crate::operators::{gradient, ReferenceValues, DIM};
 use crate::particles::ParticleKind;
-use crate::velocity_smoothing::SmoothingScope;
+use crate::models::xsph::SmoothingScope;
 
 /// Pressure gradient at particle `i` by eq. (13): the gradient model with
 /// P_i replaced by the smallest pressure of the particle and its neighbours,
@@ -91,7 +91,7 @@ impl PressureGradientModel {
     /// The fluid particles the velocity smoothing must reach with this model,
     /// the default of a case that does not say: eq. (13)'s prestress makes
     /// the whole lattice unstable, the corrected gradient leaves only the
-    /// free surface without a restoring force (see [`crate::velocity_smoothing`]).
+    /// free surface without a restoring force (see [`crate::models::xsph`]).
     pub fn smoothing_scope(&self) -> SmoothingScope {
         match self {
             PressureGradientModel::Modified => SmoothingScope::All,
