@@ -155,6 +155,7 @@ def test_bad_run_directories_exit_with_2(tmp_path):
         assert len(result.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_analyze_a_real_run_through_the_command(swaying_run):
     tolerance = str(SWAYING_STEADY_TOLERANCE)
     table = run_slosh("analyze", str(swaying_run), "--steady-tolerance", tolerance, cwd=swaying_run.parent)

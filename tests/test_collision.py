@@ -15,6 +15,8 @@ import pytest
 import yaml
 from slosh import load_case, run
 
+pytestmark = pytest.mark.slow
+
 SPACING_M = 0.005
 DROP = {
     "name": "heavy drop into water",

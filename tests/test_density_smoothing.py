@@ -8,9 +8,12 @@ it (measured). The scene and the measurement are those of `slosh.validation.dens
 
 from __future__ import annotations
 
+import pytest
 from slosh import run
 from slosh.validation import density_ratio, hydrostatic
 from slosh.validation.spec import Run
+
+pytestmark = pytest.mark.slow
 
 RATIO = 5.0
 TOLERANCE = 0.02

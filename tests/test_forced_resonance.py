@@ -18,6 +18,8 @@ from slosh.signals import harmonic_fit
 from slosh.validation import free_decay as decay
 from slosh.validation.spec import Run, build_case, probe_log
 
+pytestmark = pytest.mark.slow
+
 PER_LAYER = 8
 DRIVE_PERIODS = 3
 RING_PERIODS = 2.5

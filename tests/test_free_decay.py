@@ -9,6 +9,8 @@ import pytest
 from slosh import run
 from slosh.validation import free_decay
 
+pytestmark = pytest.mark.slow
+
 TOLERANCE = 0.03
 
 

@@ -4,9 +4,12 @@ reference section 3.3). The set-up and the measurement are those of `slosh.valid
 
 from __future__ import annotations
 
+import pytest
 from slosh import run
 from slosh.validation import laplace
 from slosh.validation.spec import Run, build_case
+
+pytestmark = pytest.mark.slow
 
 SPACING_M = 0.001  # 20 particles across the drop
 

@@ -24,6 +24,8 @@ import pyarrow.parquet as pq
 import pytest
 from conftest import run_slosh
 
+pytestmark = pytest.mark.slow
+
 RHO_BOTTOM, G = 2000.0, 9.81  # the heavy liquid at the bottom
 X_LEFT, X_RIGHT = 0.04, 0.36
 SPACING = 0.01  # six particles across each 0.06 m layer

@@ -13,6 +13,8 @@ from slosh import load_case
 from slosh.validation.dam_break import front_errors
 from slosh.validation.hydrostatic import layered_pressure
 
+pytestmark = pytest.mark.slow
+
 RHO, G = 1000.0, 9.81
 
 

@@ -35,6 +35,7 @@ def pixels(path: Path) -> np.ndarray:
     return rgb
 
 
+@pytest.mark.slow
 def test_plot_writes_histories_and_snapshot_images(rolling_run):
     result = run_slosh("plot", str(rolling_run), cwd=rolling_run.parent)
     assert result.returncode == 0, result.stderr
@@ -48,6 +49,7 @@ def test_plot_writes_histories_and_snapshot_images(rolling_run):
     assert water.mean() > 0.05  # the fluid is drawn in its phase's colour
 
 
+@pytest.mark.slow
 def test_every_and_a_gif_movie(rolling_run):
     result = run_slosh("plot", str(rolling_run), "--every", "2", "--movie", "gif", cwd=rolling_run.parent)
     assert result.returncode == 0, result.stderr
@@ -66,6 +68,7 @@ def test_mp4_needs_ffmpeg(rolling_run):
         assert result.returncode == 2 and "ffmpeg" in result.stderr and "Traceback" not in result.stderr
 
 
+@pytest.mark.slow
 def test_plot_of_a_killed_run_reads_the_probe_parts(killed_run):
     assert not (killed_run / "probes.parquet").exists()
     result = run_slosh("plot", str(killed_run), cwd=killed_run.parent)

@@ -18,6 +18,8 @@ from slosh.validation import dam_break
 from slosh.validation import free_decay as decay
 from slosh.validation.spec import build_case, probe_log
 
+pytestmark = pytest.mark.slow
+
 CASES = Path(__file__).resolve().parent.parent / "cases"
 LAYER_M = decay.INTERNAL_LAYER_M
 SPACING_M = LAYER_M / 8

@@ -15,6 +15,8 @@ from conftest import CASES, run_slosh
 from slosh import load_case
 from slosh.validation.rayleigh_taylor import MIN_WINDOW_S, case_growth_rate, growth, viscous_growth_rate
 
+pytestmark = pytest.mark.slow
+
 CASE = CASES / "rayleigh_taylor.yaml"
 EXACT_VISCOUS = 1.1446
 """Growth rate, 1/s: A = 0.2857, k = 2 pi, g = 1, nu = 1/420, Chandrasekhar's viscous relation (docs/theory.md 3.4);

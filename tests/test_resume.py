@@ -40,6 +40,7 @@ def kill_when(out: Path, case: Path, cwd: Path, ready) -> None:
 # The pressure-gradient surface head reads the previous step's pressure, which the checkpoint holds;
 # the per_unit_time step reads the pressure's acceleration at the present positions (20 s: its
 # long steps would finish 4 s before it could be killed).
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "physics",
     ["", "physics: {free_surface_head: pressure_gradient}\n", "physics: {stabilisation: per_unit_time}\n"],

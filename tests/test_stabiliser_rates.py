@@ -18,6 +18,8 @@ from slosh.kinds import FLUID
 from slosh.validation import free_decay as decay
 from slosh.validation.spec import Run, build_case, snapshots
 
+pytestmark = pytest.mark.slow
+
 PER_UNIT_TIME = ("physics.stabilisation=per_unit_time",)
 """The scheme (`slosh.scene.PER_UNIT_TIME`, the default), named so that these checks hold whatever
 the default; on a fixed step its own step rule is not in force."""

@@ -6,10 +6,13 @@ amplitude by well under 1%.
 
 from __future__ import annotations
 
+import pytest
 import yaml
 from conftest import run_slosh
 from slosh import load_case
 from slosh.validation import sway
+
+pytestmark = pytest.mark.slow
 
 SPACING_M = sway.DEPTH_M / 30
 """30 particles per depth: the theory's wall amplitude, 6.7 mm, is then one spacing. A particle

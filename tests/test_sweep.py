@@ -72,6 +72,7 @@ def local_sweep(tmp_path_factory) -> Path:
     return tmp_path / "sweep"
 
 
+@pytest.mark.slow
 def test_local_cluster_points_equal_serial_runs(local_sweep):
     rows = rows_by_omega(local_sweep)
     assert sorted(rows) == [float(w) for w in OMEGAS]
@@ -98,6 +99,7 @@ def test_local_cluster_points_equal_serial_runs(local_sweep):
         assert row["excitation_omega_rad_s"] == float(omega)
 
 
+@pytest.mark.slow
 def test_results_carry_the_linear_theory_of_slosh_modes(local_sweep):
     rows = rows_by_omega(local_sweep)
     for omega in OMEGAS[::2]:
@@ -118,6 +120,7 @@ def test_results_carry_the_linear_theory_of_slosh_modes(local_sweep):
     assert schema.field("P_bottom_amplitude_pa").metadata[b"unit"] == b"Pa"
 
 
+@pytest.mark.slow
 def test_rao_plot_of_the_sweep(local_sweep):
     result = run_slosh("plot", str(local_sweep), cwd=local_sweep.parent)
     assert result.returncode == 0, result.stderr
@@ -130,6 +133,7 @@ def test_rao_plot_of_the_sweep(local_sweep):
     assert refused.returncode == 2 and "sweep" in refused.stderr
 
 
+@pytest.mark.slow
 def test_rerun_skips_finished_points(local_sweep):
     markers = {p: p.stat().st_mtime_ns for p in (local_sweep / "points").glob("*/point.json")}
     result = run_slosh(
@@ -203,6 +207,7 @@ def points_by_state(points: Path) -> tuple[list[Path], list[Path]]:
     return finished, [p for p in runs if p not in finished]
 
 
+@pytest.mark.slow
 def test_killed_worker_loses_no_finished_point_and_the_sweep_resumes(dask_cluster, write_case, tmp_path):
     address, workers = dask_cluster
     case = write_case(TINY_SWAY.replace("end_s: 3.0", "end_s: 2.0"))  # no steady state needed here

@@ -15,6 +15,8 @@ from slosh.validation.execute import STATUSES
 from slosh.validation.results import COLUMNS
 from slosh.validation.suite import plan
 
+pytestmark = pytest.mark.slow
+
 SELECTION = "hydrostatic,dam_break"
 """The cheapest checks (about a minute together), one of them with the knob sweeps."""
 

@@ -13,6 +13,8 @@ from slosh.kinds import FLUID
 from slosh.probes import ProbeSet
 from slosh.scene import build_scene
 
+pytestmark = pytest.mark.slow
+
 S = 0.01  # spacing, m
 L = 0.4  # tank length, m
 WATER_TOP, DIESEL_TOP = 0.1, 0.16  # flat heights of the interface and the free surface, m
