@@ -1,0 +1,265 @@
+//! The `Simulation` class: the core's simulation, with read-only NumPy views
+//! of its particle arrays.
+
+use mps_core::simulation::StepPhase;
+use mps_core::{Advance, ParticleKind, Particles, Phase};
+use numpy::ndarray::{ArrayView1, ArrayView2};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::{input_error, CoreError};
+use crate::motion::{kinematics_values, tank_motion, KINEMATICS_NAMES};
+use crate::params::{params_from_dict, params_to_dict};
+
+/// A 2-D MPS simulation (see `_core.pyi`).
+#[pyclass(module = "slosh._core")]
+pub(crate) struct Simulation {
+    inner: mps_core::Simulation,
+}
+
+/// A read-only NumPy view of Rust-owned memory kept alive by `owner`.
+pub(crate) fn frozen<'py, A>(array: Bound<'py, A>) -> PyResult<Bound<'py, A>> {
+    let kwargs = PyDict::new(array.py());
+    kwargs.set_item("write", false)?;
+    array.as_any().call_method("setflags", (), Some(&kwargs))?;
+    Ok(array)
+}
+
+/// A read-only NumPy view (no copy) of one scalar column of the store.
+pub(crate) fn column_view<'py, T: numpy::Element>(
+    slf: &Bound<'py, Simulation>,
+    pick: impl Fn(&Particles) -> &[T],
+) -> PyResult<Bound<'py, PyArray1<T>>> {
+    let this = slf.borrow();
+    let column = pick(this.inner.particles());
+    // SAFETY: the store's columns are allocated once and never reallocated,
+    // and `slf` becomes the array's base object, so the memory outlives the view.
+    let array = unsafe { PyArray1::borrow_from_array(&ArrayView1::from(column), slf.clone().into_any()) };
+    frozen(array)
+}
+
+/// A read-only (N, 2) NumPy view (no copy) of one vector column of the store.
+pub(crate) fn vector_view<'py>(
+    slf: &Bound<'py, Simulation>,
+    pick: impl Fn(&Particles) -> &[[f64; 2]],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let this = slf.borrow();
+    let column = pick(this.inner.particles()).as_flattened();
+    let view = ArrayView2::from_shape((column.len() / 2, 2), column).expect("(N, 2) layout");
+    // SAFETY: as for `column_view`.
+    let array = unsafe { PyArray2::borrow_from_array(&view, slf.clone().into_any()) };
+    frozen(array)
+}
+
+#[pymethods]
+impl Simulation {
+    #[new]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        position: PyReadonlyArray2<'_, f64>,
+        velocity: PyReadonlyArray2<'_, f64>,
+        kind: PyReadonlyArray1<'_, u8>,
+        phase: PyReadonlyArray1<'_, u32>,
+        phases: Vec<Bound<'_, PyDict>>,
+        spacing_m: f64,
+        params: Bound<'_, PyDict>,
+        domain_m: (f64, f64, f64, f64),
+    ) -> PyResult<Self> {
+        let n = position.shape()[0];
+        if position.shape()[1] != 2 || velocity.shape() != [n, 2] || kind.len() != n || phase.len() != n {
+            return Err(input_error(format!(
+                "Simulation: position and velocity must be (N, 2) and kind, phase (N,), with N = {n}"
+            )));
+        }
+        let pairs = |a: &PyReadonlyArray2<'_, f64>| -> Vec<[f64; 2]> {
+            a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect()
+        };
+        let kinds = kind
+            .as_array()
+            .iter()
+            .enumerate()
+            .map(|(i, &k)| ParticleKind::from_code(k).ok_or_else(|| input_error(format!("kind[{i}]: {k} is not 0, 1 or 2"))))
+            .collect::<PyResult<Vec<_>>>()?;
+        let phases = phases
+            .iter()
+            .enumerate()
+            .map(|(k, d)| {
+                let get = |key: &str| -> PyResult<f64> {
+                    d.get_item(key)?
+                        .ok_or_else(|| input_error(format!("phases[{k}].{key}: missing")))?
+                        .extract()
+                        .map_err(|e| input_error(format!("phases[{k}].{key}: {e}")))
+                };
+                Ok(Phase { density: get("density_kg_m3")?, viscosity: get("viscosity_pa_s")? })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let phase = phase.as_array().to_vec();
+        if let Some(i) = phase.iter().position(|&p| p as usize >= phases.len()) {
+            return Err(input_error(format!("phase[{i}]: {} is not an index into phases", phase[i])));
+        }
+        let params = params_from_dict(&params, phases.len())?;
+        let particles = Particles::new(pairs(&position), pairs(&velocity), kinds, phase, &phases);
+        let domain = [domain_m.0, domain_m.1, domain_m.2, domain_m.3];
+        let inner = py
+            .detach(|| mps_core::Simulation::new(particles, phases, spacing_m, params, domain))
+            .map_err(CoreError)?;
+        Ok(Self { inner })
+    }
+
+    /// Advance by `steps` steps or until `until_s`; releases the GIL.
+    #[pyo3(signature = (steps=None, until_s=None))]
+    fn advance<'py>(&mut self, py: Python<'py>, steps: Option<u64>, until_s: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
+        let how = match (steps, until_s) {
+            (Some(n), None) => Advance::Steps(n),
+            (None, Some(t)) if t.is_finite() => Advance::Until(t),
+            _ => return Err(input_error("advance: give exactly one of steps or until_s (finite)")),
+        };
+        let info = py.detach(|| self.inner.advance(how)).map_err(CoreError)?;
+        let d = PyDict::new(py);
+        d.set_item("steps", info.steps)?;
+        d.set_item("time_s", self.inner.time())?;
+        d.set_item("dt_s", info.dt)?;
+        let solves = info.solves;
+        d.set_item("cg_iterations_mean", if solves.solves > 0 { solves.iterations as f64 / solves.solves as f64 } else { 0.0 })?;
+        d.set_item("cg_iterations_max", solves.max_iterations)?;
+        d.set_item("cg_residual_max", solves.max_residual)?;
+        Ok(d)
+    }
+
+    /// The tank's motion (see `_core.pyi`); no components and no table for a tank at rest.
+    #[pyo3(signature = (harmonics, center_m=(0.0, 0.0), ramp_s=0.0, table=None))]
+    fn set_motion(
+        &mut self,
+        harmonics: Vec<(String, f64, f64, f64)>,
+        center_m: (f64, f64),
+        ramp_s: f64,
+        table: Option<Bound<'_, PyDict>>,
+    ) -> PyResult<()> {
+        let motion = tank_motion(harmonics, center_m, ramp_s, table)?;
+        self.inner.set_motion(motion).map_err(|e| CoreError(e).into())
+    }
+
+    /// Put back a checkpointed state of the same scene (see `_core.pyi`).
+    fn restore_state(
+        &mut self,
+        position: PyReadonlyArray2<'_, f64>,
+        velocity: PyReadonlyArray2<'_, f64>,
+        pressure: PyReadonlyArray1<'_, f64>,
+        time_s: f64,
+        steps: u64,
+    ) -> PyResult<()> {
+        let pairs = |a: &PyReadonlyArray2<'_, f64>| -> PyResult<Vec<[f64; 2]>> {
+            if a.shape()[1] != 2 {
+                return Err(input_error("restore_state: position and velocity must be (N, 2)"));
+            }
+            Ok(a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect())
+        };
+        let (x, u) = (pairs(&position)?, pairs(&velocity)?);
+        let p = pressure.as_array().to_vec();
+        self.inner.restore_state(&x, &u, &p, time_s, steps).map_err(|e| CoreError(e).into())
+    }
+
+    /// Displacement, angle and their rates at `t_s` (see `_core.pyi`).
+    fn tank_kinematics<'py>(&self, py: Python<'py>, t_s: f64) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, value) in KINEMATICS_NAMES.iter().zip(kinematics_values(&self.inner.tank_kinematics(t_s))) {
+            d.set_item(name, value)?;
+        }
+        Ok(d)
+    }
+
+    #[getter]
+    fn time_s(&self) -> f64 {
+        self.inner.time()
+    }
+
+    #[getter]
+    fn step_count(&self) -> u64 {
+        self.inner.step_count()
+    }
+
+    #[getter]
+    fn n_particles(&self) -> usize {
+        self.inner.particles().len()
+    }
+
+    /// (N, 2) positions, m (live read-only view).
+    #[getter]
+    fn position<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        vector_view(&slf, |p| &p.position)
+    }
+
+    /// (N, 2) velocities, m/s (live read-only view).
+    #[getter]
+    fn velocity<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        vector_view(&slf, |p| &p.velocity)
+    }
+
+    /// (N,) gauge pressure, Pa (live read-only view).
+    #[getter]
+    fn pressure<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        column_view(&slf, |p| &p.pressure)
+    }
+
+    /// (N,) particle number density (live read-only view).
+    #[getter]
+    fn number_density<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        column_view(&slf, |p| &p.number_density)
+    }
+
+    /// (N,) phase index (live read-only view).
+    #[getter]
+    fn phase<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u32>>> {
+        column_view(&slf, |p| &p.phase)
+    }
+
+    /// (N,) stable particle id (live read-only view).
+    #[getter]
+    fn particle_id<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u64>>> {
+        column_view(&slf, |p| &p.particle_id)
+    }
+
+    /// (N,) free-surface flag (live read-only view).
+    #[getter]
+    fn free_surface<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u8>>> {
+        column_view(&slf, |p| &p.free_surface)
+    }
+
+    /// (N,) density used by the PPE, kg/m^3 (live read-only view).
+    #[getter]
+    fn density<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        column_view(&slf, |p| &p.density)
+    }
+
+    /// (N,) kind codes FLUID / WALL / DUMMY_WALL (live read-only view).
+    #[getter]
+    fn kind<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u8>>> {
+        // SAFETY: ParticleKind is repr(u8), so the column reads as a valid [u8].
+        column_view(&slf, |p| unsafe { std::slice::from_raw_parts(p.kind.as_ptr().cast::<u8>(), p.kind.len()) })
+    }
+
+    /// Totals since construction.
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let s = self.inner.solve_stats();
+        d.set_item("steps", self.inner.step_count())?;
+        d.set_item("cg_iterations_mean", if s.solves > 0 { s.iterations as f64 / s.solves as f64 } else { 0.0 })?;
+        d.set_item("cg_iterations_max", s.max_iterations)?;
+        d.set_item("cg_residual_max", s.max_residual)?;
+        let phases = PyDict::new(py);
+        for phase in StepPhase::ALL {
+            phases.set_item(phase.name(), self.inner.phase_times().get(phase))?;
+        }
+        d.set_item("phase_seconds", phases)?;
+        let r = self.inner.reference_values();
+        d.set_item("n0", r.n0_number_density)?;
+        d.set_item("n0_laplacian", r.n0_laplacian)?;
+        d.set_item("lambda", r.lambda)?;
+        d.set_item("neighbour_pairs", self.inner.neighbour_pairs())?;
+        d.set_item("neighbour_rebuilds", self.inner.neighbour_rebuilds())?;
+        d.set_item("params", params_to_dict(py, self.inner.params())?)?;
+        Ok(d)
+    }
+}
