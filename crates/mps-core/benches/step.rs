@@ -22,15 +22,12 @@ fn benches(c: &mut Criterion) {
         group.throughput(Throughput::Elements(count));
         let radius = sim.params().neighbour_radius() * sim.reference_values().spacing;
         let mut list = NeighbourList::default();
-        group.bench_with_input(BenchmarkId::new("neighbours", count), &(), |b, _| {
-            b.iter(|| list.build(&sim.particles().position, radius))
-        });
+        group.bench_with_input(BenchmarkId::new("neighbours", count), &(), |b, _| b.iter(|| list.build(&sim.particles().position, radius)));
         for (name, preconditioner) in [("jacobi", PpePreconditioner::Jacobi), ("multigrid", PpePreconditioner::SmoothedAggregation)] {
             let p = sim.particles();
             let refv = *sim.reference_values();
-            let source: Vec<f64> = (0..p.len())
-                .map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density))
-                .collect();
+            let source: Vec<f64> =
+                (0..p.len()).map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density)).collect();
             let mut system = PressureSystem::default();
             let params = PpeParams { preconditioner, ..Default::default() };
             // Each solve starts from the pressure of the last step, as in a step.
@@ -38,7 +35,20 @@ fn benches(c: &mut Criterion) {
             group.bench_with_input(BenchmarkId::new(format!("ppe_assembly_and_solve_{name}"), count), &(), |b, _| {
                 b.iter(|| {
                     pressure.copy_from_slice(&p.pressure);
-                    system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, &BodyForce::still([0.0, -9.81]), &refv, PpeParams::default().free_surface_depth, PpeParams::default().density_weighting, None, None);
+                    system.assemble(
+                        &p.position,
+                        &list,
+                        &p.kind,
+                        &p.free_surface,
+                        &source,
+                        &p.density,
+                        &BodyForce::still([0.0, -9.81]),
+                        &refv,
+                        PpeParams::default().free_surface_depth,
+                        PpeParams::default().density_weighting,
+                        None,
+                        None,
+                    );
                     system.solve(&mut pressure, &p.kind, &params).expect("converges")
                 })
             });

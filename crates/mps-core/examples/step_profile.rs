@@ -71,7 +71,20 @@ fn solve_alone(sim: &Simulation) {
     let source: Vec<f64> =
         (0..p.len()).map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density)).collect();
     let mut system = PressureSystem::default();
-    system.assemble(&p.position, &list, &p.kind, &p.free_surface, &source, &p.density, &BodyForce::still([0.0, -9.81]), refv, PpeParams::default().free_surface_depth, PpeParams::default().density_weighting, None, None);
+    system.assemble(
+        &p.position,
+        &list,
+        &p.kind,
+        &p.free_surface,
+        &source,
+        &p.density,
+        &BodyForce::still([0.0, -9.81]),
+        refv,
+        PpeParams::default().free_surface_depth,
+        PpeParams::default().density_weighting,
+        None,
+        None,
+    );
     for preconditioner in [PpePreconditioner::Jacobi, PpePreconditioner::SmoothedAggregation] {
         let params = PpeParams { preconditioner, ..sim.params().ppe };
         let mut pressure = p.pressure.clone();

@@ -45,9 +45,9 @@ impl fmt::Display for MpsError {
                 let what = match reason {
                     Divergence::NonFinite => "a position or velocity became non-finite".to_string(),
                     Divergence::LeftDomain => "a fluid particle left the tank".to_string(),
-                    Divergence::PressureSolve { iterations, residual } => format!(
-                        "the pressure solve did not converge (relative residual {residual:.3e} after {iterations} iterations)"
-                    ),
+                    Divergence::PressureSolve { iterations, residual } => {
+                        format!("the pressure solve did not converge (relative residual {residual:.3e} after {iterations} iterations)")
+                    }
                 };
                 write!(f, "diverged at step {step} (t = {time:.6} s): {what}")?;
                 if let Some(id) = particle_id {

@@ -1,17 +1,17 @@
 //! Every model switch and parameter of a simulation, with defaults.
 
-use crate::models::collision::CollisionParams;
 use crate::error::MpsError;
+use crate::models::collision::CollisionParams;
 use crate::models::free_surface::FreeSurfaceParams;
-use crate::operators::Radii;
 use crate::models::particle_shifting::ParticleShifting;
-use crate::pressure::PpeParams;
 use crate::models::pressure_gradient::{ContactRepulsion, PressureGradientModel};
-use crate::strength::Strength;
 use crate::models::surface_tension::SurfaceTensionParams;
-use crate::timestep::TimeStepRule;
-use crate::models::xsph::VelocitySmoothing;
 use crate::models::viscosity::ViscosityMean;
+use crate::models::xsph::VelocitySmoothing;
+use crate::operators::Radii;
+use crate::pressure::PpeParams;
+use crate::strength::Strength;
+use crate::timestep::TimeStepRule;
 
 /// Parameters of a simulation. A model set to `None` is off and costs nothing.
 #[derive(Clone, Debug, PartialEq)]
@@ -157,7 +157,11 @@ impl SimulationParams {
             for a in 0..st.phases {
                 for b in 0..st.phases {
                     let (s_ab, s_ba) = (st.pair_tension[a * st.phases + b], st.pair_tension[b * st.phases + a]);
-                    require(s_ab.is_finite() && s_ab >= 0.0 && s_ab == s_ba, "interfacial_tension_n_m", "must be symmetric, finite and >= 0")?;
+                    require(
+                        s_ab.is_finite() && s_ab >= 0.0 && s_ab == s_ba,
+                        "interfacial_tension_n_m",
+                        "must be symmetric, finite and >= 0",
+                    )?;
                 }
             }
             if let Some(sigma) = &st.free_surface_tension {
@@ -166,13 +170,19 @@ impl SimulationParams {
             }
         }
         if let PressureGradientModel::Corrected(c) = &self.pressure_gradient {
-            require(c.radius > 0.0 && c.radius <= self.radii.gradient, "pressure_repulsion_radius", "must be a ratio of the spacing in (0, radius_gradient]")?;
+            require(
+                c.radius > 0.0 && c.radius <= self.radii.gradient,
+                "pressure_repulsion_radius",
+                "must be a ratio of the spacing in (0, radius_gradient]",
+            )?;
             require(c.stiffness.is_finite() && c.stiffness >= 0.0, "pressure_repulsion_stiffness", "must be finite and >= 0")?;
             require((0.0..=1.0).contains(&c.head), "pressure_repulsion_head", "must be a share in [0, 1]")?;
         }
         match self.velocity_smoothing.map(|s| s.strength) {
             Some(Strength::PerStep(e)) => require((0.0..=0.5).contains(&e), "velocity_smoothing_epsilon", "must be in [0, 0.5]")?,
-            Some(Strength::PerSecond(r)) => require(r.is_finite() && r > 0.0, "velocity_smoothing_rate_per_s", "must be > 0, or 0 for off")?,
+            Some(Strength::PerSecond(r)) => {
+                require(r.is_finite() && r > 0.0, "velocity_smoothing_rate_per_s", "must be > 0, or 0 for off")?
+            }
             None => {}
         }
         match self.particle_shifting.map(|s| s.coefficient) {

@@ -77,13 +77,7 @@ impl Particles {
 
     /// Builds a store from positions, velocities, kinds and phases; density and
     /// viscosity come from the phase table, ids are the input order.
-    pub fn new(
-        position: Vec<[f64; 2]>,
-        velocity: Vec<[f64; 2]>,
-        kind: Vec<ParticleKind>,
-        phase: Vec<u32>,
-        phases: &[Phase],
-    ) -> Self {
+    pub fn new(position: Vec<[f64; 2]>, velocity: Vec<[f64; 2]>, kind: Vec<ParticleKind>, phase: Vec<u32>, phases: &[Phase]) -> Self {
         let n = position.len();
         let density = phase.iter().map(|&p| phases[p as usize].density).collect();
         let viscosity = phase.iter().map(|&p| phases[p as usize].viscosity).collect();

@@ -98,11 +98,7 @@ impl Tank {
                 if !interior(i, j) {
                     continue;
                 }
-                let phase = regions
-                    .iter()
-                    .rev()
-                    .find(|r| r.contains(x, y))
-                    .map(|r| r.phase);
+                let phase = regions.iter().rev().find(|r| r.contains(x, y)).map(|r| r.phase);
                 if let Some(phase) = phase {
                     out.position.push([x, y]);
                     out.kind.push(ParticleKind::Fluid);
@@ -116,9 +112,7 @@ impl Tank {
                 if !self.is_solid(x, y) && interior(i, j) {
                     continue;
                 }
-                let near = |reach: i64| {
-                    (-reach..=reach).any(|dj| (-reach..=reach).any(|di| interior(i + di, j + dj)))
-                };
+                let near = |reach: i64| (-reach..=reach).any(|dj| (-reach..=reach).any(|di| interior(i + di, j + dj)));
                 if !near(w) {
                     continue;
                 }

@@ -44,10 +44,8 @@ fn bottom_pressure_is_hydrostatic_and_water_stays_still() {
     let mean = samples.iter().sum::<f64>() / samples.len() as f64;
     let rms = (samples.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / samples.len() as f64).sqrt();
     let p = sim.particles();
-    let speed = (0..p.len())
-        .filter(|&i| p.kind[i] == ParticleKind::Fluid)
-        .map(|i| p.velocity[i][0].hypot(p.velocity[i][1]))
-        .fold(0.0, f64::max);
+    let speed =
+        (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).map(|i| p.velocity[i][0].hypot(p.velocity[i][1])).fold(0.0, f64::max);
     eprintln!("mean {mean:.1} Pa, expected {expected:.1} Pa, rms {rms:.1} Pa, max speed {speed:.4} m/s, steps {}", sim.step_count());
     assert!((mean - expected).abs() < 0.02 * expected, "mean {mean} vs {expected}");
     assert!(rms < 0.05 * expected, "rms {rms}");

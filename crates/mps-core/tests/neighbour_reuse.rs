@@ -5,8 +5,8 @@
 //! particle states bit for bit. Run on an optimised build (`cargo test
 //! --release`); the debug build skips them, being too slow.
 
-use mps_core::tank::{FluidRegion, Tank};
 use mps_core::motion::{Dof, Harmonic, TankMotion};
+use mps_core::tank::{FluidRegion, Tank};
 use mps_core::{Advance, Particles, Phase, Simulation, SimulationParams};
 
 const STEPS: u64 = 200;

@@ -5,7 +5,6 @@ use mps_core::{Divergence, MpsError};
 use pyo3::prelude::*;
 use pyo3::{create_exception, import_exception};
 
-
 // The root of the package's one error tree, defined in Python so that the front-end's errors
 // derive from it without the compiled core.
 import_exception!(slosh.errors, SloshError);

@@ -10,10 +10,7 @@ use crate::errors::{input_error, CoreError};
 /// A motion table from a dict of 1-D arrays: `t_s` and any of `x_m`, `y_m`, `theta_rad`.
 pub(crate) fn motion_table(d: &Bound<'_, PyDict>) -> PyResult<MotionTable> {
     let column = |name: &str| -> PyResult<Option<Vec<f64>>> {
-        d.get_item(name)?
-            .map(|v| v.extract::<Vec<f64>>())
-            .transpose()
-            .map_err(|e| input_error(format!("motion table: {name}: {e}")))
+        d.get_item(name)?.map(|v| v.extract::<Vec<f64>>()).transpose().map_err(|e| input_error(format!("motion table: {name}: {e}")))
     };
     for key in d.keys() {
         let key: String = key.extract()?;
@@ -57,7 +54,8 @@ pub(crate) fn tank_motion(
 }
 
 /// The names of [`kinematics_values`], as `Simulation.tank_kinematics` gives them.
-pub(crate) const KINEMATICS_NAMES: [&str; 9] = ["x_m", "y_m", "theta_rad", "vx_m_s", "vy_m_s", "omega_rad_s", "ax_m_s2", "ay_m_s2", "alpha_rad_s2"];
+pub(crate) const KINEMATICS_NAMES: [&str; 9] =
+    ["x_m", "y_m", "theta_rad", "vx_m_s", "vy_m_s", "omega_rad_s", "ax_m_s2", "ay_m_s2", "alpha_rad_s2"];
 
 /// Displacement, angle, their rates and accelerations, in the order of [`KINEMATICS_NAMES`].
 pub(crate) fn kinematics_values(k: &Kinematics) -> [f64; 9] {
@@ -79,11 +77,8 @@ pub(crate) fn tank_kinematics_history<'py>(
     if let Some(m) = &motion {
         m.validate().map_err(CoreError)?;
     }
-    let rows: Vec<[f64; 9]> = t_s
-        .as_array()
-        .iter()
-        .map(|&t| kinematics_values(&motion.as_ref().map_or_else(Kinematics::default, |m| m.at(t))))
-        .collect();
+    let rows: Vec<[f64; 9]> =
+        t_s.as_array().iter().map(|&t| kinematics_values(&motion.as_ref().map_or_else(Kinematics::default, |m| m.at(t)))).collect();
     let d = PyDict::new(py);
     for (c, name) in KINEMATICS_NAMES.iter().enumerate() {
         d.set_item(*name, PyArray1::from_iter(py, rows.iter().map(|row| row[c])))?;

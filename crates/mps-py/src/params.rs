@@ -1,15 +1,15 @@
 //! The model parameters between a Python dict and `SimulationParams`.
 
 use mps_core::models::collision::CollisionParams;
-use mps_core::pressure::{DensityWeighting, DivergenceRelaxation, PpePreconditioner, SurfaceHead};
-use mps_core::models::surface_tension::SurfaceTensionParams;
-use mps_core::timestep::TimeStepRule;
-use mps_core::models::pressure_gradient::{ContactRepulsion, PressureGradientModel};
 use mps_core::models::particle_shifting::ParticleShifting;
-use mps_core::params::ProjectionPositions;
-use mps_core::strength::Strength;
-use mps_core::models::xsph::{SmoothingScope, VelocitySmoothing};
+use mps_core::models::pressure_gradient::{ContactRepulsion, PressureGradientModel};
+use mps_core::models::surface_tension::SurfaceTensionParams;
 use mps_core::models::viscosity::ViscosityMean;
+use mps_core::models::xsph::{SmoothingScope, VelocitySmoothing};
+use mps_core::params::ProjectionPositions;
+use mps_core::pressure::{DensityWeighting, DivergenceRelaxation, PpePreconditioner, SurfaceHead};
+use mps_core::strength::Strength;
+use mps_core::timestep::TimeStepRule;
 use mps_core::SimulationParams;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -94,7 +94,8 @@ pub(crate) fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyRe
     d.set_item("pressure_repulsion_head", contact.head)?;
     d.set_item("surface_tension", p.surface_tension.is_some())?;
     d.set_item("surface_tension_radius", p.surface_tension.as_ref().map_or(DEFAULT_SURFACE_TENSION_RADIUS, |s| s.radius))?;
-    let table: Vec<Vec<f64>> = p.surface_tension.as_ref().map_or_else(Vec::new, |s| s.pair_tension.chunks(s.phases).map(<[f64]>::to_vec).collect());
+    let table: Vec<Vec<f64>> =
+        p.surface_tension.as_ref().map_or_else(Vec::new, |s| s.pair_tension.chunks(s.phases).map(<[f64]>::to_vec).collect());
     d.set_item("interfacial_tension_n_m", table)?;
     let free = p.surface_tension.as_ref().and_then(|s| s.free_surface_tension.clone());
     d.set_item("free_surface_tension_n_m", free.unwrap_or_default())?;
@@ -109,7 +110,9 @@ pub(crate) fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyRe
     )?;
     let (dt, courant, viscous_number, dt_max, acceleration_number) = match p.time_step {
         TimeStepRule::Fixed(dt) => (dt, default_courant, default_viscous_number, dt, None),
-        TimeStepRule::Adaptive { courant, viscous_number, dt_max, acceleration_number } => (0.0, courant, viscous_number, dt_max, acceleration_number),
+        TimeStepRule::Adaptive { courant, viscous_number, dt_max, acceleration_number } => {
+            (0.0, courant, viscous_number, dt_max, acceleration_number)
+        }
     };
     d.set_item(
         "projection_positions",
@@ -171,7 +174,9 @@ pub(crate) fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult
             "divergence_relaxation_time_s" => {
                 p.ppe.divergence_relaxation = match value.extract::<String>() {
                     Ok(word) if word == "auto" => DivergenceRelaxation::Lattice,
-                    Ok(other) => return Err(input_error(format!("params.divergence_relaxation_time_s: '{other}' is not auto or a time in s"))),
+                    Ok(other) => {
+                        return Err(input_error(format!("params.divergence_relaxation_time_s: '{other}' is not auto or a time in s")))
+                    }
                     Err(_) => match value.extract::<f64>().map_err(bad)? {
                         0.0 => DivergenceRelaxation::Off,
                         theta => DivergenceRelaxation::Time(theta),
@@ -183,7 +188,9 @@ pub(crate) fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult
                 p.ppe.free_surface_head = match value.extract::<String>().map_err(bad)?.as_str() {
                     "body_force" => SurfaceHead::BodyForce,
                     "pressure_gradient" => SurfaceHead::PressureGradient,
-                    other => return Err(input_error(format!("params.free_surface_head: '{other}' is not body_force or pressure_gradient"))),
+                    other => {
+                        return Err(input_error(format!("params.free_surface_head: '{other}' is not body_force or pressure_gradient")))
+                    }
                 }
             }
             "ppe_density" => {
@@ -217,7 +224,9 @@ pub(crate) fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult
                     "auto" => None,
                     "all" => Some(SmoothingScope::All),
                     "free_surface" => Some(SmoothingScope::FreeSurface),
-                    other => return Err(input_error(format!("params.velocity_smoothing_scope: '{other}' is not auto, all or free_surface"))),
+                    other => {
+                        return Err(input_error(format!("params.velocity_smoothing_scope: '{other}' is not auto, all or free_surface")))
+                    }
                 }
             }
             "pressure_gradient" => gradient_model = value.extract().map_err(bad)?,
@@ -229,7 +238,9 @@ pub(crate) fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult
             "interfacial_tension_n_m" => {
                 let table: Vec<Vec<f64>> = value.extract().map_err(bad)?;
                 if table.len() != phases || table.iter().any(|row| row.len() != phases) {
-                    return Err(input_error(format!("params.interfacial_tension_n_m: needs a {phases} x {phases} table, one row per phase")));
+                    return Err(input_error(format!(
+                        "params.interfacial_tension_n_m: needs a {phases} x {phases} table, one row per phase"
+                    )));
                 }
                 pair_tension = table.concat();
             }
@@ -277,7 +288,9 @@ pub(crate) fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult
     let scope = smoothing_scope.unwrap_or(p.pressure_gradient.smoothing_scope());
     // A rate per second, where given, takes the place of the share per step.
     let strength = |share_key: &str, rate_key: &str, share: f64, rate: f64| match (share != 0.0, rate != 0.0) {
-        (true, true) => Err(input_error(format!("params.{rate_key}: set {share_key} (a share per step) or {rate_key} (a rate per second), not both"))),
+        (true, true) => {
+            Err(input_error(format!("params.{rate_key}: set {share_key} (a share per step) or {rate_key} (a rate per second), not both")))
+        }
         (_, true) => Ok(Some(Strength::PerSecond(rate))),
         (true, false) => Ok(Some(Strength::PerStep(share))),
         (false, false) => Ok(None),
@@ -287,14 +300,24 @@ pub(crate) fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult
         None if smoothing_rate != 0.0 => 0.0,
         None => VelocitySmoothing::default().strength.value(),
     };
-    p.velocity_smoothing = strength("velocity_smoothing_epsilon", "velocity_smoothing_rate_per_s", epsilon, smoothing_rate)?.map(|strength| VelocitySmoothing { strength, scope });
-    p.particle_shifting = strength("particle_shifting", "particle_shifting_rate_per_s", shifting, shifting_rate)?.map(|coefficient| ParticleShifting { coefficient });
+    p.velocity_smoothing = strength("velocity_smoothing_epsilon", "velocity_smoothing_rate_per_s", epsilon, smoothing_rate)?
+        .map(|strength| VelocitySmoothing { strength, scope });
+    p.particle_shifting = strength("particle_shifting", "particle_shifting_rate_per_s", shifting, shifting_rate)?
+        .map(|coefficient| ParticleShifting { coefficient });
     if free_surface_tension.is_some() && !surface_tension_on {
         return Err(input_error("params.free_surface_tension_n_m: tension at the free surface needs surface_tension on"));
     }
     p.surface_tension =
         surface_tension_on.then(|| SurfaceTensionParams { radius: surface_tension_radius, pair_tension, phases, free_surface_tension });
-    p.time_step = if dt > 0.0 { TimeStepRule::Fixed(dt) } else { TimeStepRule::Adaptive { courant, viscous_number, dt_max, acceleration_number: (acceleration_number != 0.0).then_some(acceleration_number) }
+    p.time_step = if dt > 0.0 {
+        TimeStepRule::Fixed(dt)
+    } else {
+        TimeStepRule::Adaptive {
+            courant,
+            viscous_number,
+            dt_max,
+            acceleration_number: (acceleration_number != 0.0).then_some(acceleration_number),
+        }
     };
     p.validate().map_err(CoreError)?;
     Ok(p)

@@ -69,13 +69,9 @@ impl Simulation {
     ) -> PyResult<Self> {
         let n = position.shape()[0];
         if position.shape()[1] != 2 || velocity.shape() != [n, 2] || kind.len() != n || phase.len() != n {
-            return Err(input_error(format!(
-                "Simulation: position and velocity must be (N, 2) and kind, phase (N,), with N = {n}"
-            )));
+            return Err(input_error(format!("Simulation: position and velocity must be (N, 2) and kind, phase (N,), with N = {n}")));
         }
-        let pairs = |a: &PyReadonlyArray2<'_, f64>| -> Vec<[f64; 2]> {
-            a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect()
-        };
+        let pairs = |a: &PyReadonlyArray2<'_, f64>| -> Vec<[f64; 2]> { a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect() };
         let kinds = kind
             .as_array()
             .iter()
@@ -102,9 +98,7 @@ impl Simulation {
         let params = params_from_dict(&params, phases.len())?;
         let particles = Particles::new(pairs(&position), pairs(&velocity), kinds, phase, &phases);
         let domain = [domain_m.0, domain_m.1, domain_m.2, domain_m.3];
-        let inner = py
-            .detach(|| mps_core::Simulation::new(particles, phases, spacing_m, params, domain))
-            .map_err(CoreError)?;
+        let inner = py.detach(|| mps_core::Simulation::new(particles, phases, spacing_m, params, domain)).map_err(CoreError)?;
         Ok(Self { inner })
     }
 

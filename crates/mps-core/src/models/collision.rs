@@ -27,6 +27,7 @@ impl Default for CollisionParams {
 /// zero: momentum is conserved pairwise. A wall neighbour is infinitely
 /// heavy and moves with `velocity[j]`.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn velocity_change(
     i: usize,
     nbr: &[u32],

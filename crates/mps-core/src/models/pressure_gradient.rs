@@ -3,10 +3,10 @@
 //! particles of the second type (section 1.5).
 
 use crate::kernel::{weight, weight_of_squared};
+use crate::models::xsph::SmoothingScope;
 use crate::motion::frame::BodyForce;
 use crate::operators::{gradient, ReferenceValues, DIM};
 use crate::particles::ParticleKind;
-use crate::models::xsph::SmoothingScope;
 
 /// Pressure gradient at particle `i` by eq. (13): the gradient model with
 /// P_i replaced by the smallest pressure of the particle and its neighbours,
@@ -40,6 +40,7 @@ pub fn modified_gradient(
 /// along the hydrostatic gradient rho_j f_j of the body force at j. Zero
 /// with no such neighbour.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn interpolated_wall_pressure(
     i: usize,
     nbr: &[u32],
@@ -244,8 +245,18 @@ mod tests {
         let (position, refv, list) = block(11, 11);
         let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.1 - q[1])).collect();
         let centre = 5 * 11 + 5;
-        let with = corrected_gradient(centre, list.of(centre), &position, &pressure, |_| 1.0, &refv, &ContactRepulsion::default(), [0.0; 2]);
-        let without = corrected_gradient(centre, list.of(centre), &position, &pressure, |_| 1.0, &refv, &ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() }, [0.0; 2]);
+        let with =
+            corrected_gradient(centre, list.of(centre), &position, &pressure, |_| 1.0, &refv, &ContactRepulsion::default(), [0.0; 2]);
+        let without = corrected_gradient(
+            centre,
+            list.of(centre),
+            &position,
+            &pressure,
+            |_| 1.0,
+            &refv,
+            &ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() },
+            [0.0; 2],
+        );
         // Equal up to the rounding of lattice distances a hair under l0.
         assert!((with[0] - without[0]).abs() < 1e-9 && (with[1] - without[1]).abs() < 1e-9, "{with:?} vs {without:?}");
     }

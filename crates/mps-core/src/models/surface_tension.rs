@@ -164,7 +164,14 @@ pub fn acceleration(
 /// no particles, so the colour of eq. (19) cannot be a quotient here); zero
 /// where that gradient vanishes.
 #[inline]
-pub fn free_surface_normal(i: usize, nbr: &[u32], position: &[[f64; 2]], kind: &[ParticleKind], params: &SurfaceTensionParams, spacing: f64) -> [f64; 2] {
+pub fn free_surface_normal(
+    i: usize,
+    nbr: &[u32],
+    position: &[[f64; 2]],
+    kind: &[ParticleKind],
+    params: &SurfaceTensionParams,
+    spacing: f64,
+) -> [f64; 2] {
     let rs2 = (params.radius * spacing).powi(2);
     let c = 18.0 / rs2;
     let p = position[i];
@@ -284,7 +291,8 @@ mod tests {
         let n = pos.len();
         let density = vec![1000.0; n];
         let kind = vec![ParticleKind::Fluid; n];
-        let params = SurfaceTensionParams { radius: 3.1, pair_tension: vec![0.0, sigma, sigma, 0.0], phases: 2, free_surface_tension: None };
+        let params =
+            SurfaceTensionParams { radius: 3.1, pair_tension: vec![0.0, sigma, sigma, 0.0], phases: 2, free_surface_tension: None };
         let rs = 3.1 * l0;
         let mut total = [0.0; 2];
         for k in 0..n {
@@ -292,9 +300,8 @@ mod tests {
             if p[0] <= 0.0 || p[0].hypot(p[1]) > radius + rs || p[0].hypot(p[1]) < radius - rs {
                 continue;
             }
-            let nbr: Vec<u32> = (0..n as u32)
-                .filter(|&j| j as usize != k && (pos[j as usize][0] - p[0]).hypot(pos[j as usize][1] - p[1]) < rs)
-                .collect();
+            let nbr: Vec<u32> =
+                (0..n as u32).filter(|&j| j as usize != k && (pos[j as usize][0] - p[0]).hypot(pos[j as usize][1] - p[1]) < rs).collect();
             let a = acceleration(k, &nbr, &pos, &phase, &density, &kind, &params, l0);
             total[0] += a[0] * density[k] * l0 * l0;
             total[1] += a[1] * density[k] * l0 * l0;
@@ -323,7 +330,9 @@ mod tests {
             stagger += 0.5;
         }
         let near = |k: usize| -> Vec<u32> {
-            (0..pos.len() as u32).filter(|&j| j as usize != k && (pos[j as usize][0] - pos[k][0]).hypot(pos[j as usize][1] - pos[k][1]) < rs).collect()
+            (0..pos.len() as u32)
+                .filter(|&j| j as usize != k && (pos[j as usize][0] - pos[k][0]).hypot(pos[j as usize][1] - pos[k][1]) < rs)
+                .collect()
         };
         (0..pos.len()).map(|k| (pos[k], near(k))).collect()
     }
@@ -346,8 +355,10 @@ mod tests {
             let surface: Vec<u8> = pos.iter().map(|x| u8::from(x[0].hypot(x[1]) > radius - l0)).collect();
             let normal: Vec<[f64; 2]> = (0..pos.len()).map(|k| free_surface_normal(k, &drop[k].1, &pos, &kind, &params, l0)).collect();
             let edge: Vec<usize> = (0..pos.len()).filter(|&k| surface[k] != 0).collect();
-            let kappa: Vec<f64> =
-                edge.iter().map(|&k| free_surface_curvature(k, &drop[k].1, &pos, &kind, &surface, &normal, &params, l0, 0.5 * l0)).collect();
+            let kappa: Vec<f64> = edge
+                .iter()
+                .map(|&k| free_surface_curvature(k, &drop[k].1, &pos, &kind, &surface, &normal, &params, l0, 0.5 * l0))
+                .collect();
             let mean = kappa.iter().sum::<f64>() / kappa.len() as f64;
             assert!((mean * radius - 1.0).abs() < 0.01, "R/l0 = {}: mean kappa R = {}", radius / l0, mean * radius);
             assert!(kappa.iter().all(|&k| (k * radius - mean * radius).abs() < 0.01), "uniform along the edge");
@@ -366,7 +377,9 @@ mod tests {
             kind[k] = ParticleKind::Wall;
         }
         let near = |k: usize| -> Vec<u32> {
-            (0..pos.len() as u32).filter(|&j| j as usize != k && (pos[j as usize][0] - pos[k][0]).hypot(pos[j as usize][1] - pos[k][1]) < 3.1 * l0).collect()
+            (0..pos.len() as u32)
+                .filter(|&j| j as usize != k && (pos[j as usize][0] - pos[k][0]).hypot(pos[j as usize][1] - pos[k][1]) < 3.1 * l0)
+                .collect()
         };
         let surface: Vec<u8> = (0..pos.len()).map(|k| u8::from(k < 21)).collect();
         let normal: Vec<[f64; 2]> = (0..pos.len()).map(|k| free_surface_normal(k, &near(k), &pos, &kind, &params, l0)).collect();

@@ -15,13 +15,13 @@ pub mod linalg;
 
 use rayon::prelude::*;
 
-use crate::pressure::linalg::cg::{self as cg, CgError, CgParams, CgWork, Jacobi};
-use crate::pressure::linalg::reuse::HierarchyReuse;
 use crate::kernel::weight;
 use crate::motion::frame::BodyForce;
-use crate::pressure::linalg::multigrid::Hierarchy;
 use crate::operators::ReferenceValues;
 use crate::particles::ParticleKind;
+use crate::pressure::linalg::cg::{self as cg, CgError, CgParams, CgWork, Jacobi};
+use crate::pressure::linalg::multigrid::Hierarchy;
+use crate::pressure::linalg::reuse::HierarchyReuse;
 use crate::pressure::linalg::sparse::Csr;
 
 /// The preconditioner of the conjugate gradients.
@@ -414,11 +414,8 @@ impl PressureSystem {
         m.row_ptr.resize(rows + 1, 0);
         m.row_ptr[1..].par_iter_mut().zip(self.particle_of_row.par_iter()).for_each(|(c, &i)| {
             let i = i as usize;
-            *c = 1 + neighbours
-                .of(i)
-                .iter()
-                .filter(|&&j| row_of[j as usize] != NOT_A_ROW && within(i, j as usize).is_some())
-                .count() as u32;
+            *c =
+                1 + neighbours.of(i).iter().filter(|&&j| row_of[j as usize] != NOT_A_ROW && within(i, j as usize).is_some()).count() as u32;
         });
         for k in 0..rows {
             m.row_ptr[k + 1] += m.row_ptr[k];
@@ -474,7 +471,7 @@ impl PressureSystem {
         };
         // One task per ROWS_PER_TASK rows, each filling its own contiguous
         // stretch of the column and value arrays.
-        let last = (rows % ROWS_PER_TASK != 0).then_some(m.row_ptr[rows]);
+        let last = (!rows.is_multiple_of(ROWS_PER_TASK)).then_some(m.row_ptr[rows]);
         let task_ptr: Vec<u32> = m.row_ptr.iter().step_by(ROWS_PER_TASK).copied().chain(last).collect();
         let row_ptr = &m.row_ptr;
         split_rows(&mut m.col, &task_ptr)
@@ -536,9 +533,7 @@ impl PressureSystem {
                 Err(CgError::NoConvergence { rel_residual }) => {
                     return Err(PpeFailure { iterations: params.max_iterations, residual: rel_residual })
                 }
-                Err(CgError::NotPositiveDefinite { iterations }) => {
-                    return Err(PpeFailure { iterations, ..not_positive_definite })
-                }
+                Err(CgError::NotPositiveDefinite { iterations }) => return Err(PpeFailure { iterations, ..not_positive_definite }),
             }
         }
         for i in 0..pressure.len() {
@@ -567,7 +562,20 @@ pub(crate) mod tests {
         let mut list = NeighbourList::default();
         list.build(&pos, refv.re_laplacian);
         let mut sys = PressureSystem::default();
-        sys.assemble(&pos, &list, &kind, &fs, &vec![source; n * n], &vec![1000.0; n * n], &BodyForce::still([0.0, -9.81]), &refv, 0.0, DensityWeighting::default(), None, None);
+        sys.assemble(
+            &pos,
+            &list,
+            &kind,
+            &fs,
+            &vec![source; n * n],
+            &vec![1000.0; n * n],
+            &BodyForce::still([0.0, -9.81]),
+            &refv,
+            0.0,
+            DensityWeighting::default(),
+            None,
+            None,
+        );
         (sys, pos, kind)
     }
 

@@ -118,10 +118,7 @@ impl Simulation {
         let kinematic_viscosity_max = phases.iter().map(|p| p.viscosity / p.density).fold(0.0, f64::max);
         let tension_per_density_max = params.surface_tension.as_ref().map_or(0.0, |st| st.tension_per_density_max(&phases));
         let pool = Arc::new(
-            ThreadPoolBuilder::new()
-                .num_threads(params.threads)
-                .build()
-                .map_err(|e| MpsError::InvalidInput(format!("threads: {e}")))?,
+            ThreadPoolBuilder::new().num_threads(params.threads).build().map_err(|e| MpsError::InvalidInput(format!("threads: {e}")))?,
         );
         let refv = ReferenceValues::from_lattice(spacing, &params.radii);
         let phase_density = phases.iter().map(|p| p.density).collect();
@@ -159,8 +156,7 @@ impl Simulation {
             self.build_neighbours();
             let re = self.refv.re_number_density;
             for i in 0..self.particles.len() {
-                self.particles.number_density[i] =
-                    crate::operators::number_density(i, self.neighbours.of(i), &self.particles.position, re);
+                self.particles.number_density[i] = crate::operators::number_density(i, self.neighbours.of(i), &self.particles.position, re);
             }
         });
     }
@@ -321,7 +317,14 @@ impl Simulation {
     /// pair within its radius, whenever the list was built (see
     /// [`crate::simulation`]), so a list built at other positions than the
     /// uninterrupted run's gives the same sums, only its rebuild count differs.
-    pub fn restore_state(&mut self, position: &[[f64; 2]], velocity: &[[f64; 2]], pressure: &[f64], time: f64, steps: u64) -> Result<(), MpsError> {
+    pub fn restore_state(
+        &mut self,
+        position: &[[f64; 2]],
+        velocity: &[[f64; 2]],
+        pressure: &[f64],
+        time: f64,
+        steps: u64,
+    ) -> Result<(), MpsError> {
         let n = self.particles.len();
         if position.len() != n || velocity.len() != n || pressure.len() != n {
             return Err(MpsError::InvalidInput(format!("checkpoint: holds {} particles, the scene {n}", position.len())));
@@ -366,14 +369,18 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tank::{FluidRegion, Tank};
     use crate::models::surface_tension::SurfaceTensionParams;
+    use crate::tank::{FluidRegion, Tank};
 
     #[test]
     fn a_tension_table_for_other_phases_is_an_input_error() {
         let spacing = 0.02;
         let tank = Tank { length: 0.2, height: 0.2, baffles: vec![] };
-        let built = tank.particles(spacing, 4, &[FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0), FluidRegion::rectangle([0.0, 0.2], [0.05, 0.1], 1)]);
+        let built = tank.particles(
+            spacing,
+            4,
+            &[FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0), FluidRegion::rectangle([0.0, 0.2], [0.05, 0.1], 1)],
+        );
         let phases = vec![Phase { density: 1300.0, viscosity: 1e-3 }, Phase { density: 1000.0, viscosity: 1e-3 }];
         let n = built.position.len();
         let particles = Particles::new(built.position, vec![[0.0; 2]; n], built.kind, built.phase, &phases);

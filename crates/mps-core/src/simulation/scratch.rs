@@ -53,7 +53,11 @@ impl Scratch {
             capillary: if free_surface_tension { vec![0.0; n] } else { Vec::new() },
             surface_normal: if free_surface_tension { vec![[0.0; 2]; n] } else { Vec::new() },
             concentration: if params.particle_shifting.is_some() { vec![Default::default(); n] } else { Vec::new() },
-            head_gradient: if params.ppe.free_surface_head == crate::pressure::SurfaceHead::PressureGradient { vec![0.0; n] } else { Vec::new() },
+            head_gradient: if params.ppe.free_surface_head == crate::pressure::SurfaceHead::PressureGradient {
+                vec![0.0; n]
+            } else {
+                Vec::new()
+            },
             divergence_error: if params.ppe.divergence_relaxation != DivergenceRelaxation::Off { vec![0.0; n] } else { Vec::new() },
             saved_position: vec![[0.0; 2]; n],
             saved_velocity: vec![[0.0; 2]; n],

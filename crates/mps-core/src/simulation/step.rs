@@ -7,9 +7,11 @@
 //!    that moves particles (prediction, collision, correction), so that every
 //!    phase finds every pair within its radius: a step computes the same,
 //!    bit for bit, as with a list built afresh for each phase;
-//! 1b. density: smoothing (14) near phase interfaces, and the density walls
+//!
+//!    1b. density: smoothing (14) near phase interfaces, and the density walls
 //!    take from the liquid beside them (multiphase scenes only);
-//! 1c. surface tension (17)-(22) at phase interfaces, if on;
+//!
+//!    1c. surface tension (17)-(22) at phase interfaces, if on;
 //! 2. explicit forces: viscosity (16), gravity and the fictitious forces of
 //!    the tank's motion (evaluated at mid-step) give u*;
 //!    prediction moves particles to x* = x + dt u*, unless the projection
@@ -17,7 +19,8 @@
 //!    see x^n, and the particles move once, by dt u, after the correction);
 //! 3. collision (23)-(24) corrects close approaching pairs;
 //! 4. number density (7) at x* and free-surface detection (10)-(12);
-//! 4b. the Young-Laplace pressure of the free-surface particles, if tension
+//!
+//!    4b. the Young-Laplace pressure of the free-surface particles, if tension
 //!    at the free surface is on;
 //! 5. PPE assembly with the mixed source (9), and its solve; wall particles
 //!    of the second type get interpolated pressures;
@@ -28,22 +31,24 @@
 
 use rayon::prelude::*;
 
-use crate::models::collision;
-use crate::error::{Divergence, MpsError};
-use crate::models::free_surface::{asymmetry, is_free_surface};
-use crate::motion::frame::BodyForce;
-use crate::operators::{divergence, lattice_scale_part, number_density, smooth_number_density};
-use crate::operators::ReferenceValues;
-use crate::params::{ProjectionPositions, SimulationParams};
-use crate::particles::{ParticleKind, Particles};
-use crate::models::particle_shifting;
-use crate::pressure::{mixed_source, projected_share, relaxation_source, relaxation_target, DivergenceRelaxation, SurfaceHead};
-use crate::models::pressure_gradient::{corrected_gradient, interpolated_wall_pressure, modified_gradient, ContactRepulsion, PressureGradientModel};
 use super::counters::{PhaseTimes, StepInfo, StepPhase};
 use super::Simulation;
-use crate::models::xsph::{self, SmoothingScope};
+use crate::error::{Divergence, MpsError};
+use crate::models::collision;
+use crate::models::free_surface::{asymmetry, is_free_surface};
+use crate::models::particle_shifting;
+use crate::models::pressure_gradient::{
+    corrected_gradient, interpolated_wall_pressure, modified_gradient, ContactRepulsion, PressureGradientModel,
+};
 use crate::models::viscosity;
+use crate::models::xsph::{self, SmoothingScope};
 use crate::models::{density_smoothing, surface_tension};
+use crate::motion::frame::BodyForce;
+use crate::operators::ReferenceValues;
+use crate::operators::{divergence, lattice_scale_part, number_density, smooth_number_density};
+use crate::params::{ProjectionPositions, SimulationParams};
+use crate::particles::{ParticleKind, Particles};
+use crate::pressure::{mixed_source, projected_share, relaxation_source, relaxation_target, DivergenceRelaxation, SurfaceHead};
 
 impl Simulation {
     /// Takes one step of length `dt`. On failure the particle store is put back
@@ -139,9 +144,7 @@ impl Simulation {
         p.density.par_iter_mut().enumerate().for_each(|(i, rho)| {
             let nbr = neighbours.of(i);
             *rho = match kind[i] {
-                ParticleKind::Fluid if smoothing => {
-                    density_smoothing::smoothed_density(i, nbr, position, phase, kind, phase_density, re)
-                }
+                ParticleKind::Fluid if smoothing => density_smoothing::smoothed_density(i, nbr, position, phase, kind, phase_density, re),
                 ParticleKind::Fluid => phase_density[phase[i] as usize],
                 _ => density_smoothing::wall_density(i, nbr, position, phase, kind, phase_density, re, phase_density[phase[i] as usize]),
             };
@@ -212,7 +215,13 @@ impl Simulation {
                 [0.0; 2]
             };
         });
-        apply_velocity_change(&mut p.velocity, &mut p.position, &scratch.delta, dt, PositionUpdate::before_correction(params.projection_positions));
+        apply_velocity_change(
+            &mut p.velocity,
+            &mut p.position,
+            &scratch.delta,
+            dt,
+            PositionUpdate::before_correction(params.projection_positions),
+        );
     }
 
     /// Phase 4: number density at x* (or x^n) for every particle, and the free-surface
@@ -318,13 +327,21 @@ impl Simulation {
             match relaxation {
                 Some(tau) => {
                     let n = smooth_number_density(i, neighbours.of(i), &p.position, refv.re_laplacian);
-                    (mixed + relaxation_source(tau, p.density[i], dt, n, refv.n0_smooth), (1.0 - gamma) * div - relaxation_target(tau, n, refv.n0_smooth))
+                    (
+                        mixed + relaxation_source(tau, p.density[i], dt, n, refv.n0_smooth),
+                        (1.0 - gamma) * div - relaxation_target(tau, n, refv.n0_smooth),
+                    )
                 }
                 None => (mixed, (1.0 - gamma) * div),
             }
         };
         if carried > 0.0 {
-            scratch.source.par_iter_mut().zip(scratch.divergence_error.par_iter_mut()).enumerate().for_each(|(i, (s, e))| (*s, *e) = source_and_error(i));
+            scratch
+                .source
+                .par_iter_mut()
+                .zip(scratch.divergence_error.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, (s, e))| (*s, *e) = source_and_error(i));
             // The lattice-scale part of the error is projected by the share 1 - carried only,
             // where the free surface leaves its average two-sided.
             let error = &scratch.divergence_error;
@@ -339,7 +356,20 @@ impl Simulation {
         }
         let capillary = (!scratch.capillary.is_empty()).then_some(&scratch.capillary[..]);
         let head_gradient = head_gradient.then_some(&scratch.head_gradient[..]);
-        ppe.assemble(&p.position, neighbours, &p.kind, &p.free_surface, &scratch.source, &p.density, body, refv, params.ppe.free_surface_depth, params.ppe.density_weighting, capillary, head_gradient);
+        ppe.assemble(
+            &p.position,
+            neighbours,
+            &p.kind,
+            &p.free_surface,
+            &scratch.source,
+            &p.density,
+            body,
+            refv,
+            params.ppe.free_surface_depth,
+            params.ppe.density_weighting,
+            capillary,
+            head_gradient,
+        );
     }
 
     /// For [`SurfaceHead::PressureGradient`] after the first step: the
@@ -401,7 +431,13 @@ impl Simulation {
                 [0.0; 2]
             };
         });
-        apply_velocity_change(&mut p.velocity, &mut p.position, &scratch.delta, dt, PositionUpdate::of_correction(params.projection_positions));
+        apply_velocity_change(
+            &mut p.velocity,
+            &mut p.position,
+            &scratch.delta,
+            dt,
+            PositionUpdate::of_correction(params.projection_positions),
+        );
     }
 
     /// The largest acceleration of a fluid particle in the present state, m/s^2:
@@ -438,17 +474,7 @@ impl Simulation {
         let surface_only = scope == SmoothingScope::FreeSurface;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
             *du = if p.kind[i] == ParticleKind::Fluid && (!surface_only || p.free_surface[i] != 0) {
-                xsph::velocity_change(
-                    i,
-                    neighbours.of(i),
-                    &p.position,
-                    &p.velocity,
-                    &p.density,
-                    &p.kind,
-                    re,
-                    n0,
-                    epsilon,
-                )
+                xsph::velocity_change(i, neighbours.of(i), &p.position, &p.velocity, &p.density, &p.kind, re, n0, epsilon)
             } else {
                 [0.0; 2]
             };
@@ -490,9 +516,8 @@ impl Simulation {
     fn check_state(&mut self, margin: f64) -> Result<(), Divergence> {
         let p = &self.particles;
         let d = [self.domain[0] - margin, self.domain[1] + margin, self.domain[2] - margin, self.domain[3] + margin];
-        let bad_value = (0..p.len()).find(|&i| {
-            !(p.position[i].iter().chain(&p.velocity[i]).all(|v| v.is_finite()) && p.pressure[i].is_finite())
-        });
+        let bad_value =
+            (0..p.len()).find(|&i| !(p.position[i].iter().chain(&p.velocity[i]).all(|v| v.is_finite()) && p.pressure[i].is_finite()));
         if let Some(i) = bad_value {
             self.scratch.offender = Some(i);
             return Err(Divergence::NonFinite);
@@ -511,7 +536,14 @@ impl Simulation {
 
 /// grad(p) at fluid particle `i` by the case's gradient model (eq. 13 or the
 /// corrected gradient) with the density weighting of the PPE.
-fn pressure_gradient_at(i: usize, p: &Particles, nbr: &[u32], refv: &ReferenceValues, params: &SimulationParams, body: &BodyForce) -> [f64; 2] {
+fn pressure_gradient_at(
+    i: usize,
+    p: &Particles,
+    nbr: &[u32],
+    refv: &ReferenceValues,
+    params: &SimulationParams,
+    body: &BodyForce,
+) -> [f64; 2] {
     let weighting = params.ppe.density_weighting;
     let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
     match &params.pressure_gradient {

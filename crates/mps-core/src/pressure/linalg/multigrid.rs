@@ -296,20 +296,19 @@ fn aggregate(a: &Csr, strength: &Strength) -> (Vec<u32>, usize) {
         }
     }
     let founded = aggregate_of.clone();
-    for i in 0..n {
-        if aggregate_of[i] != UNAGGREGATED {
+    for (i, aggregate) in aggregate_of.iter_mut().enumerate() {
+        if *aggregate != UNAGGREGATED {
             continue;
         }
         let (cols, vals) = a.row(i);
-        let strongest = cols
-            .iter()
-            .zip(vals)
-            .filter(|&(&j, &v)| founded[j as usize] < ISOLATED && strength.strong(i, j as usize, v))
-            .fold(None, |best: Option<(u32, f64)>, (&j, &v)| match best {
+        let strongest = cols.iter().zip(vals).filter(|&(&j, &v)| founded[j as usize] < ISOLATED && strength.strong(i, j as usize, v)).fold(
+            None,
+            |best: Option<(u32, f64)>, (&j, &v)| match best {
                 Some((_, b)) if b >= v.abs() => best,
                 _ => Some((founded[j as usize], v.abs())),
-            });
-        aggregate_of[i] = strongest.expect("a leftover node has an aggregated strong neighbour").0;
+            },
+        );
+        *aggregate = strongest.expect("a leftover node has an aggregated strong neighbour").0;
     }
     (aggregate_of, count as usize)
 }
@@ -475,8 +474,8 @@ impl Smoother {
 mod tests {
     use super::*;
     use crate::pressure::linalg::cg::{self as cg, CgParams, CgWork, Jacobi};
-    use crate::pressure::tests::lattice_system;
     use crate::pressure::linalg::sparse::dot;
+    use crate::pressure::tests::lattice_system;
 
     /// Reproducible vectors with entries in [-1, 1) (a linear congruential
     /// generator; the tests need variety, not statistical quality).
