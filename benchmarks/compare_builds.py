@@ -91,7 +91,11 @@ def case_differences(a: Path, b: Path) -> list[str]:
         elif name.endswith(".npz"):
             za, zb = np.load(fa), np.load(fb)
             keys = (set(za.files) | set(zb.files)) - CHECKPOINT_IGNORED
-            found += [f"{name}: {k}" for k in sorted(keys) if k not in za.files or k not in zb.files or not same_array(za[k], zb[k])]
+            found += [
+                f"{name}: {k}"
+                for k in sorted(keys)
+                if k not in za.files or k not in zb.files or not same_array(za[k], zb[k])
+            ]
         elif name == "run.json":
             ja, jb = json.loads(fa.read_text()), json.loads(fb.read_text())
             keys = (set(ja) | set(jb)) - RUN_JSON_IGNORED

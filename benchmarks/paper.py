@@ -15,6 +15,7 @@ study at 0.02 m, the two-layer case at twice the seed's 0.002 m.
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 from dataclasses import dataclass
@@ -23,7 +24,6 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 from matplotlib import colormaps
-
 from slosh import interface_modes, load_case, modes, run, signals, transient
 from slosh.case import Case
 from slosh.motion import ramp_duration
@@ -60,7 +60,12 @@ class PaperCase:
 
     def case(self, spacing_m: float) -> Case:
         spacing = self.spacing_m or spacing_m
-        overrides = [*self.overrides, f"resolution.spacing_m={spacing}", f"time.end_s={self.end_s}", "time.snapshot_interval_s=0.2"]
+        overrides = [
+            *self.overrides,
+            f"resolution.spacing_m={spacing}",
+            f"time.end_s={self.end_s}",
+            "time.snapshot_interval_s=0.2",
+        ]
         if self.baffle_m is not None:  # two spacings thick, as the case file's 0.01 m at 0.005 m
             overrides.append(f"tank.baffles.0.thickness_m={2 * spacing}")
         return load_case(CASES / self.file, overrides)
@@ -87,7 +92,9 @@ def main() -> None:
     sub = parser.add_subparsers(dest="command", required=True)
     for name in ("run", "report"):
         p = sub.add_parser(name)
-        p.add_argument("--runs", type=Path, default=ROOT / "runs" / "paper", help="run directories (default runs/paper)")
+        p.add_argument(
+            "--runs", type=Path, default=ROOT / "runs" / "paper", help="run directories (default runs/paper)"
+        )
         p.add_argument("--spacing", type=float, default=THREE_LAYER_SPACING_M, help="three-layer spacing, m")
     sub.choices["run"].add_argument("--only", nargs="*", help="case keys to run (default all)")
     sub.choices["report"].add_argument("--docs", type=Path, default=ROOT / "docs", help="where paper.md and paper/ go")
@@ -136,7 +143,9 @@ class Loaded:
     def snapshot_near(self, t_s: float):
         """The snapshot table nearest `t_s`."""
         times = [float(pq.read_table(p, columns=["t_s"]).column(0)[0].as_py()) for p in self.run.snapshots]
-        return pq.read_table(self.run.snapshots[int(np.argmin(np.abs(np.array(times) - t_s)))], columns=SNAPSHOT_COLUMNS)
+        return pq.read_table(
+            self.run.snapshots[int(np.argmin(np.abs(np.array(times) - t_s)))], columns=SNAPSHOT_COLUMNS
+        )
 
 
 def load(runs: Path, spacing_m: float) -> dict[str, Loaded]:
@@ -151,7 +160,9 @@ def load(runs: Path, spacing_m: float) -> dict[str, Loaded]:
         case = pc.case(spacing_m)
         ran = r.record["case"]["resolution"]["spacing_m"]
         if ran != case.resolution.spacing_m:
-            raise SystemExit(f"{path}: ran at spacing {ran} m, the report expects {case.resolution.spacing_m} m (--spacing)")
+            raise SystemExit(
+                f"{path}: ran at spacing {ran} m, the report expects {case.resolution.spacing_m} m (--spacing)"
+            )
         t = np.asarray(r.probes.column("t_s").to_numpy(), dtype=float)
         out[pc.key] = Loaded(pc, case, r, t, r.record.get("wall_s"))
     return out
@@ -201,7 +212,9 @@ def overturned_history(lr: Loaded, top_phase: int) -> tuple[np.ndarray, np.ndarr
     for path in lr.run.snapshots:
         f = pq.read_table(path, columns=SNAPSHOT_COLUMNS)
         x, y, phase, kind = (f.column(c).to_numpy() for c in ("x_m", "y_m", "phase", "kind"))
-        a = interface_modes.overturned_area(x, y, phase, kind, top_phase, length, lr.spacing_m, MODE_COLUMNS, 2 * lr.spacing_m)
+        a = interface_modes.overturned_area(
+            x, y, phase, kind, top_phase, length, lr.spacing_m, MODE_COLUMNS, 2 * lr.spacing_m
+        )
         times.append(f.column("t_s")[0].as_py())
         areas.append(a / layer_area)
     return np.array(times), np.array(areas)
@@ -227,12 +240,20 @@ def snapshots_figure(items: list[tuple[Loaded, float, str]], path: Path, columns
         palette = np.array([colormaps["tab10"](i) for i in range(10)] + [(0.55, 0.55, 0.55, 1.0)])
         colour = palette[np.where(kind == 0, phase, 10)]
         points_per_m = 4.6 * 72 / lr.case.tank.length_m  # the panel's width, about 4.6 in
-        axes.scatter(frame.column("x_m").to_numpy(), frame.column("y_m").to_numpy(), s=(lr.spacing_m * points_per_m) ** 2, c=colour, linewidths=0)
+        axes.scatter(
+            frame.column("x_m").to_numpy(),
+            frame.column("y_m").to_numpy(),
+            s=(lr.spacing_m * points_per_m) ** 2,
+            c=colour,
+            linewidths=0,
+        )
         axes.set(aspect="equal", title=f"{label}, t = {frame.column('t_s')[0].as_py():.1f} s", xticks=[], yticks=[])
     return save(figure, path)
 
 
-def histories_figure(panels: list[tuple[str, list[tuple[np.ndarray, np.ndarray, str, str]]]], path: Path, ylabel: str) -> Path:
+def histories_figure(
+    panels: list[tuple[str, list[tuple[np.ndarray, np.ndarray, str, str]]]], path: Path, ylabel: str
+) -> Path:
     """Stacked time histories: panels of (title, [(t, y, label, style)])."""
     figure = new_figure(9.0, 2.2 * len(panels) + 0.4)
     axes = figure.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
@@ -297,15 +318,28 @@ def after_ramp(lr: Loaded) -> float:
 def two_layer_section(lr: Loaded, figures: Path, claims: list[Claim], summary: dict) -> str:
     """Figs. 2-3: snapshots, elevations at the walls and the middle, pressures on the right wall."""
     t, start = lr.t, after_ramp(lr)
-    snap = snapshots_figure([(lr, s, "two-layer") for s in lr.snapshot_times()], figures / "fig02_two_layer_snapshots.png")
-    probes = {name: lr.probe(name) for name in ("eta2_left", "eta1_middle", "eta3_right", "DW_left", "DW_middle", "DW_right")}
+    snap = snapshots_figure(
+        [(lr, s, "two-layer") for s in lr.snapshot_times()], figures / "fig02_two_layer_snapshots.png"
+    )
+    probes = {
+        name: lr.probe(name) for name in ("eta2_left", "eta1_middle", "eta3_right", "DW_left", "DW_middle", "DW_right")
+    }
     x_of = {"left": 0.004, "middle": 0.285, "right": 0.566}
     lin = {side: theory(lr, x, THEORY_DAMPING) for side, x in x_of.items()}
     panels = [
-        (f"free surface, {side}", [(t, probes[p], "MPS", "-"), (t, lin[side]["free_surface"], f"linear theory, zeta = {THEORY_DAMPING}", "--")])
+        (
+            f"free surface, {side}",
+            [
+                (t, probes[p], "MPS", "-"),
+                (t, lin[side]["free_surface"], f"linear theory, zeta = {THEORY_DAMPING}", "--"),
+            ],
+        )
         for side, p in (("left", "eta2_left"), ("middle", "eta1_middle"), ("right", "eta3_right"))
     ] + [
-        (f"diesel/water interface, {side}", [(t, probes[p], "MPS", "-"), (t, lin[side]["diesel/water"], "linear theory", "--")])
+        (
+            f"diesel/water interface, {side}",
+            [(t, probes[p], "MPS", "-"), (t, lin[side]["diesel/water"], "linear theory", "--")],
+        )
         for side, p in (("left", "DW_left"), ("middle", "DW_middle"), ("right", "DW_right"))
     ]
     elev = histories_figure(panels, figures / "fig03_two_layer_elevations.png", "elevation (m)")
@@ -331,16 +365,32 @@ def two_layer_section(lr: Loaded, figures: Path, claims: list[Claim], summary: d
                             "left_right_correlation_interface": corr, "left_right_correlation_free_surface": corr_fs,
                             "tones_rad_s": tones, "n1_natural_rad_s": natural, "rms_over_linear_theory": vs_theory}  # fmt: skip
     claims += [
-        Claim("3", "the interfacial elevation at the middle is much smaller than at the walls",
-              f"RMS middle / walls after the ramp: interface {mid_ratio:.2f}, free surface {fs_ratio:.2f}", mid_ratio < 0.5),
-        Claim("3", "the left and right wall curves are anti-symmetric",
-              f"correlation left/right: interface {corr:.2f}, free surface {corr_fs:.2f}", corr < -0.8),
-        Claim("3", "a beating is seen",
-              f"two tones at the left wall: {', '.join(f'{w:.2f}' for w in tones)} rad/s (forcing {omega:.2f}, first free-surface mode "
-              f"{natural:.2f}): beat period {2 * math.pi / abs(omega - natural):.1f} s", beating),
-        Claim("3", "MPS agrees well with the IVOF simulation and the experiment",
-              "their series could not be retrieved; against linear theory (zeta = 0.01) the RMS ratio is "
-              + ", ".join(f"{k} {v:.2f}" for k, v in vs_theory.items()), None),
+        Claim(
+            "3",
+            "the interfacial elevation at the middle is much smaller than at the walls",
+            f"RMS middle / walls after the ramp: interface {mid_ratio:.2f}, free surface {fs_ratio:.2f}",
+            mid_ratio < 0.5,
+        ),
+        Claim(
+            "3",
+            "the left and right wall curves are anti-symmetric",
+            f"correlation left/right: interface {corr:.2f}, free surface {corr_fs:.2f}",
+            corr < -0.8,
+        ),
+        Claim(
+            "3",
+            "a beating is seen",
+            f"two tones at the left wall: {', '.join(f'{w:.2f}' for w in tones)} rad/s (forcing {omega:.2f}, first free-surface mode "
+            f"{natural:.2f}): beat period {2 * math.pi / abs(omega - natural):.1f} s",
+            beating,
+        ),
+        Claim(
+            "3",
+            "MPS agrees well with the IVOF simulation and the experiment",
+            "their series could not be retrieved; against linear theory (zeta = 0.01) the RMS ratio is "
+            + ", ".join(f"{k} {v:.2f}" for k, v in vs_theory.items()),
+            None,
+        ),
     ]
     return (
         f"## Two-layer sloshing (section 2.1, Figs. 2-3)\n\n{lr.case.name}: {lr.pc.title}; spacing {lr.spacing_m} m "
@@ -366,14 +416,30 @@ def three_layer_section(lr: Loaded, figures: Path, claims: list[Claim], summary:
     undamped = theory(lr, 0.01, 0.0)
     damped = theory(lr, 0.01, THEORY_DAMPING)
     hist = histories_figure(
-        [(f"{p} ({iface})", [(t, probes[p], "MPS", "-"), (t, damped[iface], f"linear theory, zeta = {THEORY_DAMPING}", "--"),
-                             (t, undamped[iface], "linear theory, inviscid", ":")]) for p, iface in names.items()],  # fmt: skip
-        figures / f"fig07_08_{key}_left_wall.png", "elevation (m)",
+        [
+            (
+                f"{p} ({iface})",
+                [
+                    (t, probes[p], "MPS", "-"),
+                    (t, damped[iface], f"linear theory, zeta = {THEORY_DAMPING}", "--"),
+                    (t, undamped[iface], "linear theory, inviscid", ":"),
+                ],
+            )
+            for p, iface in names.items()
+        ],
+        figures / f"fig07_08_{key}_left_wall.png",
+        "elevation (m)",
     )
     tm, amps = profile_modes(lr, top_phase=1)  # CW: the top of the water (phase 1)
     mode_fig = histories_figure(
-        [("cosine modes of the CW interface, a_n of cos(n pi x / L)", [(tm, amps[:, n], f"n = {n + 1}", "-") for n in range(MODES)])],
-        figures / f"fig09_{key}_cw_modes.png", "a_n (m)",
+        [
+            (
+                "cosine modes of the CW interface, a_n of cos(n pi x / L)",
+                [(tm, amps[:, n], f"n = {n + 1}", "-") for n in range(MODES)],
+            )
+        ],
+        figures / f"fig09_{key}_cw_modes.png",
+        "a_n (m)",
     )
     end = lr.reached_s
     tail = max(start, end - 10 * period)
@@ -386,44 +452,77 @@ def three_layer_section(lr: Loaded, figures: Path, claims: list[Claim], summary:
     dominant = int(np.argmax(mode_rms)) + 1
     steady = {p: signals.steady_from(t[t > start], v[t > start], omega) for p, v in probes.items()}
     early_window = (start, start + 3 * period)
-    early = {p: first_harmonic(t, probes[p], omega, *early_window) / first_harmonic(t, damped[i], omega, *early_window) for p, i in names.items()}
+    early = {
+        p: first_harmonic(t, probes[p], omega, *early_window) / first_harmonic(t, damped[i], omega, *early_window)
+        for p, i in names.items()
+    }
     summary[key] = {"late_max_m": late, "mid_max_m": mid, "late_max_linear_m": late_theory, "late_max_inviscid_m": late_inviscid,
                     "cw_mode_rms_m": mode_rms.tolist(), "steady_from_s": steady, "window_s": [tail, end],
                     "early_over_linear": early}  # fmt: skip
     finding = (
         f"{lr.pc.title.split(':')[0]}: over the three periods after the ramp ({early_window[0]:.0f}-{early_window[1]:.0f} s) the "
-        "MPS first harmonic is " + ", ".join(f"{p[:2]} {v:.2f}" for p, v in early.items()) + " of linear theory (zeta = "
-        f"{THEORY_DAMPING}); over the last ten periods " + ", ".join(f"{p[:2]} {late[p] / late_theory[p]:.2f}" for p in names) + "."
+        "MPS first harmonic is "
+        + ", ".join(f"{p[:2]} {v:.2f}" for p, v in early.items())
+        + " of linear theory (zeta = "
+        f"{THEORY_DAMPING}); over the last ten periods "
+        + ", ".join(f"{p[:2]} {late[p] / late_theory[p]:.2f}" for p in names)
+        + "."
     )
     summary.setdefault("findings", []).append(finding)
     fs, cw, wd = late["FS_left"], late["CW_left"], late["WD_left"]
-    measured_vs_theory = ", ".join(f"{p[:2]} {mm(late[p])} / {mm(late_theory[p])} / {mm(late_inviscid[p])}" for p in names)
+    measured_vs_theory = ", ".join(
+        f"{p[:2]} {mm(late[p])} / {mm(late_theory[p])} / {mm(late_inviscid[p])}" for p in names
+    )
     if key == "roll":
         claims += [
-            Claim("7", "case 1: the free surface stays small while the CW and WD elevations are much larger",
-                  f"first-harmonic amplitude at the left wall over {tail:.0f}-{end:.0f} s: FS {mm(fs)}, CW {mm(cw)}, WD {mm(wd)}", cw > 3 * fs and wd > 3 * fs),
-            Claim("7", "case 1: the CW and WD elevations keep growing until t = 90 s (first mode)",
-                  f"CW / WD first harmonic over {mid_window[0]:.0f}-{mid_window[1]:.0f} s: {mm(mid['CW_left'])} / {mm(mid['WD_left'])}; over the last ten periods: {mm(cw)} / {mm(wd)} (linear theory from rest "
-                  f"peaks at {ramp_duration(lr.case) / 2 + math.pi / (modes.wave_modes(modes.stack(lr.case), 1)[1].omega_rad_s - omega):.0f} s)",
-                  cw > mid["CW_left"] and wd > mid["WD_left"]),
+            Claim(
+                "7",
+                "case 1: the free surface stays small while the CW and WD elevations are much larger",
+                f"first-harmonic amplitude at the left wall over {tail:.0f}-{end:.0f} s: FS {mm(fs)}, CW {mm(cw)}, WD {mm(wd)}",
+                cw > 3 * fs and wd > 3 * fs,
+            ),
+            Claim(
+                "7",
+                "case 1: the CW and WD elevations keep growing until t = 90 s (first mode)",
+                f"CW / WD first harmonic over {mid_window[0]:.0f}-{mid_window[1]:.0f} s: {mm(mid['CW_left'])} / {mm(mid['WD_left'])}; over the last ten periods: {mm(cw)} / {mm(wd)} (linear theory from rest "
+                f"peaks at {ramp_duration(lr.case) / 2 + math.pi / (modes.wave_modes(modes.stack(lr.case), 1)[1].omega_rad_s - omega):.0f} s)",
+                cw > mid["CW_left"] and wd > mid["WD_left"],
+            ),
         ]
     else:
         steady_text = ", ".join(f"{p[:2]} {'none' if s is None else f'{s:.0f} s'}" for p, s in steady.items())
         settled = all(s is not None and s <= 35.0 for s in steady.values())
         claims += [
-            Claim("7", "case 2: the free surface and the interfaces reach a steady state at about t = 30 s",
-                  f"first harmonic steady within 5% from: {steady_text}", settled),
-            Claim("7", "case 2: the free surface elevation is larger than the CW and WD elevations (third mode)",
-                  f"first-harmonic amplitude at the left wall over {tail:.0f}-{end:.0f} s: FS {mm(fs)}, CW {mm(cw)}, WD {mm(wd)}", fs > cw and fs > wd),
+            Claim(
+                "7",
+                "case 2: the free surface and the interfaces reach a steady state at about t = 30 s",
+                f"first harmonic steady within 5% from: {steady_text}",
+                settled,
+            ),
+            Claim(
+                "7",
+                "case 2: the free surface elevation is larger than the CW and WD elevations (third mode)",
+                f"first-harmonic amplitude at the left wall over {tail:.0f}-{end:.0f} s: FS {mm(fs)}, CW {mm(cw)}, WD {mm(wd)}",
+                fs > cw and fs > wd,
+            ),
         ]
     expected_mode = 1 if key == "roll" else 3
     claims += [
-        Claim("9", f"{'case 1' if key == 'roll' else 'case 2'}: the CW interface takes mode {expected_mode}",
-              "RMS of a_1..a_5 over the last ten periods: " + ", ".join(f"{1e3 * a:.1f}" for a in mode_rms) + f" mm: mode {dominant} dominates",
-              dominant == expected_mode),
-        Claim("8", f"{'case 1' if key == 'roll' else 'case 2'}: the elevations agree with the experiment",
-              f"the experiment's series could not be retrieved; first harmonic over the last ten periods, MPS / linear theory zeta = "
-              f"{THEORY_DAMPING} / inviscid: {measured_vs_theory}", None),
+        Claim(
+            "9",
+            f"{'case 1' if key == 'roll' else 'case 2'}: the CW interface takes mode {expected_mode}",
+            "RMS of a_1..a_5 over the last ten periods: "
+            + ", ".join(f"{1e3 * a:.1f}" for a in mode_rms)
+            + f" mm: mode {dominant} dominates",
+            dominant == expected_mode,
+        ),
+        Claim(
+            "8",
+            f"{'case 1' if key == 'roll' else 'case 2'}: the elevations agree with the experiment",
+            f"the experiment's series could not be retrieved; first harmonic over the last ten periods, MPS / linear theory zeta = "
+            f"{THEORY_DAMPING} / inviscid: {measured_vs_theory}",
+            None,
+        ),
     ]
     return (
         f"## {lr.pc.title}\n\n{lr.case.name}; spacing {lr.spacing_m} m, {lr.reached_s:.0f} s of {lr.pc.end_s:.0f} s. {finding}\n\n"
@@ -437,7 +536,9 @@ def violent_section(lr: Loaded, roll: Loaded | None, figures: Path, claims: list
     snap = snapshots_figure([(lr, s, "violent") for s in lr.snapshot_times()], figures / "fig10_violent_snapshots.png")
     names = ("FS_left", "CW_left", "WD_left")
     probes = {p: lr.probe(p) for p in names}
-    hist = histories_figure([(p, [(t, probes[p], "MPS", "-")]) for p in names], figures / "fig11_violent_left_wall.png", "elevation (m)")
+    hist = histories_figure(
+        [(p, [(t, probes[p], "MPS", "-")]) for p in names], figures / "fig11_violent_left_wall.png", "elevation (m)"
+    )
     tm, amps = profile_modes(lr, top_phase=1)
     to, cw_over = overturned_history(lr, top_phase=1)
     _, wd_over = overturned_history(lr, top_phase=0)
@@ -493,7 +594,12 @@ def sloshing(lr: Loaded, probe: str) -> np.ndarray:
 
 def baffle_section(runs: dict[str, Loaded], figures: Path, claims: list[Claim], summary: dict) -> str:
     """Figs. 13-14: the tank without a baffle and with the three baffle heights under roll 3 deg."""
-    label = {"roll3": "no baffle", "baffle_075": "h_b = 0.075 m", "baffle_225": "h_b = 0.225 m", "baffle_490": "h_b = 0.490 m"}
+    label = {
+        "roll3": "no baffle",
+        "baffle_075": "h_b = 0.075 m",
+        "baffle_225": "h_b = 0.225 m",
+        "baffle_490": "h_b = 0.490 m",
+    }
     common = min(lr.reached_s for lr in runs.values())
     snap = snapshots_figure([(lr, common, label[k]) for k, lr in runs.items()], figures / "fig13_baffle_snapshots.png")
     names = ("FS_left", "CW_left", "WD_left")
@@ -504,13 +610,15 @@ def baffle_section(runs: dict[str, Loaded], figures: Path, claims: list[Claim], 
     tail = max(0.0, common - 10 * period)
     omega = next(iter(runs.values())).case.motion[0].omega
     late = {k: {p: first_harmonic(lr.t, slosh[k][p], omega, tail, common) for p in names} for k, lr in runs.items()}
-    with_tilt = {k: {p: first_harmonic(lr.t, lr.probe(p), omega, tail, common) for p in names} for k, lr in runs.items()}
+    with_tilt = {
+        k: {p: first_harmonic(lr.t, lr.probe(p), omega, tail, common) for p in names} for k, lr in runs.items()
+    }
     summary["baffles"] = {"window_s": [tail, common], "late_sloshing_m": late, "late_with_tilt_m": with_tilt}
     table = "; ".join(f"{label[k]}: " + "/".join(f"{1e3 * v[p]:.1f}" for p in names) for k, v in late.items())
     text = f"first harmonic of FS/CW/WD sloshing at the left wall over {tail:.0f}-{common:.0f} s, mm: {table}"
     ref = late.get("roll3")
     order = [k for k in ("roll3", "baffle_075", "baffle_225", "baffle_490") if k in late]
-    falling = all(late[a][p] >= late[b][p] for p in ("CW_left", "WD_left") for a, b in zip(order, order[1:], strict=False))
+    falling = all(late[a][p] >= late[b][p] for p in ("CW_left", "WD_left") for a, b in itertools.pairwise(order))
     claims.append(Claim("14", "the CW and WD elevations fall as the baffle grows", text, falling if ref else None))
     if ref and "baffle_075" in late:
         low = late["baffle_075"]
@@ -521,7 +629,14 @@ def baffle_section(runs: dict[str, Loaded], figures: Path, claims: list[Claim], 
         if ref and k in late:
             v = late[k]
             worst = max(v["CW_left"] / ref["CW_left"], v["WD_left"] / ref["WD_left"])
-            claims.append(Claim("14", f"{label[k]}: the interfaces stay nearly unchanged", f"CW and WD at most {100 * worst:.0f}% of the unbaffled tank", worst < 0.2))
+            claims.append(
+                Claim(
+                    "14",
+                    f"{label[k]}: the interfaces stay nearly unchanged",
+                    f"CW and WD at most {100 * worst:.0f}% of the unbaffled tank",
+                    worst < 0.2,
+                )
+            )
     if ref:
         spread = [late[k]["FS_left"] for k in order]
         claims.append(Claim("14", "the free surface is quiet and the baffle matters little to it",
@@ -536,7 +651,9 @@ def baffle_section(runs: dict[str, Loaded], figures: Path, claims: list[Claim], 
     )
 
 
-def document(loaded: dict[str, Loaded], claims: list[Claim], sections: list[str], spacing_m: float, findings: list[str]) -> str:
+def document(
+    loaded: dict[str, Loaded], claims: list[Claim], sections: list[str], spacing_m: float, findings: list[str]
+) -> str:
     runs = "\n".join(
         f"| {lr.pc.key} | {lr.case.name} | {lr.spacing_m} | {lr.run.record['particles']['total']} | {lr.reached_s:.0f} / {lr.pc.end_s:.0f} | "
         f"{'-' if lr.wall_s is None else f'{lr.wall_s / 60:.0f}'} | {lr.run.record.get('status')} |"

@@ -49,7 +49,9 @@ def main() -> None:
     particles = record["particles"]["total"]
     step_seconds = sum(record["phase_seconds"].values())
     print(f"particles {particles}, steps {steps}, command wall {wall:.1f} s, stepping {step_seconds:.1f} s")
-    print(f"ms per step {1e3 * step_seconds / steps:.2f}; particle-steps per second {particles * steps / step_seconds:.3g}")
+    print(
+        f"ms per step {1e3 * step_seconds / steps:.2f}; particle-steps per second {particles * steps / step_seconds:.3g}"
+    )
     print(f"CG iterations per step: mean {record['cg_iterations_mean']:.1f}, max {record['cg_iterations_max']}")
     for phase, seconds in record["phase_seconds"].items():
         print(f"  {phase:16s} {1e3 * seconds / steps:7.2f} ms/step")

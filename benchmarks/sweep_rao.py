@@ -14,7 +14,6 @@ import time
 from pathlib import Path
 
 import pyarrow.parquet as pq
-
 from slosh.sweep.cluster import available_cores
 
 CASE = Path(__file__).resolve().parent.parent / "cases" / "three_layer_sway.yaml"

@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import SWAYING_STEADY_TOLERANCE, run_slosh
-
 from slosh.analysis import ANALYSIS_FILE, analyze_run, excitation_of
 from slosh.output import ProbeLog, write_run_json
 from slosh.probes import ProbeColumn

@@ -184,8 +184,11 @@ ROLL = "{dof: roll, amplitude_deg: 1.0, omega_rad_s: 1.83, center_m: [0.1, 0.0]}
 @pytest.mark.parametrize(
     ("motion", "path", "reason"),
     [
-        (f"motion=[{ROLL}, {{dof: roll, amplitude_deg: 1.0, omega_rad_s: 3.6, center_m: [0.0, 0.0]}}]",
-         "motion.1.center_m", "every rolling component must turn about the same centre"),
+        (
+            f"motion=[{ROLL}, {{dof: roll, amplitude_deg: 1.0, omega_rad_s: 3.6, center_m: [0.0, 0.0]}}]",
+            "motion.1.center_m",
+            "every rolling component must turn about the same centre",
+        ),
         ("ramp={duration_s: 1.0}", "ramp", "a ramp needs a motion to ramp"),
         ("motion=[{dof: sway, amplitude_m: 0.01}]", "motion.0", "give exactly one of omega_rad_s and frequency_hz"),
         ("motion=[{dof: roll, amplitude_deg: 1.0, omega_rad_s: 1.83}]", "motion.0.center_m", "required"),

@@ -56,4 +56,6 @@ def test_collision_keeps_impacting_particles_apart(tmp_path, collision):
         assert result.status == "completed"
         assert closest >= 0.48, f"closest pair {closest:.2f} l0 with the collision model (distance 0.5 l0)"
     else:
-        assert result.status == "diverged" or closest < 0.46, f"closest pair {closest:.2f} l0 without the collision model"
+        assert result.status == "diverged" or closest < 0.46, (
+            f"closest pair {closest:.2f} l0 without the collision model"
+        )

@@ -8,7 +8,16 @@ import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-CITING = ["README.md", "cases", "python/slosh", "tests", "docs", "benchmarks", "crates/mps-core/src", "crates/mps-py/src"]
+CITING = [
+    "README.md",
+    "cases",
+    "python/slosh",
+    "tests",
+    "docs",
+    "benchmarks",
+    "crates/mps-core/src",
+    "crates/mps-py/src",
+]
 SUFFIXES = {".md", ".py", ".pyi", ".rs", ".yaml"}
 
 
@@ -31,7 +40,11 @@ def test_every_cited_doc_exists():
 
 
 def test_every_cited_theory_section_is_a_heading():
-    headings = set(re.findall(r"^#{2,3} (\d+(?:\.\d+)?)[. ]", (ROOT / "docs" / "theory.md").read_text(encoding="utf-8"), re.MULTILINE))
+    headings = set(
+        re.findall(
+            r"^#{2,3} (\d+(?:\.\d+)?)[. ]", (ROOT / "docs" / "theory.md").read_text(encoding="utf-8"), re.MULTILINE
+        )
+    )
     cited = re.compile(r"theory\.md,? (?:sections? )?(\d+(?:\.\d+)?)(?: and (\d+(?:\.\d+)?))?")
     missing = {
         f"{f.relative_to(ROOT)}: {number}"

@@ -6,23 +6,19 @@ from __future__ import annotations
 import re
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 from conftest import REPO, SWAYING_STEADY_TOLERANCE
 from PIL import Image
-
 from slosh.analysis import analyze_run
 
 EXAMPLES = REPO / "examples"
 
 
 def run_example(name: str, *args: str) -> subprocess.CompletedProcess[str]:
-    result = subprocess.run(
-        [sys.executable, str(EXAMPLES / name), *args], capture_output=True, text=True, timeout=120
-    )
+    result = subprocess.run([sys.executable, str(EXAMPLES / name), *args], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     return result
 

@@ -65,4 +65,6 @@ def test_a_resonant_drive_rings_the_interface_to_linear_theory(tmp_path):
     # Measured (one thread): 4.87 mm against theory's 5.35 (-9%); the per-step scheme
     # (`physics.stabilisation: per_step`) rings at 0.42 mm, -92%, the over-damping of docs/stabilisation.md.
     measured, expected = ringing(tmp_path, ("physics.stabilisation=per_unit_time",))
-    assert measured == pytest.approx(expected, rel=TOLERANCE), f"{measured * 1e3:.2f} mm against theory's {expected * 1e3:.2f} mm"
+    assert measured == pytest.approx(expected, rel=TOLERANCE), (
+        f"{measured * 1e3:.2f} mm against theory's {expected * 1e3:.2f} mm"
+    )

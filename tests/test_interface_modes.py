@@ -22,7 +22,7 @@ def two_layers(interface) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
 def test_a_standing_wave_profile_gives_its_own_mode():
     # eta = 20 mm cos(3 pi x / L): a_3 = 20 mm within 3% (the lattice's rows make the profile a
     # staircase of 5 mm steps), the other modes below 1 mm.
-    x, y, phase, kind = two_layers(lambda x: 0.2 + 0.02 * np.cos(3 * np.pi * x / L))
+    x, _y, phase, kind = two_layers(lambda x: 0.2 + 0.02 * np.cos(3 * np.pi * x / L))
     h = interface_modes.interface_profile(x, phase, kind, 0, L, SPACING, COLUMNS)
     a = interface_modes.cosine_modes(h - 0.2, 5)
     assert a[2] == pytest.approx(0.02, rel=0.03)
@@ -30,7 +30,7 @@ def test_a_standing_wave_profile_gives_its_own_mode():
 
 
 def test_profile_heights_are_the_liquid_area_over_the_column_width():
-    x, y, phase, kind = two_layers(lambda x: 0.1 + 0.2 * x)  # a straight slope from 0.1 m to 0.3 m
+    x, _y, phase, kind = two_layers(lambda x: 0.1 + 0.2 * x)  # a straight slope from 0.1 m to 0.3 m
     h = interface_modes.interface_profile(x, phase, kind, 0, L, SPACING, COLUMNS)
     centres = (np.arange(COLUMNS) + 0.5) / COLUMNS * L
     assert np.allclose(h, 0.1 + 0.2 * centres, atol=SPACING)

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 
 import numpy as np
 import pytest
-
 from slosh.fluids import BUILTIN_FLUIDS
 from slosh.mode_damping import laminar_damping_ratio
 from slosh.modes import Stack, natural_modes, steady_elevation
@@ -17,7 +17,7 @@ G = 9.81
 
 
 def stack_of(length: float, fluids: list[str], h: list[float]) -> Stack:
-    names = ["free_surface"] + [f"{a}/{b}" for a, b in zip(fluids, fluids[1:], strict=False)]
+    names = ["free_surface"] + [f"{a}/{b}" for a, b in itertools.pairwise(fluids)]
     rho = np.array([BUILTIN_FLUIDS[f].density_kg_m3 for f in fluids])
     mu = np.array([BUILTIN_FLUIDS[f].viscosity_pa_s for f in fluids])
     return Stack(length, rho, np.array(h, float), names, G, mu)

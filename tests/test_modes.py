@@ -8,7 +8,6 @@ import math
 import numpy as np
 import pytest
 from conftest import CASES, REPO, run_slosh
-
 from slosh.modes import Stack, natural_modes, steady_elevation
 
 G = 9.81
@@ -82,7 +81,9 @@ def test_molin_wall_response_matches_the_table() -> None:
 
 
 def test_cli_json_has_the_schema() -> None:
-    done = run_slosh("modes", str(CASES / "three_layer_sway.yaml"), "--modes", "2", "--json", cwd=REPO)  # writes nothing
+    done = run_slosh(
+        "modes", str(CASES / "three_layer_sway.yaml"), "--modes", "2", "--json", cwd=REPO
+    )  # writes nothing
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
     assert [(m["n"], m["branch"]) for m in report["modes"]] == [(n, b) for n in (1, 2) for b in range(3)]
@@ -101,6 +102,8 @@ def test_cli_laminar_damping_damps_each_mode_at_its_own_ratio() -> None:
     undamped = json.loads(run_slosh("modes", case, "--modes", "1", "--json", "--damping", "0", cwd=REPO).stdout)
     by_probe = {r["probe"]: r["amplitude_m"] for r in undamped["response"]}
     # the resonant sway (docs/theory.md 2.9): laminar damping holds the interfaces below the undamped response
-    assert all(0 < r["amplitude_m"] < by_probe[r["probe"]] for r in laminar["response"] if r["interface"] != "free_surface")
+    assert all(
+        0 < r["amplitude_m"] < by_probe[r["probe"]] for r in laminar["response"] if r["interface"] != "free_surface"
+    )
     bad = run_slosh("modes", case, "--damping", "-0.1", cwd=REPO)
     assert bad.returncode == 2 and "--damping" in bad.stderr

@@ -49,7 +49,9 @@ probes:
 """
 
 
-def run_tilt(tmp_path: Path, table: str, center: str, ramp: str, epsilon: float) -> tuple[dict, dict[str, np.ndarray], Path]:
+def run_tilt(
+    tmp_path: Path, table: str, center: str, ramp: str, epsilon: float
+) -> tuple[dict, dict[str, np.ndarray], Path]:
     case = tmp_path / "case.yaml"
     text = TILT_CASE.format(
         name="tilt", center=center, left=X_LEFT, right=X_RIGHT, spacing=SPACING, ramp=ramp, end=END_S
@@ -119,7 +121,8 @@ def accelerating(t: np.ndarray) -> np.ndarray:
 
 
 ACCELERATED_TABLE = "t_s,x_m\n" + "".join(
-    f"{s:.3f},{x:.12g}\n" for s, x in zip(np.arange(0, 2001) / 200, accelerating(np.arange(0, 2001) / 200))
+    f"{s:.3f},{x:.12g}\n"
+    for s, x in zip(np.arange(0, 2001) / 200, accelerating(np.arange(0, 2001) / 200), strict=False)
 )
 THETA = 0.2
 ROLLED_TABLE = f"t_s,theta_rad\n0,{THETA}\n100,{THETA}\n"
@@ -139,7 +142,9 @@ def test_accelerated_tank_tilts_its_layers_to_a_over_g(tmp_path):
     ],
 )
 def test_rolled_tank_keeps_its_layers_level(tmp_path, epsilon):
-    record, probes, out = run_tilt(tmp_path, ROLLED_TABLE, ", center_m: [0.2, 0.0]", f"ramp: {{duration_s: {RAMP_S}}}", epsilon)
+    record, probes, out = run_tilt(
+        tmp_path, ROLLED_TABLE, ", center_m: [0.2, 0.0]", f"ramp: {{duration_s: {RAMP_S}}}", epsilon
+    )
     # The log carries the tank's angle: the ramp's half cosine, then theta.
     ramp = np.where(probes["t_s"] < RAMP_S, 0.5 * (1 - np.cos(np.pi * probes["t_s"] / RAMP_S)), 1.0)
     assert np.allclose(probes["tank_theta_rad"], THETA * ramp, atol=1e-12)

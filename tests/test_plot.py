@@ -10,10 +10,13 @@ import pytest
 from conftest import MINIMAL_CASE, run_slosh
 from PIL import Image
 
-ROLLING_CASE = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 0.06, snapshot_interval_s: 0.02}") + """\
+ROLLING_CASE = (
+    MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 0.06, snapshot_interval_s: 0.02}")
+    + """\
 motion:
   - {dof: roll, amplitude_deg: 1.0, omega_rad_s: 20.0, center_m: [0.1, 0.0]}
 """
+)
 WATER_BLUE = (0x1F, 0x77, 0xB4)  # the first colour of matplotlib's tab10: phase 0
 
 

@@ -8,7 +8,6 @@ import math
 
 import pytest
 from conftest import MINIMAL_CASE, run_slosh
-
 from slosh.case import load_case
 from slosh.modes import natural_modes, stack
 
@@ -106,9 +105,13 @@ def test_a_tank_at_rest_prints_no_excitation(write_case, tmp_path):
 
 def test_a_case_outside_linear_theory_says_why(write_case, tmp_path):
     """Heavy over light: no modes, a negative Atwood number, and the run still goes."""
-    case = MINIMAL_CASE.replace(
-        "  - {fluid: water, depth_m: 0.1}", "  - {fluid: cyclohexane, depth_m: 0.05}\n  - {fluid: water, depth_m: 0.05}"
-    ) + "motion:\n  - {dof: sway, amplitude_m: 0.001, omega_rad_s: 5.0}\n"
+    case = (
+        MINIMAL_CASE.replace(
+            "  - {fluid: water, depth_m: 0.1}",
+            "  - {fluid: cyclohexane, depth_m: 0.05}\n  - {fluid: water, depth_m: 0.05}",
+        )
+        + "motion:\n  - {dof: sway, amplitude_m: 0.001, omega_rad_s: 5.0}\n"
+    )
     done = run_slosh("run", str(write_case(case)), "--out", "out", "--end-time", "0.005", cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     report = json.loads((tmp_path / "out" / "run.json").read_text())["pre_run"]

@@ -71,7 +71,9 @@ def test_particle_shifting_keeps_a_tank_without_the_head_at_rest(tmp_path):
     frame = pq.read_table(sorted((tmp_path / "out" / "snapshots").glob("*.parquet"))[-1]).to_pydict()
     fluid = np.asarray(frame["kind"]) == 0
     speed = np.hypot(np.asarray(frame["u_m_s"]), np.asarray(frame["v_m_s"]))[fluid]
-    assert abs(frame["t_s"][0] - 2.5) < 1e-9 and speed.max() < 0.05, f"fastest particle {speed.max():.3f} m/s at {frame['t_s'][0]} s"
+    assert abs(frame["t_s"][0] - 2.5) < 1e-9 and speed.max() < 0.05, (
+        f"fastest particle {speed.max():.3f} m/s at {frame['t_s'][0]} s"
+    )
 
 
 def test_pressure_gradient_head_keeps_a_collapsing_column_from_gaining_energy(tmp_path):

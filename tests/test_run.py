@@ -103,7 +103,7 @@ def test_ctrl_c_exits_130_and_keeps_the_outputs(write_case, tmp_path):
     assert not parts.exists()
 
 
-@pytest.mark.parametrize("case", sorted(CASES.glob("*.yaml")) + [None], ids=lambda c: c.stem if c else "default")
+@pytest.mark.parametrize("case", [*sorted(CASES.glob("*.yaml")), None], ids=lambda c: c.stem if c else "default")
 def test_every_case_runs(tmp_path, case: Path | None):
     args = ["run", "--out", "out", "--end-time", "0.02"] + ([str(case)] if case else [])
     result = run_slosh(*args, cwd=tmp_path)
@@ -117,7 +117,15 @@ def test_every_error_slosh_raises_derives_from_slosherror():
     from slosh.errors import ClusterError, UsageError
     from slosh.validation.spec import MeasurementError
 
-    for error in (slosh.CaseError, slosh.OutputError, slosh.InputError, slosh.DivergedError, ClusterError, UsageError, MeasurementError):
+    for error in (
+        slosh.CaseError,
+        slosh.OutputError,
+        slosh.InputError,
+        slosh.DivergedError,
+        ClusterError,
+        UsageError,
+        MeasurementError,
+    ):
         assert issubclass(error, slosh.SloshError), error
     from slosh import _core
 

@@ -11,7 +11,13 @@ from slosh.scene import build_scene, core_params
 CORE_DEFAULTS = _core.default_params()
 
 
-SCENE_DERIVED = ("density_smoothing", "surface_tension", "surface_tension_radius", "interfacial_tension_n_m", "free_surface_tension_n_m")
+SCENE_DERIVED = (
+    "density_smoothing",
+    "surface_tension",
+    "surface_tension_radius",
+    "interfacial_tension_n_m",
+    "free_surface_tension_n_m",
+)
 """The multiphase parameters a scene derives from its fluids (tests/test_multiphase.py checks them)."""
 
 

@@ -45,7 +45,9 @@ def test_probe_and_snapshot_times_are_independent_grids(write_case):
     assert times[1] == pytest.approx([0.05, 0.10, 0.15], abs=1e-12)
     assert times[2] == pytest.approx([0.04, 0.08, 0.12, 0.16], abs=1e-12)
     # One stop per distinct time (0.12 and 0.15 are shared), then the end.
-    assert [t for t, _ in stops] == pytest.approx([0.03, 0.04, 0.05, 0.06, 0.08, 0.09, 0.10, 0.12, 0.15, 0.16], abs=1e-12)
+    assert [t for t, _ in stops] == pytest.approx(
+        [0.03, 0.04, 0.05, 0.06, 0.08, 0.09, 0.10, 0.12, 0.15, 0.16], abs=1e-12
+    )
     assert clock.time_s == pytest.approx(0.16, abs=1e-12)
     assert sum(steps) == clock.step_count  # every advance's figures reach the caller
 

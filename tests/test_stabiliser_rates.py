@@ -61,7 +61,10 @@ def test_halving_the_step_keeps_the_internal_frequency(decays):
     assert shift < FREQUENCY_SPREAD, f"omega {fine.measured:.4f} at 1.25 ms, {coarse.measured:.4f} at 2.5 ms"
 
 
-@pytest.mark.xfail(strict=True, reason="the internal wave's damping still rises as the step shrinks: three realisations read 0.009-0.016 at 1.25 ms against 0.002-0.005 at 2.5 ms; the surface particles' XSPH with the surface head feeds the waves on short steps, and one run scatters by about half its damping (docs/stabilisation.md)")
+@pytest.mark.xfail(
+    strict=True,
+    reason="the internal wave's damping still rises as the step shrinks: three realisations read 0.009-0.016 at 1.25 ms against 0.002-0.005 at 2.5 ms; the surface particles' XSPH with the surface head feeds the waves on short steps, and one run scatters by about half its damping (docs/stabilisation.md)",
+)
 def test_halving_the_step_keeps_the_internal_damping(decays):
     # The issue's dt independence. With the scheme's earlier settings (the predicted positions,
     # density smoothing on) the two read 0.040 and 0.041, alike because the lattice's noise damped
@@ -75,7 +78,9 @@ def test_internal_damping_is_a_fifth_of_the_per_step_schemes_or_less(tmp_path):
     # Each on its own adaptive step, as a user runs them. Measured: 0.0031 (laminar 0.0045;
     # 0.0072 with the lattice time at half the scheme's step) against the per-step scheme's 0.30. Run without the key: the scheme is the default.
     scheme, per_step = internal_decay(tmp_path, None, ()), internal_decay(tmp_path, None, PER_STEP)
-    assert scheme.damping_ratio < 0.2 * per_step.damping_ratio, f"{scheme.damping_ratio:.4f} against {per_step.damping_ratio:.4f}"
+    assert scheme.damping_ratio < 0.2 * per_step.damping_ratio, (
+        f"{scheme.damping_ratio:.4f} against {per_step.damping_ratio:.4f}"
+    )
 
 
 def test_internal_damping_within_the_issue_limit(decays):
@@ -89,7 +94,9 @@ def test_internal_damping_on_a_short_step_falls_with_the_divergence_relaxation(t
     # The same decay on the fixed 1.25 ms step with the relaxation off (every step projects all
     # of the lattice-scale error, as eq. 9): measured 0.028 against 0.009 with it.
     off = internal_decay(tmp_path, 0.00125, (*PER_UNIT_TIME, "physics.divergence_relaxation_time_s=0"))
-    assert decays[0.00125].damping_ratio < 0.8 * off.damping_ratio, f"{decays[0.00125].damping_ratio:.4f} against {off.damping_ratio:.4f}"
+    assert decays[0.00125].damping_ratio < 0.8 * off.damping_ratio, (
+        f"{decays[0.00125].damping_ratio:.4f} against {off.damping_ratio:.4f}"
+    )
 
 
 def test_internal_frequency_within_3_percent(decays):
@@ -106,7 +113,10 @@ def other_stacks(tmp_path_factory):
         end = PERIODS * decay.period_s(two_layers.scene(PER_LAYER, 1.0), 1)
         scene = two_layers.scene(PER_LAYER, end)
         thinner = min(two_layers.lower_m, two_layers.upper_m) / PER_LAYER
-        case = build_case(scene, Run("internal_decay", thinner, f"{PER_LAYER}/layer", end, overrides=(*PER_UNIT_TIME, "solver.threads=1")))
+        case = build_case(
+            scene,
+            Run("internal_decay", thinner, f"{PER_LAYER}/layer", end, overrides=(*PER_UNIT_TIME, "solver.threads=1")),
+        )
         run(case, tmp / name, progress=False)
         measured[name] = decay.INTERNAL.measure(tmp / name, case)
     return measured
@@ -115,12 +125,16 @@ def other_stacks(tmp_path_factory):
 def test_internal_damping_on_other_stacks_within_the_issue_limit(other_stacks):
     # Issue 16's 0.02 at 8 per layer. Measured: light_deep 0.010 (laminar 0.0070), heavy_shallow
     # 0.001 (laminar 0.0073); at 16 per layer (not run here) 0.009 and 0.007.
-    assert all(m.damping_ratio <= 0.02 for m in other_stacks.values()), {k: f"{m.damping_ratio:.4f}" for k, m in other_stacks.items()}
+    assert all(m.damping_ratio <= 0.02 for m in other_stacks.values()), {
+        k: f"{m.damping_ratio:.4f}" for k, m in other_stacks.items()
+    }
 
 
 def test_internal_frequency_on_other_stacks_within_3_percent(other_stacks):
     # Measured: light_deep -0.9%, heavy_shallow +0.7%.
-    assert all(abs(m.error) < 0.03 for m in other_stacks.values()), {k: f"{m.error:+.2%}" for k, m in other_stacks.items()}
+    assert all(abs(m.error) < 0.03 for m in other_stacks.values()), {
+        k: f"{m.error:+.2%}" for k, m in other_stacks.items()
+    }
 
 
 FREE_SURFACE_PER_DEPTH = 20
@@ -179,7 +193,9 @@ def test_still_water_is_as_still_at_any_step(tmp_path):
     # projection and no density smoothing read 18.9 and 3.9 mm/s (fastest 94 and 22): the
     # relaxation's pressure shook the water the harder the shorter the step (docs/stabilisation.md).
     (fine, fine_max), (coarse, coarse_max) = still_stack_speeds(tmp_path, 0.00125), still_stack_speeds(tmp_path, 0.005)
-    assert fine < 1.5 * coarse and coarse < 1.5 * fine, f"RMS {fine * 1e3:.2f} mm/s at 1.25 ms, {coarse * 1e3:.2f} at 5 ms"
+    assert fine < 1.5 * coarse and coarse < 1.5 * fine, (
+        f"RMS {fine * 1e3:.2f} mm/s at 1.25 ms, {coarse * 1e3:.2f} at 5 ms"
+    )
     assert max(fine_max, coarse_max) < STILL_FASTEST_M_S, f"fastest {fine_max:.3f} and {coarse_max:.3f} m/s"
 
 
@@ -193,7 +209,11 @@ def test_a_still_two_layer_column_keeps_its_interface_and_surface(tmp_path):
     spacing = decay.INTERNAL_LAYER_M / PER_LAYER
     scene = decay.internal_flat_scene(spacing, 10.0)
     scene["time"]["snapshot_interval_s"] = 1.0
-    run(build_case(scene, Run("still column", spacing, "8/layer", 10.0, overrides=PER_UNIT_TIME)), tmp_path / "out", progress=False)
+    run(
+        build_case(scene, Run("still column", spacing, "8/layer", 10.0, overrides=PER_UNIT_TIME)),
+        tmp_path / "out",
+        progress=False,
+    )
     frames = snapshots(tmp_path / "out")
 
     def levels(frame):
@@ -202,7 +222,7 @@ def test_a_still_two_layer_column_keeps_its_interface_and_surface(tmp_path):
         x, y, phase = frame["x_m"], frame["y_m"], frame["phase"]
         middle = (frame["kind"] == FLUID) & (np.abs(x - decay.INTERNAL_LENGTH_M / 2) < decay.INTERNAL_LENGTH_M / 4)
         lower, upper = middle & (phase == phase[middle].min()), middle & (phase == phase[middle].max())
-        row = lambda ys, top: np.sort(ys)[-len(ys) // PER_LAYER:] if top else np.sort(ys)[: len(ys) // PER_LAYER]  # noqa: E731
+        row = lambda ys, top: np.sort(ys)[-len(ys) // PER_LAYER :] if top else np.sort(ys)[: len(ys) // PER_LAYER]  # noqa: E731
         interface = 0.5 * (row(y[lower], True).mean() + row(y[upper], False).mean())
         return interface, row(y[upper], True).mean()
 

@@ -30,4 +30,6 @@ def test_off_resonant_sway_amplitude_at_the_walls(tmp_path):
     assert result.returncode == 0, result.stderr
     walls = sway.measure(tmp_path / "out", load_case(case)).detail
     for name, wall in walls.items():
-        assert abs(wall["error"]) < 0.10, f"{name}: {wall['measured_m'] * 1e3:.2f} mm vs {wall['theory_m'] * 1e3:.2f} mm"
+        assert abs(wall["error"]) < 0.10, (
+            f"{name}: {wall['measured_m'] * 1e3:.2f} mm vs {wall['theory_m'] * 1e3:.2f} mm"
+        )

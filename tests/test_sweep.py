@@ -19,7 +19,6 @@ import pyarrow.parquet as pq
 import pytest
 from conftest import run_slosh
 from PIL import Image
-
 from slosh.analysis import analyze_run
 from slosh.sweep.cluster import available_cores
 

@@ -9,15 +9,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 from slosh import modes, transient
-from slosh.motion import ramp_duration
 from slosh.case import load_case
+from slosh.motion import ramp_duration
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
 
 
 def steady(case, x_m: float, damping: float) -> np.ndarray:
     c = case.motion[0]
-    kwargs = {"sway_m": c.amplitude_m} if c.dof == "sway" else {"roll_rad": math.radians(c.amplitude_deg), "center_z_m": c.center_m[1]}
+    kwargs = (
+        {"sway_m": c.amplitude_m}
+        if c.dof == "sway"
+        else {"roll_rad": math.radians(c.amplitude_deg), "center_z_m": c.center_m[1]}
+    )
     return modes.steady_elevation(modes.stack(case), x_m, c.omega, damping=damping, **kwargs)
 
 
@@ -51,7 +55,9 @@ def test_undamped_roll_beats_at_the_detuning():
     envelope = np.array([np.abs(cw[(t >= a) & (t < a + period)]).max() for a in starts])
     peak_s = starts[np.argmax(envelope)] + period / 2
     expected_s = ramp_duration(case) / 2 + math.pi / (omega_n - omega)
-    assert peak_s == pytest.approx(expected_s, abs=period), f"envelope peak at {peak_s:.1f} s, expected {expected_s:.1f} s"
+    assert peak_s == pytest.approx(expected_s, abs=period), (
+        f"envelope peak at {peak_s:.1f} s, expected {expected_s:.1f} s"
+    )
     ratio = envelope.max() / abs(steady(case, 0.01, damping=0.0)[1])
     assert 1.6 < ratio < 2.0, f"beat peak {ratio:.2f} x the steady amplitude"
 

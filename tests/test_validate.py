@@ -98,7 +98,9 @@ def test_report_states_the_limits_found(tmp_path):
         synthetic("internal_decay", "spacing", "10/layer", -0.01),
         synthetic("density_ratio", "density_ratio", "8/layer", 0.01, density_ratio=2.0, density_smoothing=False),
         synthetic("density_ratio", "density_ratio", "8/layer", 0.2, density_ratio=5.0, density_smoothing=False),
-        synthetic("density_ratio", "density_ratio", "8/layer", None, "diverged", density_ratio=10.0, density_smoothing=False),
+        synthetic(
+            "density_ratio", "density_ratio", "8/layer", None, "diverged", density_ratio=10.0, density_smoothing=False
+        ),
         synthetic("density_ratio", "density_ratio", "8/layer", 0.01, density_ratio=10.0, density_smoothing=True),
     ]
     about = {"quick": False, "command": "slosh validate", "slosh_version": "0", "core_version": "0",
@@ -119,9 +121,24 @@ def test_report_sets_the_internal_damping_beside_laminar_and_the_halved_step_bes
     rows = [
         synthetic("internal_damping", "spacing", "8/layer", -0.1, damping_ratio=0.01, **laminar),
         synthetic("internal_damping", "spacing", "16/layer", -0.05, damping_ratio=0.012, **laminar),
-        synthetic("internal_step_halving", "spacing", "8/layer, dt 2.5 ms", -0.02, damping_ratio=0.02, measured=3.5, dt_s=0.0025),
-        synthetic("internal_step_halving", "spacing", "8/layer, dt 1.25 ms", -0.01, damping_ratio=0.03, measured=3.514,
-                  dt_s=0.00125),
+        synthetic(
+            "internal_step_halving",
+            "spacing",
+            "8/layer, dt 2.5 ms",
+            -0.02,
+            damping_ratio=0.02,
+            measured=3.5,
+            dt_s=0.0025,
+        ),
+        synthetic(
+            "internal_step_halving",
+            "spacing",
+            "8/layer, dt 1.25 ms",
+            -0.01,
+            damping_ratio=0.03,
+            measured=3.514,
+            dt_s=0.00125,
+        ),
     ]
     about = {"quick": False, "command": "slosh validate", "slosh_version": "0", "core_version": "0",
              "cpu_count": 2, "total_wall_s": 60.0, "core_defaults": {}}  # fmt: skip
@@ -129,7 +146,10 @@ def test_report_sets_the_internal_damping_beside_laminar_and_the_halved_step_bes
     text = write_report(rows, about, checks, tmp_path / "chart.png", tmp_path / "report.md").read_text()
     assert ("8/layer 0.0100 (2.0 times laminar, limit 0.02: within); 16/layer 0.0120 (2.4 times laminar, "
             "limit 0.01: outside)") in text  # fmt: skip
-    assert "from 2.5 ms to 1.25 ms moves the frequency by +0.40% (within 1%) and the damping ratio by +50% (outside 20%)" in text
+    assert (
+        "from 2.5 ms to 1.25 ms moves the frequency by +0.40% (within 1%) and the damping ratio by +50% (outside 20%)"
+        in text
+    )
 
 
 def test_a_sweep_run_whose_case_failed_to_load_is_reported_by_its_overrides(tmp_path):

@@ -19,6 +19,7 @@ S = 0.01  # spacing, m
 L = 0.4  # tank length, m
 WATER_TOP, DIESEL_TOP = 0.1, 0.16  # flat heights of the interface and the free surface, m
 
+
 def two_layers(water_mode: int = 3, water_a: float = 0.025, diesel_a: float = -0.02) -> str:
     """Water under diesel, each with a wave on its top (the interface, the free surface)."""
     return f"""\

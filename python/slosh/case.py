@@ -66,7 +66,9 @@ def _seconds_or_auto(value: Any) -> Any:
         return value
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
     if not (number and math.isfinite(value) and value >= 0):
-        raise PydanticCustomError("seconds_or_auto", "expected a time in s (>= 0, 0 for off) or auto, got {value}", {"value": repr(value)})
+        raise PydanticCustomError(
+            "seconds_or_auto", "expected a time in s (>= 0, 0 for off) or auto, got {value}", {"value": repr(value)}
+        )
     return float(value)
 
 
@@ -318,22 +320,38 @@ class Physics(StrictModel):
     # where the projection reads the particles: the predicted x* (section 1.4) or the step's start
     projection_positions: Literal["predicted", "start"] | None = None
     gamma: Annotated[Real, Field(ge=0, lt=1)] | None = None  # mixed-source blend, eq. (9)
-    density_relaxation_time_s: NonNegative | None = None  # number-density error relaxes as exp(-t / tau) at any step; 0 off
+    density_relaxation_time_s: NonNegative | None = (
+        None  # number-density error relaxes as exp(-t / tau) at any step; 0 off
+    )
     # the lattice-scale divergence error, which the projection cannot remove, is projected at the
     # rate 1 / theta instead of every step; auto: theta the lattice's response time; 0 off
     divergence_relaxation_time_s: SecondsOrAuto | None = None
-    free_surface_depth: Annotated[Real, Field(ge=0, le=1)] | None = None  # surface particle's depth below the edge, l0; 0: p = 0
-    free_surface_head: Literal["pressure_gradient", "body_force"] | None = None  # gradient that depth's head is taken along
+    free_surface_depth: Annotated[Real, Field(ge=0, le=1)] | None = (
+        None  # surface particle's depth below the edge, l0; 0: p = 0
+    )
+    free_surface_head: Literal["pressure_gradient", "body_force"] | None = (
+        None  # gradient that depth's head is taken along
+    )
     velocity_smoothing_epsilon: Annotated[Real, Field(ge=0, le=0.5)] | None = None  # XSPH stabiliser; 0 turns it off
     velocity_smoothing_rate_per_s: NonNegative | None = None  # XSPH per second instead: epsilon = rate dt; 0 off
-    velocity_smoothing_scope: Literal["auto", "free_surface", "all"] | None = None  # XSPH's particles; auto: the gradient's need
-    particle_shifting: Annotated[Real, Field(ge=0, le=1)] | None = None  # Lind et al. (2012) shifting, A of D = A l0^2; 0 turns it off
+    velocity_smoothing_scope: Literal["auto", "free_surface", "all"] | None = (
+        None  # XSPH's particles; auto: the gradient's need
+    )
+    particle_shifting: Annotated[Real, Field(ge=0, le=1)] | None = (
+        None  # Lind et al. (2012) shifting, A of D = A l0^2; 0 turns it off
+    )
     particle_shifting_rate_per_s: NonNegative | None = None  # shifting per second instead: A = rate dt; 0 off
-    pressure_gradient: Literal["corrected", "modified"] | None = None  # consistent gradient + contact repulsion, or eq. (13)
-    ppe_density: Literal["pair", "particle"] | None = None  # 1/rho_ij per pair in the PPE and gradient, or eq. (9)'s rho_i
+    pressure_gradient: Literal["corrected", "modified"] | None = (
+        None  # consistent gradient + contact repulsion, or eq. (13)
+    )
+    ppe_density: Literal["pair", "particle"] | None = (
+        None  # 1/rho_ij per pair in the PPE and gradient, or eq. (9)'s rho_i
+    )
     pressure_repulsion_radius: Positive | None = None  # corrected: pairs closer than this ratio of l0 repel
     pressure_repulsion_stiffness: Annotated[Real, Field(ge=0)] | None = None  # corrected: kappa of the contact weight
-    pressure_repulsion_head: Annotated[Real, Field(ge=0, le=1)] | None = None  # corrected: share of the hydrostatic head in the repulsion's pressure
+    pressure_repulsion_head: Annotated[Real, Field(ge=0, le=1)] | None = (
+        None  # corrected: share of the hydrostatic head in the repulsion's pressure
+    )
     radius_number_density: Radius | None = None
     radius_gradient: Radius | None = None
     radius_laplacian: Radius | None = None
@@ -535,9 +553,9 @@ def _issue(err: dict[str, Any], data: Any) -> tuple[str, str]:
     node = data
     loc = (*err["loc"], err["ctx"]["key"]) if err["type"] == "unknown_key" else err["loc"]
     for part in loc:
-        if isinstance(node, list) and isinstance(part, int) and part < len(node):
-            node = node[part]
-        elif isinstance(node, dict) and part in node:
+        if (isinstance(node, list) and isinstance(part, int) and part < len(node)) or (
+            isinstance(node, dict) and part in node
+        ):
             node = node[part]
         elif isinstance(node, dict) and part in (node.get("dof"), node.get("kind")):
             continue  # a union member's tag, not a key of the input
@@ -608,7 +626,9 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
     for i, probe in enumerate(case.probes):
         if not probe.name or probe.name in RESERVED_COLUMNS or probe.name in seen:
             reserved = ", ".join(RESERVED_COLUMNS)
-            issues.append((f"probes.{i}.name", f"probe name {probe.name!r} is empty, reserved ({reserved}) or used twice"))
+            issues.append(
+                (f"probes.{i}.name", f"probe name {probe.name!r} is empty, reserved ({reserved}) or used twice")
+            )
         seen.add(probe.name)
         if isinstance(probe, (ElevationProbe, PressureProbe)):
             inside(f"probes.{i}.x_m", probe.x_m, 0.0, length, "the length")

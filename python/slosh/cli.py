@@ -234,7 +234,9 @@ def _load_resumed(args: argparse.Namespace) -> Case:
         record = json.loads((run_dir / "run.json").read_text())
         resolved, case_file = record["case"], record["case_file"]
     except (OSError, ValueError, KeyError) as e:
-        raise CaseError(str(run_dir), [("--resume", f"not a slosh run directory with a readable run.json ({e})")]) from None
+        raise CaseError(
+            str(run_dir), [("--resume", f"not a slosh run directory with a readable run.json ({e})")]
+        ) from None
     overrides = [] if args.end_time is None else [f"time.end_s={args.end_time}"]
     text = yaml.safe_dump(resolved, sort_keys=False)
     return parse_case(text, case_file, Path(case_file).parent, overrides)
@@ -334,7 +336,9 @@ def _validate(args: argparse.Namespace) -> int:
     from .validation.suite import validate
 
     command = " ".join(["slosh", *sys.argv[1:]]) if sys.argv[1:2] == ["validate"] else "slosh validate"
-    rows = validate(args.out, args.quick, args.only, args.report, command, echo=lambda line: print(line, file=sys.stderr))
+    rows = validate(
+        args.out, args.quick, args.only, args.report, command, echo=lambda line: print(line, file=sys.stderr)
+    )
     failed = sum(r["status"] != "ok" for r in rows)
     print(f"{len(rows)} runs, {failed} without a result (recorded); results in {args.out}", file=sys.stderr)
     return EXIT_OK

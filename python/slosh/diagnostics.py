@@ -116,7 +116,12 @@ def health(
     x, y = position[fluid, 0], position[fluid, 1]
     outside = np.sum((x < 0) | (x > tank_m[0]) | (y < 0) | (y > tank_m[1]))
     drift = float(np.mean(number_density[fluid]) / n_rest - 1.0) if np.any(fluid) else 0.0
-    values = [float(solves.get("cg_iterations_mean", 0.0)), float(solves.get("cg_iterations_max", 0)), float(outside), drift]
+    values = [
+        float(solves.get("cg_iterations_mean", 0.0)),
+        float(solves.get("cg_iterations_max", 0)),
+        float(outside),
+        drift,
+    ]
     if bands is not None:
         values += [float(c) for c in wrong_side(position, kind, phase, bands)]
     return values

@@ -29,7 +29,13 @@ def column_heights(x_m: np.ndarray, below: np.ndarray, length_m: float, spacing_
 
 
 def interface_profile(
-    x_m: np.ndarray, phase: np.ndarray, kind: np.ndarray, top_phase: int | None, length_m: float, spacing_m: float, columns: int
+    x_m: np.ndarray,
+    phase: np.ndarray,
+    kind: np.ndarray,
+    top_phase: int | None,
+    length_m: float,
+    spacing_m: float,
+    columns: int,
 ) -> np.ndarray:
     """Column heights (m) of the interface over phase `top_phase`: the top of the fluid of phases
     0..top_phase (layers are numbered from the bottom); `None` is the free surface (all fluid)."""
@@ -48,8 +54,15 @@ def cosine_modes(elevation_m: np.ndarray, modes: int) -> np.ndarray:
 
 
 def overturned_area(
-    x_m: np.ndarray, y_m: np.ndarray, phase: np.ndarray, kind: np.ndarray, top_phase: int, length_m: float, spacing_m: float,
-    columns: int, margin_m: float,
+    x_m: np.ndarray,
+    y_m: np.ndarray,
+    phase: np.ndarray,
+    kind: np.ndarray,
+    top_phase: int,
+    length_m: float,
+    spacing_m: float,
+    columns: int,
+    margin_m: float,
 ) -> float:
     """Area (m^2) of liquid on the wrong side of a broken interface: the particles of phases
     0..top_phase more than `margin_m` above their column's interface height (its area measure,

@@ -21,6 +21,7 @@ n^-3 and `SERIES_MODES` terms give 1e-5 to 5e-5 relative accuracy at the walls.
 from __future__ import annotations
 
 import cmath
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -97,7 +98,7 @@ def stack(case: Case) -> Stack:
     rho = np.array([fluids[f].density_kg_m3 for f, _ in merged])
     if np.any(np.diff(rho) <= 0):
         raise CaseError(case.source, [("layers", "linear modes need densities increasing downward")])
-    names = ["free_surface"] + [f"{a}/{b}" for (a, _), (b, _) in zip(merged, merged[1:], strict=False)]
+    names = ["free_surface"] + [f"{a}/{b}" for (a, _), (b, _) in itertools.pairwise(merged)]
     g = gravity_or_default(case.physics.gravity_m_s2)
     mu = np.array([fluids[f].viscosity_pa_s for f, _ in merged])
     return Stack(case.tank.length_m, rho, np.array([d for _, d in merged]), names, g, mu)
@@ -155,8 +156,13 @@ def wall_series(n: int, length_m: float) -> float:
 
 
 def steady_elevation(
-    s: Stack, x_m: float, omega: float, sway_m: float = 0.0, roll_rad: float = 0.0,
-    center_z_m: float = 0.0, damping: Damping = 0.0,
+    s: Stack,
+    x_m: float,
+    omega: float,
+    sway_m: float = 0.0,
+    roll_rad: float = 0.0,
+    center_z_m: float = 0.0,
+    damping: Damping = 0.0,
 ) -> np.ndarray:
     """Complex steady amplitude of every interface at x for x_T = sway_m sin(omega t) plus
     theta = roll_rad sin(omega t) about an axis at height center_z_m; zeta = Im(Z e^{i omega t}).

@@ -15,8 +15,14 @@ def modes_report(case: Case, modes: int, damping: float | str | None) -> dict:
     response's modal damping ratio, or LAMINAR for each mode's own laminar ratio."""
     layers = stack(case)
     rows = [
-        {"n": m.n, "branch": m.branch, "omega_rad_s": m.omega_rad_s, "period_s": m.period_s, "shape": m.shape,
-         "laminar_damping_ratio": laminar_damping_ratio(layers, m)}  # fmt: skip
+        {
+            "n": m.n,
+            "branch": m.branch,
+            "omega_rad_s": m.omega_rad_s,
+            "period_s": m.period_s,
+            "shape": m.shape,
+            "laminar_damping_ratio": laminar_damping_ratio(layers, m),
+        }
         for m in natural_modes(layers, modes)
     ]
     zeta = DEFAULT_DAMPING if damping is None else damping

@@ -18,11 +18,20 @@ import yaml
 from ._version import __version__
 from .case import Case
 from .checkpoint import CHECKPOINT_FILE, Checkpoint, read_checkpoint, write_checkpoint
-from .errors import CaseError
 from .diagnostics import HEALTH_MEANING, HEALTH_UNITS, accumulate_solves, health, health_names, layer_bands, wrong_side
+from .errors import CaseError
 from .kinds import FLUID, KIND_NAMES
 from .motion import TANK_COLUMNS, motion_plan
-from .output import DIAGNOSTICS_STEM, FRAME, VTK_DIR, ProbeLog, drop_snapshots_from, prepare_output, write_run_json, write_snapshot
+from .output import (
+    DIAGNOSTICS_STEM,
+    FRAME,
+    VTK_DIR,
+    ProbeLog,
+    drop_snapshots_from,
+    prepare_output,
+    write_run_json,
+    write_snapshot,
+)
 from .paraview import ParticleSeries
 from .pre_run import pre_run_report, pre_run_text
 from .probes import SAMPLING_METHOD, ProbeColumn, ProbeSet
@@ -164,7 +173,9 @@ def run(
 def _resume_point(out_dir: Path) -> Checkpoint:
     checkpoint = read_checkpoint(out_dir)
     if checkpoint is None:
-        raise CaseError(str(out_dir), [("--resume", f"no {CHECKPOINT_FILE} here: the run wrote no snapshot to resume from")])
+        raise CaseError(
+            str(out_dir), [("--resume", f"no {CHECKPOINT_FILE} here: the run wrote no snapshot to resume from")]
+        )
     return checkpoint
 
 

@@ -271,7 +271,9 @@ def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], d
     models = {
         "viscosity": _decide(physics.viscosity, True, "the viscous term is cheap and every fluid has a viscosity"),
         "collision": _decide(physics.collision, True, "it keeps particles from clustering in splashes and near walls"),
-        "density_smoothing": _decide(physics.density_smoothing, *_smoothing_auto(phases, contacts, physics.stabilisation)),
+        "density_smoothing": _decide(
+            physics.density_smoothing, *_smoothing_auto(phases, contacts, physics.stabilisation)
+        ),
         "surface_tension": _decide(physics.surface_tension, *_surface_tension_auto(case, contacts)),
         "viscosity_mean": {
             "setting": params["viscosity_mean"],

@@ -8,6 +8,7 @@ are left out; the spectrum interpolates over them.
 from __future__ import annotations
 
 import cmath
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -210,9 +211,7 @@ def harmonic_fit(t: np.ndarray, x: np.ndarray, omega_rad_s: float) -> Harmonic:
     return Harmonic(float(math.hypot(a, b)), float(math.atan2(b, a)), float(c))
 
 
-def steady_from(
-    t: np.ndarray, x: np.ndarray, omega_rad_s: float, tolerance: float = STEADY_TOLERANCE
-) -> float | None:
+def steady_from(t: np.ndarray, x: np.ndarray, omega_rad_s: float, tolerance: float = STEADY_TOLERANCE) -> float | None:
     """The time from which the first harmonic at `omega_rad_s` is steady within `tolerance`, or None.
 
     The record is cut into whole periods from its first sample; the first harmonic is fitted
@@ -289,7 +288,7 @@ def _extrema(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     reach = max(1, round(np.median(np.diff(flips)) / 4))
     times, values = [], []
     # The first half-wave may have begun before the record, the last may go on after it.
-    for lo, hi in zip(bounds[1:-2], bounds[2:-1], strict=True):
+    for lo, hi in itertools.pairwise(bounds):
         segment = y[lo:hi] * sign[decided[np.searchsorted(decided, lo)]]
         k = lo + int(np.argmax(segment))
         if reach <= k < y.size - reach:

@@ -90,7 +90,12 @@ def _family_theory(members: list[Member]) -> FamilyTheory:
 
 
 def _draw_family(
-    axes: Any, probe: ElevationProbe | PressureProbe, label: str, members: list[Member], theory: FamilyTheory, colour: str
+    axes: Any,
+    probe: ElevationProbe | PressureProbe,
+    label: str,
+    members: list[Member],
+    theory: FamilyTheory,
+    colour: str,
 ) -> None:
     """The family's simulated points, its linear-theory line and its natural frequencies in range."""
     grid, curves = theory

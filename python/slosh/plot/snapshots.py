@@ -65,7 +65,10 @@ def _particle_figure(first: pa.Table, phases: list[str], palette: np.ndarray, ru
     figure = new_figure((x1 - x0) * scale + 0.6, (y1 - y0) * scale + 1.2)
     axes = figure.add_subplot()
     axes.set(xlim=(x0, x1), ylim=(y0, y1), aspect="equal", xlabel="x (m)", ylabel="y (m)")
-    legend = [Line2D([], [], marker="o", linestyle="", color=c, label=n) for c, n in zip(palette, [*phases, "wall"])]
+    legend = [
+        Line2D([], [], marker="o", linestyle="", color=c, label=n)
+        for c, n in zip(palette, [*phases, "wall"], strict=False)
+    ]
     figure.legend(handles=legend, loc="outside upper center", ncols=len(legend), frameon=False)
     points = axes.scatter(x, y, s=1, linewidths=0)
     # Markers one spacing across: the axes' width in points over its width in metres.

@@ -28,7 +28,6 @@ from .plan import Point
 from .store import RESULTS_FILE, point_dir, read_finished
 from .theory import Theory, linear_theory
 
-
 Column = tuple[str, pa.DataType | None, str | None]
 """A results column: its name, type (None: inferred from the values) and unit."""
 

@@ -49,7 +49,12 @@ def draw_chart(rows: list[dict[str, Any]], checks: dict[str, Check], path: Path)
     return save(figure, path)
 
 
-_STYLES = {"ppe tolerance": ("s", "-"), "gamma": ("^", "--"), "Courant number": ("D", ":"), "fixed time step": ("v", "-.")}
+_STYLES = {
+    "ppe tolerance": ("s", "-"),
+    "gamma": ("^", "--"),
+    "Courant number": ("D", ":"),
+    "fixed time step": ("v", "-."),
+}
 """Marker and line style of each knob's curve."""
 
 

@@ -42,16 +42,20 @@ def scene(spacing_m: float) -> dict:
     }
 
 
-def front_errors(t_s: np.ndarray, front_m: np.ndarray, column_m: float, g: float = GRAVITY_M_S2) -> dict[str, np.ndarray]:
+def front_errors(
+    t_s: np.ndarray, front_m: np.ndarray, column_m: float, g: float = GRAVITY_M_S2
+) -> dict[str, np.ndarray]:
     """T, Z and the relative error of Z against Martin & Moyce (interpolated in T) over WINDOW_T."""
     T = t_s * math.sqrt(2 * g / column_m)
     Z = front_m / column_m
-    inside = (T >= WINDOW_T[0]) & (T <= WINDOW_T[1])
+    inside = (WINDOW_T[0] <= T) & (WINDOW_T[1] >= T)
     expected = np.interp(T[inside], MARTIN_MOYCE_T, MARTIN_MOYCE_Z)
     return {"T": T[inside], "Z": Z[inside], "expected": expected, "error": Z[inside] / expected - 1}
 
 
-def arrival_lags(t_s: np.ndarray, front_m: np.ndarray, column_m: float, g: float = GRAVITY_M_S2) -> dict[str, np.ndarray]:
+def arrival_lags(
+    t_s: np.ndarray, front_m: np.ndarray, column_m: float, g: float = GRAVITY_M_S2
+) -> dict[str, np.ndarray]:
     """For each of Martin & Moyce's lines Z_k the front reached: T_k minus the T at which it first got there.
 
     Martin & Moyce read the time at which the front crossed fixed lines a quarter inch apart (their
@@ -131,7 +135,10 @@ def lag_notes(series: list[dict[str, Any]]) -> list[str]:
         "",
         "| resolution | " + " | ".join(f"Z = {k}" for k in z) + " |",
         "|---" * (len(z) + 1) + "|",
-        *(f"| {name} | " + " | ".join(f"{lags[k]:+.2f}" if k in lags else "-" for k in z) + " |" for name, lags in measured),
+        *(
+            f"| {name} | " + " | ".join(f"{lags[k]:+.2f}" if k in lags else "-" for k in z) + " |"
+            for name, lags in measured
+        ),
     ]
 
 

@@ -130,8 +130,12 @@ class TwoLayerStack:
         INTERNAL_AMPLITUDE of that layer in the internal mode's shape."""
         thinner = min(self.lower_m, self.upper_m)
         layers = [("heavy", self.lower_m), ("water", self.upper_m)]
-        flat = layers_scene("internal decay, another stack", self.length_m, layers, "water/heavy", thinner / per_layer, end_s)
-        flat["fluids"] = {"heavy": {"density_kg_m3": self.density_kg_m3, "viscosity_pa_s": 1.0e-3, "surface_tension_n_m": 0.03}}
+        flat = layers_scene(
+            "internal decay, another stack", self.length_m, layers, "water/heavy", thinner / per_layer, end_s
+        )
+        flat["fluids"] = {
+            "heavy": {"density_kg_m3": self.density_kg_m3, "viscosity_pa_s": 1.0e-3, "surface_tension_n_m": 0.03}
+        }
         return excited(flat, 1, INTERNAL_AMPLITUDE * thinner)
 
 
@@ -210,7 +214,10 @@ def _damping_record_s() -> float:
 
 def damping_runs(quick: bool) -> list[Run]:
     end = _damping_record_s()
-    return [Run("internal_damping", INTERNAL_LAYER_M / n, f"{n}/layer", end) for n in ((8,) if quick else tuple(DAMPING_LIMITS))]
+    return [
+        Run("internal_damping", INTERNAL_LAYER_M / n, f"{n}/layer", end)
+        for n in ((8,) if quick else tuple(DAMPING_LIMITS))
+    ]
 
 
 def damping_notes(series: list[dict[str, Any]]) -> list[str]:
@@ -221,8 +228,12 @@ def damping_notes(series: list[dict[str, Any]]) -> list[str]:
         if r.get("damping_ratio") is None or laminar is None:
             continue
         limit = DAMPING_LIMITS.get(round(INTERNAL_LAYER_M / r["spacing_m"]))
-        verdict = "" if limit is None else f", limit {limit:g}: {'within' if r['damping_ratio'] <= limit else 'outside'}"
-        cells.append(f"{r['resolution']} {r['damping_ratio']:.4f} ({r['damping_ratio'] / laminar:.1f} times laminar{verdict})")
+        verdict = (
+            "" if limit is None else f", limit {limit:g}: {'within' if r['damping_ratio'] <= limit else 'outside'}"
+        )
+        cells.append(
+            f"{r['resolution']} {r['damping_ratio']:.4f} ({r['damping_ratio'] / laminar:.1f} times laminar{verdict})"
+        )
     if not cells:
         return []
     return [f"Damping ratio of each run (the laminar one {laminar:.4f}): " + "; ".join(cells) + "."]
@@ -231,7 +242,10 @@ def damping_notes(series: list[dict[str, Any]]) -> list[str]:
 def halving_runs(quick: bool) -> list[Run]:
     spacing, end = INTERNAL_LAYER_M / 8, _damping_record_s()
     fixed = lambda dt: ("solver.time_step.rule=fixed", f"solver.time_step.dt_s={dt:g}")  # noqa: E731
-    return [Run("internal_step_halving", spacing, f"8/layer, dt {dt * 1e3:g} ms", end, overrides=fixed(dt)) for dt in HALVED_STEPS_S]
+    return [
+        Run("internal_step_halving", spacing, f"8/layer, dt {dt * 1e3:g} ms", end, overrides=fixed(dt))
+        for dt in HALVED_STEPS_S
+    ]
 
 
 def halving_notes(series: list[dict[str, Any]]) -> list[str]:

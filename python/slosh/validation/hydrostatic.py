@@ -11,6 +11,7 @@ The mean over the second half of the run is compared: the start-up settling is o
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 from typing import Any
 
@@ -50,7 +51,7 @@ def stack_scene(
     probes = [{"name": "P_bottom", "kind": "pressure", "x_m": LENGTH_M / 2, "y_m": 2 * spacing_m}]
     probes += [
         {"name": f"P_{upper}/{lower}", "kind": "pressure", "x_m": LENGTH_M / 2, "y_m": LAYER_M * (k + 1)}
-        for k, (lower, upper) in enumerate(zip(fluids, fluids[1:], strict=False))
+        for k, (lower, upper) in enumerate(itertools.pairwise(fluids))
     ]
     return {
         "name": "hydrostatic layers",

@@ -10,8 +10,8 @@ from pathlib import Path
 from typing import Any
 
 from .chart import has_settings, knob_order, knob_value
-from .knobs import KNOBS
 from .density_ratio import BREAK_ERROR
+from .knobs import KNOBS
 from .results import reference, series
 from .spec import Check
 
@@ -62,7 +62,11 @@ def _scheme(scheme: dict[str, Any] | None) -> str:
     """What the default `physics.stabilisation` sets over the core's defaults, as a sentence."""
     if not scheme or not scheme["sets"]:
         return ""
-    return f" Over them the default `physics.stabilisation: {scheme['stabilisation']}` sets " + _defaults(scheme["sets"]) + "."
+    return (
+        f" Over them the default `physics.stabilisation: {scheme['stabilisation']}` sets "
+        + _defaults(scheme["sets"])
+        + "."
+    )
 
 
 def _defaults(params: dict[str, Any]) -> str:
@@ -179,7 +183,8 @@ def _density_limit(rows: list[Row]) -> list[str]:
              f"hydrostatic bottom pressure off by more than {BREAK_ERROR:.0%}):", "",
              "| density ratio | density smoothing | error | wall, s | status |", "|---|---|---|---|---|"]  # fmt: skip
     sweep = sorted(
-        (r for r in rows if r["sweep"] == "density_ratio"), key=lambda r: (bool(r.get("density_smoothing")), r["density_ratio"])
+        (r for r in rows if r["sweep"] == "density_ratio"),
+        key=lambda r: (bool(r.get("density_smoothing")), r["density_ratio"]),
     )
     for r in sweep:
         smoothing = "on" if r.get("density_smoothing") else "off"
@@ -217,7 +222,9 @@ def _time_step_limits(rows: list[Row], checks: dict[str, Check]) -> list[str]:
                 runs.sort(key=lambda r: knob_order(r, "time_step"))
                 stable = [knob_value(r, "time_step") for r in runs if r["status"] != "diverged"]
                 unstable = [knob_value(r, "time_step") for r in runs if r["status"] == "diverged"]
-                parts.append(f"{rule}: stable at {', '.join(stable) or 'none'}; diverged at {', '.join(unstable) or 'none'}")
+                parts.append(
+                    f"{rule}: stable at {', '.join(stable) or 'none'}; diverged at {', '.join(unstable) or 'none'}"
+                )
         mean_dt = [f"{r['end_s'] / r['steps'] * 1e3:.2g} ms" for r in default if r.get("steps")]
         default = f" (the default rule's mean step: {mean_dt[0]})" if mean_dt else ""
         lines.append(f"- {check.title}, {swept[0]['resolution']}{default}: " + "; ".join(parts) + ".")
