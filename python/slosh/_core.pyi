@@ -4,12 +4,26 @@ All quantities are SI: metres, seconds, kilograms, pascals. Positions are in the
 tank-fixed frame, x along the tank, y up along the tank's vertical.
 """
 
-from typing import Any, TypedDict
+from typing import Any, Self, TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
 
 from .errors import SloshError as SloshError
+
+__all__ = [
+    "DUMMY_WALL",
+    "FLUID",
+    "WALL",
+    "DivergedError",
+    "InputError",
+    "Simulation",
+    "SloshError",
+    "__version__",
+    "build_tank",
+    "default_params",
+    "tank_kinematics_history",
+]
 
 __version__: str
 
@@ -70,6 +84,7 @@ class AdvanceInfo(TypedDict):
     cg_iterations_max: int
     cg_residual_max: float  # largest final relative residual of the calls' solves
 
+@final
 class Simulation:
     """A 2-D semi-implicit MPS simulation (Wen, Zhao & Wan 2021, section 1).
 
@@ -84,8 +99,8 @@ class Simulation:
     domain_m : (x_min, x_max, y_min, y_max); a fluid particle outside it stops the run
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         position: npt.NDArray[np.float64],
         velocity: npt.NDArray[np.float64],
         kind: npt.NDArray[np.uint8],
@@ -94,7 +109,7 @@ class Simulation:
         spacing_m: float,
         params: dict[str, Any],
         domain_m: tuple[float, float, float, float],
-    ) -> None: ...
+    ) -> Self: ...
     def advance(self, steps: int | None = None, until_s: float | None = None) -> AdvanceInfo:
         """Advance by `steps` steps, or until simulated time `until_s` (the last
         step is shortened to land on it). Releases the GIL. Raises DivergedError."""
@@ -181,8 +196,7 @@ def tank_kinematics_history(
 def default_params() -> dict[str, Any]:
     """Every model parameter with its default value (keys and units in their names).
 
-    The multiphase keys, which the front-end passes only when this dict has them:
-    `density_smoothing` (bool, eq. 14); `viscosity_mean` ("harmonic" | "arithmetic",
+    The multiphase keys: `density_smoothing` (bool, eq. 14); `viscosity_mean` ("harmonic" | "arithmetic",
     eqs. 15-16); `collision` (bool), `collision_distance`, `collision_epsilon` (eqs. 23-24,
     each particle's own density); `surface_tension` (bool, eqs. 17-22),
     `surface_tension_radius` (r_s of eq. 20, ratio of the spacing),

@@ -64,7 +64,10 @@ pub(crate) fn kinematics_values(k: &Kinematics) -> [f64; 9] {
 
 /// The tank's kinematics at the times `t_s` for `Simulation.set_motion`'s arguments (see `_core.pyi`).
 #[pyfunction]
-#[pyo3(signature = (t_s, harmonics, center_m=(0.0, 0.0), ramp_s=0.0, table=None))]
+#[pyo3(
+    signature = (t_s, harmonics, center_m=(0.0, 0.0), ramp_s=0.0, table=None),
+    text_signature = "(t_s, harmonics, center_m=(0.0, 0.0), ramp_s=0.0, table=None)"
+)]
 pub(crate) fn tank_kinematics_history<'py>(
     py: Python<'py>,
     t_s: PyReadonlyArray1<'py, f64>,

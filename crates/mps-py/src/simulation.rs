@@ -123,7 +123,10 @@ impl Simulation {
     }
 
     /// The tank's motion (see `_core.pyi`); no components and no table for a tank at rest.
-    #[pyo3(signature = (harmonics, center_m=(0.0, 0.0), ramp_s=0.0, table=None))]
+    #[pyo3(
+        signature = (harmonics, center_m=(0.0, 0.0), ramp_s=0.0, table=None),
+        text_signature = "($self, harmonics, center_m=(0.0, 0.0), ramp_s=0.0, table=None)"
+    )]
     fn set_motion(
         &mut self,
         harmonics: Vec<(String, f64, f64, f64)>,
