@@ -24,11 +24,13 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 from matplotlib import colormaps
-from slosh import interface_modes, load_case, modes, run, signals, transient
+from slosh import load_case, run
+from slosh.analysis import signals
 from slosh.case import Case
-from slosh.motion import ramp_duration
 from slosh.plot.canvas import new_figure, save
-from slosh.rundir import RunDir, open_run
+from slosh.run.rundir import RunDir, open_run
+from slosh.scene.motion import ramp_duration
+from slosh.theory import interface_modes, modes, transient
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ROOT / "cases"
@@ -677,7 +679,7 @@ What differs from the paper, and why:
 - **Geometry.** The tank length, layer depths and roll centre are not in the paper; the case files
   give the values assumed and why (docs/theory.md section 1). The baffle is two spacings thick.
 - **Data.** The experiments' and the IVOF series could not be retrieved, so where the paper compares
-  with them we compare with linear theory from rest (`slosh.transient`, the modes of `slosh modes`
+  with them we compare with linear theory from rest (`slosh.theory.transient`, the modes of `slosh modes`
   with the same ramp), inviscid and with damping ratio {THEORY_DAMPING}.
 - **Durations.** Cases 1 and 2 and the violent case run 90 s as in the paper; the baffle study
   60 s (the paper does not give its duration).

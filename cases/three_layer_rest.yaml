@@ -1,7 +1,7 @@
 # Three stratified liquids at rest: the hydrostatic check of the multiphase pressure solve.
 #
 # Densities 1300 / 1000 / 780 kg/m^3 bottom to top (dichloromethane, water, cyclohexane), the
-# seed paper's three-layer stack (Wen, Zhao & Wan 2021; values in slosh/fluids.py), scaled down
+# seed paper's three-layer stack (Wen, Zhao & Wan 2021; values in slosh/case/fluids.py), scaled down
 # to 0.05 m per layer in a 0.2 m x 0.2 m tank so that it runs in about a minute at spacing
 # 0.005 m (10 particles over each layer, 40 across the tank).
 # Theory: gauge pressure p(y) = sum over the layers above y of rho_i g h_i, with g = 9.81 m/s^2:

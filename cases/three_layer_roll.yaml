@@ -3,7 +3,7 @@
 #
 # From the seed paper:
 #   fluids, bottom to top: dichloromethane 1300 kg/m^3, water 1000, cyclohexane 780 (Table 2;
-#     viscosities read as Pa s, the table's m^2/s heading is a typo; slosh/fluids.py);
+#     viscosities read as Pa s, the table's m^2/s heading is a typo; slosh/case/fluids.py);
 #   excitation: roll 1 deg at 1.83 rad/s (the figure captions; the text swaps cases 1 and 2),
 #     close to the first internal mode of the middle layer;
 #   elevations of the free surface (FS) and of the cyclohexane/water (CW) and

@@ -5,7 +5,7 @@
 # probes at the middle and at the left and right walls, pressure probes on the right wall;
 # excitation "roll with an amplitude of 0.01 m at 7.57 rad/s", read as a sway of 0.01 m since
 # the amplitude is a length (docs/theory.md section 1.4).
-# Fluid properties (slosh/fluids.py): the seed's diesel viscosity 4.5e-2 Pa s is about 10x a
+# Fluid properties (slosh/case/fluids.py): the seed's diesel viscosity 4.5e-2 Pa s is about 10x a
 # real diesel, so 4.5e-3 Pa s is assumed; its surface tension is a handbook value.
 # ASSUMED (not in the paper; docs/theory.md section 1.1): tank length 0.57 m (Lin's
 # sloshing tank; first barotropic mode 5.989 rad/s, so 7.57 rad/s forces off resonance and

@@ -12,8 +12,8 @@ looser steady tolerance than the default 0.05.
 import sys
 from pathlib import Path
 
-from slosh.analysis import analyze_run
-from slosh.signals import STEADY_TOLERANCE
+from slosh.analysis.analyze import analyze_run
+from slosh.analysis.signals import STEADY_TOLERANCE
 
 run_dir = Path(sys.argv[1])
 tolerance = float(sys.argv[2]) if len(sys.argv) > 2 else STEADY_TOLERANCE

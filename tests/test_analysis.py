@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import SWAYING_STEADY_TOLERANCE, run_slosh
-from slosh.analysis import ANALYSIS_FILE, analyze_run, excitation_of
-from slosh.output import ProbeLog, write_run_json
-from slosh.probes import ProbeColumn
-from slosh.signals import STEADY_TOLERANCE
+from slosh.analysis.analyze import ANALYSIS_FILE, analyze_run, excitation_of
+from slosh.analysis.signals import STEADY_TOLERANCE
+from slosh.run.output import ProbeLog, write_run_json
+from slosh.run.probes import ProbeColumn
 
 DT = 0.01  # s, the default probe interval
 RNG = np.random.default_rng(5)
@@ -181,7 +181,7 @@ def test_analyze_a_real_run_through_the_command(swaying_run):
 def test_damped_fit_recovers_a_short_heavily_damped_decay(zeta):
     # 0.015: a first search that lands on sigma = 0 must still refine sigma (it read
     # 0.0104 for 0.015 when the refined grid's step was taken from the grid clipped at zero).
-    from slosh.signals import damped_fit
+    from slosh.analysis.signals import damped_fit
 
     omega_n = 8.8
     omega_d, sigma = omega_n * math.sqrt(1 - zeta**2), zeta * omega_n

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from conftest import MINIMAL_CASE, run_slosh
 from slosh import CaseError, load_case
-from slosh.fluids import BUILTIN_FLUIDS
+from slosh.case.fluids import BUILTIN_FLUIDS
 
 FULL_CASE = """\
 name: three-layer roll

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 from conftest import REPO, SWAYING_STEADY_TOLERANCE
 from PIL import Image
-from slosh.analysis import analyze_run
+from slosh.analysis.analyze import analyze_run
 
 EXAMPLES = REPO / "examples"
 

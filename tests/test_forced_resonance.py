@@ -1,8 +1,8 @@
 """Forced resonance of the internal wave (issue 16): the internal decay's two layers of `slosh
 validate` (water over dichloromethane, 8 per layer) swayed by a motion table for three periods at
 their internal frequency, under a sin^2 envelope, then left to ring. Linear theory from rest
-(`slosh.transient`: the modal convolution of the table's acceleration, as the core applies it,
-every mode at the internal mode's laminar damping ratio from `slosh.mode_damping`) gives the ringing
+(`slosh.theory.transient`: the modal convolution of the table's acceleration, as the core applies it,
+every mode at the internal mode's laminar damping ratio from `slosh.theory.damping`) gives the ringing
 amplitude; the run must reach it within 15%, and a scheme that over-damps the wave does not."""
 
 from __future__ import annotations
@@ -11,10 +11,11 @@ import math
 
 import numpy as np
 import pytest
-from slosh import run, transient
-from slosh.mode_damping import laminar_damping_ratio
-from slosh.modes import stack
-from slosh.signals import harmonic_fit
+from slosh import run
+from slosh.analysis.signals import harmonic_fit
+from slosh.theory import transient
+from slosh.theory.damping import laminar_damping_ratio
+from slosh.theory.modes import stack
 from slosh.validation import free_decay as decay
 from slosh.validation.spec import Run, build_case, probe_log
 

@@ -1,11 +1,11 @@
 """Interface profiles across the tank, their cosine modes and the overturned-liquid measure
-(slosh.interface_modes) on particle lattices whose answer is known."""
+(slosh.theory.interface_modes) on particle lattices whose answer is known."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from slosh import interface_modes
+from slosh.theory import interface_modes
 
 L, SPACING = 1.0, 0.005
 COLUMNS = 40

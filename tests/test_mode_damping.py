@@ -1,4 +1,4 @@
-"""The laminar damping of linear modes (slosh.mode_damping) against the closed form and docs/theory.md 2.9."""
+"""The laminar damping of linear modes (slosh.theory.damping) against the closed form and docs/theory.md 2.9."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import math
 
 import numpy as np
 import pytest
-from slosh.fluids import BUILTIN_FLUIDS
-from slosh.mode_damping import laminar_damping_ratio
-from slosh.modes import Stack, natural_modes, steady_elevation
+from slosh.case.fluids import BUILTIN_FLUIDS
+from slosh.theory.damping import laminar_damping_ratio
+from slosh.theory.modes import Stack, natural_modes, steady_elevation
 from slosh.validation import free_decay
 
 G = 9.81

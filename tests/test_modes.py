@@ -1,4 +1,4 @@
-"""Linear modes of stacked layers (slosh.modes) against closed forms and docs/theory.md 2.9."""
+"""Linear modes of stacked layers (slosh.theory.modes) against closed forms and docs/theory.md 2.9."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 from conftest import CASES, REPO, run_slosh
-from slosh.modes import Stack, natural_modes, steady_elevation
+from slosh.theory.modes import Stack, natural_modes, steady_elevation
 
 G = 9.81
 

@@ -13,9 +13,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 from slosh import _core, load_case
 from slosh.case import ElevationProbe
-from slosh.diagnostics import layer_bands, wrong_side
 from slosh.kinds import FLUID
-from slosh.probes import ProbeSet, interface_height, interface_heights
+from slosh.run.diagnostics import layer_bands, wrong_side
+from slosh.run.probes import ProbeSet, interface_height, interface_heights
 from slosh.scene import build_scene, core_params
 
 # The installed core's parameters and defaults.

@@ -6,8 +6,8 @@ import json
 
 import numpy as np
 import pyarrow.parquet as pq
-from slosh.output import ProbeLog, prepare_output, write_run_json, write_snapshot
-from slosh.probes import ProbeColumn
+from slosh.run.output import ProbeLog, prepare_output, write_run_json, write_snapshot
+from slosh.run.probes import ProbeColumn
 
 COLUMNS = [ProbeColumn("FS", "m", {"kind": "elevation"}), ProbeColumn("P", "Pa", {"kind": "pressure"})]
 

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from slosh.case.overrides import apply_overrides
 from slosh.errors import CaseError
-from slosh.overrides import apply_overrides
 
 DATA = {"layers": [{"fluid": "water", "depth_m": 0.1}], "time": {"end_s": 1.0}}
 

@@ -110,7 +110,7 @@ def test_three_layer_rest_interfaces_stay_put(three_layer_rest):
 
 
 def test_three_layer_rest_phases_do_not_mix(three_layer_rest):
-    from slosh.diagnostics import layer_bands, wrong_side
+    from slosh.run.diagnostics import layer_bands, wrong_side
 
     case, record, _, snapshots = three_layer_rest
     phases = record["phases"]

@@ -1,4 +1,4 @@
-"""The pre-run report of `slosh run`: the numbers of `slosh.modes`, hand-computed Bond and Atwood
+"""The pre-run report of `slosh run`: the numbers of `slosh.theory.modes`, hand-computed Bond and Atwood
 numbers and particle counts, printed before stepping and kept in run.json under `pre_run`."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import math
 import pytest
 from conftest import MINIMAL_CASE, run_slosh
 from slosh.case import load_case
-from slosh.modes import natural_modes, stack
+from slosh.theory.modes import natural_modes, stack
 
 G = 9.81
 L, SPACING = 0.2, 0.01

@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from slosh.case import ElevationProbe, FrontProbe, PressureProbe
 from slosh.kinds import DUMMY_WALL, FLUID, WALL
-from slosh.probes import ProbeSet, front_position, probe_pressure, surface_height
+from slosh.run.probes import ProbeSet, front_position, probe_pressure, surface_height
 
 RHO, G = 1000.0, 9.81
 

@@ -14,7 +14,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 from conftest import MINIMAL_CASE, run_slosh
-from slosh.checkpoint import read_checkpoint
+from slosh.run.checkpoint import read_checkpoint
 
 # FS_slow samples at its own interval: its column is null between its times, and must resume so.
 LONG_CASE = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 4.0, snapshot_interval_s: 0.2}") + (

@@ -6,8 +6,8 @@ from __future__ import annotations
 import pytest
 from conftest import MINIMAL_CASE
 from slosh import load_case
-from slosh.diagnostics import accumulate_solves
-from slosh.runner import _advance_all
+from slosh.run.diagnostics import accumulate_solves
+from slosh.run.runner import _advance_all
 
 
 class SteppingClock:

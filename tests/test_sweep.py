@@ -19,7 +19,7 @@ import pyarrow.parquet as pq
 import pytest
 from conftest import run_slosh
 from PIL import Image
-from slosh.analysis import analyze_run
+from slosh.analysis.analyze import analyze_run
 from slosh.sweep.cluster import available_cores
 
 OMEGA = "motion.0.omega_rad_s"

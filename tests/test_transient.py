@@ -1,4 +1,4 @@
-"""The linear transient from rest (slosh.transient) against the steady theory it must tend to, and
+"""The linear transient from rest (slosh.theory.transient) against the steady theory it must tend to, and
 the beat of a detuned resonance (docs/theory.md sections 2.4 and 2.6)."""
 
 from __future__ import annotations
@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from slosh import modes, transient
 from slosh.case import load_case
-from slosh.motion import ramp_duration
+from slosh.scene.motion import ramp_duration
+from slosh.theory import modes, transient
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
 

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from conftest import run_slosh
 from slosh import CaseError, _core, load_case
-from slosh.diagnostics import layer_bands, wrong_side
 from slosh.kinds import FLUID
-from slosh.probes import ProbeSet
+from slosh.run.diagnostics import layer_bands, wrong_side
+from slosh.run.probes import ProbeSet
 from slosh.scene import build_scene
 
 pytestmark = pytest.mark.slow

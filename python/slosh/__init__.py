@@ -13,7 +13,7 @@ from typing import Any
 from ._version import __version__
 from .case import Case, load_case
 from .errors import CaseError, OutputError, SloshError
-from .runner import RunResult, run
+from .run.runner import RunResult, run
 
 __all__ = [
     "Case", "CaseError", "DivergedError", "InputError", "OutputError", "RunResult", "Simulation", "SloshError",

@@ -10,8 +10,8 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from ..output import PLOTS_DIR
-from ..rundir import RunDir
+from ..run.output import PLOTS_DIR
+from ..run.rundir import RunDir
 from ..sweep.dataset import read_results
 from ..sweep.store import read_sweep
 from .histories import plot_histories

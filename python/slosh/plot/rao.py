@@ -2,7 +2,7 @@
 
 One panel per probe; in each, one family per combination of the varied keys other than the
 excitation frequency (for example one per excitation amplitude, the response being nonlinear):
-the simulated points over the linear-theory line of `slosh.modes`, the natural frequencies of
+the simulated points over the linear-theory line of `slosh.theory.modes`, the natural frequencies of
 the odd modes (the ones sway and roll excite) marked where they fall in the plotted range.
 """
 
@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
-from ..analysis import ANALYSED_KINDS, rao_amplitude
+from ..analysis.analyze import ANALYSED_KINDS, rao_amplitude
 from ..case import Case, ElevationProbe, PressureProbe
 from ..errors import OutputError
 from ..sweep.dataset import natural_column, probe_columns

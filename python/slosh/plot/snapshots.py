@@ -17,7 +17,7 @@ from matplotlib.lines import Line2D
 
 from ..errors import OutputError
 from ..kinds import FLUID
-from ..rundir import RunDir
+from ..run.rundir import RunDir
 from .canvas import new_figure, save
 
 WALL_GREY = "0.55"

@@ -1,5 +1,5 @@
 """results.parquet: one row per point of a sweep, its parameters, how it ended, the first-harmonic
-amplitude and phase of every probe (`slosh.analysis`) and the linear theory (`slosh.modes`).
+amplitude and phase of every probe (`slosh.analysis.analyze`) and the linear theory (`slosh.theory.modes`).
 
 Columns, in order (a field's `unit` metadata gives its unit; the file's `units` too):
     point_id, one column per varied key (named by the key), status (completed, diverged,
@@ -21,7 +21,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ..analysis import ANALYSED_KINDS
+from ..analysis.analyze import ANALYSED_KINDS
 from ..case import Case, ElevationProbe, PressureProbe
 from ..errors import OutputError
 from .plan import Point

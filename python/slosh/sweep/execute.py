@@ -6,8 +6,8 @@ from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..analysis.signals import STEADY_TOLERANCE
 from ..case import Case
-from ..signals import STEADY_TOLERANCE
 from .cluster import connect, run_points, threads_per_point
 from .dataset import results_table, write_results
 from .grid import Axis

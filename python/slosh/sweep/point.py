@@ -9,10 +9,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..analysis import analyze_run
+from ..analysis.analyze import analyze_run
 from ..case import Case
 from ..errors import SloshError
-from ..runner import run
+from ..run.runner import run
 from .store import mark_finished, read_finished
 
 FINAL_STATUSES = ("completed", "diverged")

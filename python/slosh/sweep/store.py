@@ -21,7 +21,7 @@ import yaml
 from .._version import __version__
 from ..case import Case, parse_case
 from ..errors import CaseError, OutputError
-from ..output import write_json
+from ..run.output import write_json
 from .grid import Axis, overrides
 
 SWEEP_FILE = "sweep.json"

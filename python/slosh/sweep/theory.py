@@ -1,8 +1,8 @@
-"""The linear theory of a sweep's point (`slosh.modes`): natural frequencies and the steady response
+"""The linear theory of a sweep's point (`slosh.theory.modes`): natural frequencies and the steady response
 of each layer-interface elevation probe to the excitation, per unit excitation amplitude.
 
-The excitation is the component that `slosh.analysis` measures the first harmonics against;
-its amplitude is counted in the unit of `slosh.analysis.rao_amplitude` (a roll's in degrees, a
+The excitation is the component that `slosh.analysis.analyze` measures the first harmonics against;
+its amplitude is counted in the unit of `slosh.analysis.analyze.rao_amplitude` (a roll's in degrees, a
 sway's in metres), and phases are the lead over the excitation's own phase in both.
 """
 
@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis import excitation_of, rao_amplitude
+from ..analysis.analyze import excitation_of, rao_amplitude
 from ..case import Case, Roll, Sway
 from ..errors import CaseError
-from ..modes import DEFAULT_DAMPING, natural_modes, probe_responses, stack
+from ..theory.modes import DEFAULT_DAMPING, natural_modes, probe_responses, stack
 
 THEORY_MODES = 5
 """Wave numbers n = 1..5 of the natural frequencies in the results, as `slosh modes` prints by default."""

@@ -11,7 +11,7 @@ pressure by more than BREAK_ERROR.
 
 from __future__ import annotations
 
-from ..fluids import BUILTIN_FLUIDS
+from ..case.fluids import BUILTIN_FLUIDS
 from . import hydrostatic
 from .spec import Check, Run
 

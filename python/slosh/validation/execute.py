@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import CaseError
-from ..runner import run as run_case
+from ..run.runner import run as run_case
 from .spec import Check, Measurement, MeasurementError, Run
 
 STATUSES = ("ok", "broken", "diverged", "unmeasured", "failed")

@@ -3,11 +3,11 @@
 of water over dichloromethane (the seed paper's lower interface).
 
 The layers start at rest with every interface displaced by a v_i cos(pi x / L), v the mode's
-shape from `slosh.modes`, so only that mode is excited (to within the lattice's staircase). The
+shape from `slosh.theory.modes`, so only that mode is excited (to within the lattice's staircase). The
 probe near the left wall reads the displaced interface; its decay gives the damped frequency
-omega_d and the damping ratio zeta by the logarithmic decrement (`slosh.signals.free_decay`),
+omega_d and the damping ratio zeta by the logarithmic decrement (`slosh.analysis.signals.free_decay`),
 so the undamped omega_n = omega_d / sqrt(1 - zeta^2) is what is compared with the inviscid
-theory; zeta is reported beside the mode's laminar damping ratio (`slosh.mode_damping`, docs/theory.md
+theory; zeta is reported beside the mode's laminar damping ratio (`slosh.theory.damping`, docs/theory.md
 2.7). When the oscillation dies too fast for a decrement, a least-squares damped cosine gives
 both, if it is an oscillation at all (FIT_MIN_R2, MAX_DAMPING, MIN_PERIODS).
 
@@ -24,10 +24,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..analysis.signals import damped_fit, free_decay
 from ..case import Case
-from ..mode_damping import laminar_damping_ratio
-from ..modes import Mode, stack, wave_modes
-from ..signals import damped_fit, free_decay
+from ..theory.damping import laminar_damping_ratio
+from ..theory.modes import Mode, stack, wave_modes
 from .results import detail
 from .spec import Check, Measurement, MeasurementError, Run, build_case, probe_log
 
@@ -302,7 +302,7 @@ INTERNAL_DAMPING = Check(
     "internal_damping",
     "Internal mode, damping",
     f"amplitude the water/dichloromethane mode n = 1 keeps over {DAMPING_PERIODS:g} periods, exp(-zeta omega t)",
-    "its laminar damping ratio (slosh.mode_damping)",
+    "its laminar damping ratio (slosh.theory.damping)",
     DAMPING_TOLERANCE,
     damping_runs,
     lambda run: internal_scene(run.spacing_m, run.end_s),

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from ..case import Case, gravity_or_default
-from ..rundir import open_run
+from ..run.rundir import open_run
 from .spec import Check, Measurement, Run, probe_log, worst
 
 LENGTH_M = 0.2

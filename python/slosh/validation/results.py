@@ -30,7 +30,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ..output import write_json
+from ..run.output import write_json
 
 RESULTS_STEM = "results"
 

@@ -13,7 +13,7 @@ import yaml
 
 from ..case import Case, parse_case
 from ..errors import OutputError, SloshError
-from ..rundir import open_run
+from ..run.rundir import open_run
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ One layer of water, depth 0.2 m, in a tank 0.5 m long, swayed by x = 0.01 sin(4.
 In closed form each odd mode n obeys zeta_n'' + omega_n^2 zeta_n = -e_n (omega_n^2 / g) x'',
 e_n = -4 L / (n pi)^2, omega_n^2 = g k_n tanh(k_n h), k_n = n pi / L, so the steady elevation at
 x is sum_n e_n omega_n^2 omega^2 A / (g (omega_n^2 - omega^2)) cos(k_n x) sin(omega t), which
-`slosh.modes.steady_elevation` sums for any stack. The motion is ramped over RAMP_PERIODS; the
+`slosh.theory.modes.steady_elevation` sums for any stack. The motion is ramped over RAMP_PERIODS; the
 sin(omega t) coefficient of a least-squares fit from half a second after the ramp is compared.
 The wall amplitude, 6.7 mm, is one spacing at 30 particles per depth; below that a particle probe
 does not resolve it and the reading scatters by tens of percent.
@@ -17,9 +17,9 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from ..analysis.signals import harmonic_fit
 from ..case import Case, Sway
-from ..modes import stack, steady_elevation
-from ..signals import harmonic_fit
+from ..theory.modes import stack, steady_elevation
 from .spec import Check, Measurement, Run, probe_log, worst
 
 LENGTH_M, DEPTH_M = 0.5, 0.2

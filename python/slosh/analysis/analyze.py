@@ -15,7 +15,7 @@ A in m, roll A in deg); with several, the one that forces the liquid most (see
 `excitation_of`). A probe's first harmonic is x = c + amplitude sin(omega t + phase + phase_rad):
 `phase_rad` in (-pi, pi] is the lead of the probe over the excitation's own phase, the
 convention of `slosh modes`. Front probes are not oscillations and are left out; there is no
-free decay under a harmonic excitation. How each number is measured is in `slosh.signals`.
+free decay under a harmonic excitation. How each number is measured is in `slosh.analysis.signals`.
 """
 
 from __future__ import annotations
@@ -29,10 +29,10 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
-from .case import Heave, Roll, Sway, gravity_or_default
-from .errors import OutputError
-from .output import PARTS_DIR, PROBES_FILE, RUN_FILE, write_json
-from .rundir import open_run
+from ..case import Heave, Roll, Sway, gravity_or_default
+from ..errors import OutputError
+from ..run.output import PARTS_DIR, PROBES_FILE, RUN_FILE, write_json
+from ..run.rundir import open_run
 from .signals import STEADY_TOLERANCE, dominant_frequencies, free_decay, steady_from, steady_harmonic
 
 ANALYSIS_FILE = "analysis.json"
@@ -47,7 +47,7 @@ def analyze_run(run_dir: Path, *, steady_tolerance: float = STEADY_TOLERANCE) ->
     """Analyse the probe log of the run in `run_dir` (finished or not) and write analysis.json.
 
     `steady_tolerance` is the relative scatter of the one-period first harmonics allowed in
-    the steady state (`slosh.signals.steady_from`); a coarse run's noisy probes may need more.
+    the steady state (`slosh.analysis.signals.steady_from`); a coarse run's noisy probes may need more.
 
     Raises OutputError when `run_dir` is not a run, has no probe samples or too few of them.
     """

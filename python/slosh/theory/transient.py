@@ -1,6 +1,6 @@
 """Linear response of the layers from rest to the case's ramped sway and roll: a time history.
 
-`slosh.modes` gives the steady response to one harmonic; a run starts from rest behind a ramp,
+`slosh.theory.modes` gives the steady response to one harmonic; a run starts from rest behind a ramp,
 and near an internal resonance its elevations beat for minutes before any steady state (the seed's
 roll case still grows at 90 s). This is the same linear theory (docs/theory.md sections 2.4
 and 2.6) in the time domain. For each odd mode n (k = n pi / L) and branch, with the
@@ -26,10 +26,10 @@ import math
 
 import numpy as np
 
-from .case import Case, Heave, Table
-from .errors import CaseError
+from ..case import Case, Heave, Table
+from ..errors import CaseError
+from ..scene.motion import motion_plan
 from .modes import Stack, eigen, stack, wall_series
-from .motion import motion_plan
 
 TRANSIENT_MODES = 31
 """Highest odd mode integrated: at the walls the series of the dynamic part converges like n^-3, so
@@ -54,7 +54,7 @@ class Forcing:
         """x_T'' (m/s^2), theta and theta'' (rad, rad/s^2) at the times t."""
         if self.plan is None:
             return {name: np.zeros_like(t) for name in ("sway_acc", "roll", "roll_acc")}
-        from . import _core
+        from .. import _core
 
         plan = self.plan
         times = np.ascontiguousarray(t, dtype=np.float64)

@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
-from .case import Case
-from .kinds import FLUID
+from ..case import Case
+from ..kinds import FLUID
 
 WRONG_SIDE_SPACINGS = 2.0
 """How far past its interface (in spacings) a particle must be to count as on the wrong side."""

@@ -13,7 +13,7 @@ from typing import Any
 
 import yaml
 
-from .errors import CaseError
+from ..errors import CaseError
 
 
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str], source: str) -> dict[str, Any]:

@@ -3,7 +3,7 @@
 Printed by `slosh run` before it steps and kept in run.json under `pre_run`:
 
 - per harmonic motion component, the linear mode of each branch nearest its resonance
-  (`slosh.modes`): sway and roll force the odd modes n = 1, 3, 5, ... at omega = omega_n;
+  (`slosh.theory.modes`): sway and roll force the odd modes n = 1, 3, 5, ... at omega = omega_n;
   heave forces no linear wave, and its principal parametric resonance is omega = 2 omega_n,
   any n. Modes are searched up to n = L / spacing (a wavelength of two spacings, the
   shortest wave the particles carry);
@@ -22,10 +22,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from .case import Case, Heave, Roll, Sway
-from .errors import CaseError
+from ..case import Case, Heave, Roll, Sway
+from ..errors import CaseError
+from ..scene import Scene, atwood_number, bond_number, interfaces
 from .modes import Mode, Stack, stack, wave_modes
-from .scene import Scene, atwood_number, bond_number, interfaces
 
 
 @dataclass(frozen=True)

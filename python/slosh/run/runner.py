@@ -15,13 +15,15 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ._version import __version__
-from .case import Case
+from .._version import __version__
+from ..case import Case
+from ..errors import CaseError
+from ..kinds import FLUID, KIND_NAMES
+from ..scene import Scene, build_scene
+from ..scene.motion import TANK_COLUMNS, motion_plan
+from ..theory.pre_run import pre_run_report, pre_run_text
 from .checkpoint import CHECKPOINT_FILE, Checkpoint, read_checkpoint, write_checkpoint
 from .diagnostics import HEALTH_MEANING, HEALTH_UNITS, accumulate_solves, health, health_names, layer_bands, wrong_side
-from .errors import CaseError
-from .kinds import FLUID, KIND_NAMES
-from .motion import TANK_COLUMNS, motion_plan
 from .output import (
     DIAGNOSTICS_STEM,
     FRAME,
@@ -33,10 +35,8 @@ from .output import (
     write_snapshot,
 )
 from .paraview import ParticleSeries
-from .pre_run import pre_run_report, pre_run_text
 from .probes import SAMPLING_METHOD, ProbeColumn, ProbeSet
 from .progress import Progress
-from .scene import Scene, build_scene
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,7 @@ def run(
     and `slosh._core.InputError` for input the core refuses; divergence and Ctrl-C end the
     run with everything written so far kept, and are reported in the result's status.
     """
-    from . import _core
+    from .. import _core
 
     out_dir = Path(out_dir)
     scene = build_scene(case, _core.default_params())

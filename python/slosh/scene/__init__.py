@@ -10,8 +10,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .case import STABILISER_RATES, Case
-from .fluids import FluidProperties, antonov_tension
+from ..case import STABILISER_RATES, Case
+from ..case.fluids import FluidProperties, antonov_tension
 
 # Case physics keys that map one to one onto core parameters of the same name.
 _PHYSICS_PARAMS = (

@@ -13,7 +13,7 @@ from typing import Any
 
 import pyarrow as pa
 
-from .errors import OutputError
+from ..errors import OutputError
 from .output import PARTS_DIR, PROBES_FILE, RUN_FILE, SNAPSHOTS_DIR, read_parquet
 
 

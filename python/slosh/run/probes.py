@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .case import ElevationProbe, FrontProbe, PressureProbe, Probe
-from .errors import UsageError
-from .kinds import FLUID, WALL
+from ..case import ElevationProbe, FrontProbe, PressureProbe, Probe
+from ..errors import UsageError
+from ..kinds import FLUID, WALL
 
 SURFACE_GAP_BINS = 2
 """Empty bins above a filled one that make it a surface: one missing particle is not a surface."""

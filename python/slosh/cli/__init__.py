@@ -16,11 +16,11 @@ from pathlib import Path
 
 import yaml
 
-from ._version import __version__
-from .case import Case, load_case, parse_case
-from .errors import CaseError, ClusterError, OutputError
-from .mode_damping import LAMINAR
-from .signals import STEADY_TOLERANCE
+from .._version import __version__
+from ..analysis.signals import STEADY_TOLERANCE
+from ..case import Case, load_case, parse_case
+from ..errors import CaseError, ClusterError, OutputError
+from ..theory.damping import LAMINAR
 
 EXIT_OK, EXIT_BROKEN, EXIT_INPUT, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -112,7 +112,7 @@ def _sweep_command(sweep: argparse.ArgumentParser) -> None:
 
 def _validate_command(commands: argparse._SubParsersAction) -> None:
     """`slosh validate`: the verification set against theory and data, with its wall times."""
-    from .validation.checks import CHECKS
+    from ..validation.checks import CHECKS
 
     help = "run the verification set: errors against theory and data, and wall times, charted"
     sub = commands.add_parser("validate", help=help, description=help)
@@ -248,11 +248,11 @@ def _slug(name: str) -> str:
 
 def _run(args: argparse.Namespace, case: Case) -> int:
     try:
-        from . import _core
+        from .. import _core
     except ImportError as e:
         print(f"error: the compiled solver slosh._core cannot be loaded ({e}); reinstall slosh", file=sys.stderr)
         return EXIT_BROKEN
-    from .runner import run
+    from ..run.runner import run
 
     resume = args.resume is not None
     out_dir = args.resume if resume else args.out if args.out is not None else Path("runs") / _slug(case.name)
@@ -279,26 +279,26 @@ def _run(args: argparse.Namespace, case: Case) -> int:
 
 def _output(args: argparse.Namespace) -> int:
     """`slosh plot`, `slosh vtk` and `slosh analyze`; the plotting and VTK libraries are imported only here."""
-    from .output import PLOTS_DIR
-    from .rundir import open_run
-    from .sweep.store import is_sweep
+    from ..run.output import PLOTS_DIR
+    from ..run.rundir import open_run
+    from ..sweep.store import is_sweep
 
     if args.command == "plot" and is_sweep(args.run_dir):
         return _plot_sweep(args)
     if args.command == "analyze":
-        from .analysis import analyze_run
-        from .analysis_report import print_analysis
+        from ..analysis.analyze import analyze_run
+        from ..analysis.report import print_analysis
 
         print_analysis(analyze_run(args.run_dir, steady_tolerance=args.steady_tolerance), args.json)
         return EXIT_OK
     run = open_run(args.run_dir)
     if args.command == "vtk":
-        from .paraview import convert_run
+        from ..run.paraview import convert_run
 
         series = convert_run(run)
         print(f"wrote {len(run.snapshots)} frames into {series.path}", file=sys.stderr)
         return EXIT_OK
-    from .plot import plot_run
+    from ..plot import plot_run
 
     written = plot_run(run, every=args.every, movie=args.movie)
     print(f"wrote {len(written)} files into {args.run_dir / PLOTS_DIR}", file=sys.stderr)
@@ -306,8 +306,8 @@ def _output(args: argparse.Namespace) -> int:
 
 
 def _plot_sweep(args: argparse.Namespace) -> int:
-    from .output import PLOTS_DIR
-    from .plot import plot_sweep
+    from ..plot import plot_sweep
+    from ..run.output import PLOTS_DIR
 
     if args.every != 1 or args.movie is not None:
         raise OutputError(f"{args.run_dir} is a sweep: --every and --movie are for the snapshots of a run")
@@ -318,8 +318,8 @@ def _plot_sweep(args: argparse.Namespace) -> int:
 
 def _sweep(args: argparse.Namespace, base: Case) -> int:
     """`slosh sweep`: 0 when every point completed, 3 when one diverged or failed (rerun to resume)."""
-    from .sweep.execute import run_sweep
-    from .sweep.grid import parse_vary
+    from ..sweep.execute import run_sweep
+    from ..sweep.grid import parse_vary
 
     axes = [parse_vary(text, base.source) for text in args.vary]
     out_dir = args.out if args.out is not None else Path("sweeps") / _slug(base.name)
@@ -333,7 +333,7 @@ def _sweep(args: argparse.Namespace, base: Case) -> int:
 
 
 def _validate(args: argparse.Namespace) -> int:
-    from .validation.suite import validate
+    from ..validation.suite import validate
 
     command = " ".join(["slosh", *sys.argv[1:]]) if sys.argv[1:2] == ["validate"] else "slosh validate"
     rows = validate(

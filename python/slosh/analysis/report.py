@@ -1,4 +1,4 @@
-"""`slosh analyze`: the report of `slosh.analysis`, as a table or JSON."""
+"""`slosh analyze`: the report of `slosh.analysis.analyze`, as a table or JSON."""
 
 from __future__ import annotations
 

@@ -28,8 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .case import GRAVITY_M_S2, Case, ElevationProbe, Roll, Sway, gravity_or_default
-from .errors import CaseError
+from ..case import GRAVITY_M_S2, Case, ElevationProbe, Roll, Sway, gravity_or_default
+from ..errors import CaseError
 
 SERIES_MODES = 101
 """Highest odd mode summed for the forced response (docs/theory.md 2.4: about 1e-5 relative)."""
@@ -142,7 +142,7 @@ def modes_of(s: Stack, n: int, omega2: np.ndarray, vectors: np.ndarray) -> list[
 
 
 Damping = float | Callable[[Mode], float]
-"""A modal damping ratio: one for every mode, or one per mode (e.g. `slosh.mode_damping`'s laminar ratio)."""
+"""A modal damping ratio: one for every mode, or one per mode (e.g. `slosh.theory.damping`'s laminar ratio)."""
 
 
 def natural_modes(s: Stack, modes: int) -> list[Mode]:

@@ -30,7 +30,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from .errors import CaseError
+from ..errors import CaseError
 from .fluids import BUILTIN_FLUIDS, FluidProperties
 from .motion_table import read_motion_table
 from .overrides import apply_overrides
@@ -234,7 +234,7 @@ class Roll(_Periodic):
 
 
 class Table(StrictModel):
-    """Tabulated motion from a CSV file (see `slosh.motion_table`), path relative to the case file."""
+    """Tabulated motion from a CSV file (see `slosh.case.motion_table`), path relative to the case file."""
 
     dof: Literal["table"]
     file: str

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .case import Case, Heave, Roll, Sway, Table
+from ..case import Case, Heave, Roll, Sway, Table
 
 TANK_COLUMNS = {
     "tank_x_m": ("m", "horizontal displacement of the roll centre (of the tank when it does not roll)"),

@@ -1,13 +1,13 @@
-"""`slosh modes`: the linear modes and forced response of `slosh.modes`, as tables or JSON."""
+"""`slosh modes`: the linear modes and forced response of `slosh.theory.modes`, as tables or JSON."""
 
 from __future__ import annotations
 
 import json
 from dataclasses import asdict
 
-from .case import Case
-from .mode_damping import LAMINAR, laminar_damping_ratio
-from .modes import DEFAULT_DAMPING, Mode, natural_modes, probe_responses, stack
+from ..case import Case
+from ..theory.damping import LAMINAR, laminar_damping_ratio
+from ..theory.modes import DEFAULT_DAMPING, Mode, natural_modes, probe_responses, stack
 
 
 def modes_report(case: Case, modes: int, damping: float | str | None) -> dict:

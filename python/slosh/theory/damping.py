@@ -1,6 +1,6 @@
 """The 2-D laminar damping of a linear sloshing mode, by the energy method of docs/theory.md 2.7.
 
-The inviscid mode of `slosh.modes` gives, in layer j (top first, depth h_j, local height s
+The inviscid mode of `slosh.theory.modes` gives, in layer j (top first, depth h_j, local height s
 from the layer's bottom), the potential phi_j = cos(k x) (A_j cosh k s + B_j sinh k s) / k,
 whose vertical velocity at the layer's top and bottom is that of the interfaces above and below
 (omega times their amplitudes). Viscosity then dissipates, per cycle on average and per unit
@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from .errors import UsageError
+from ..errors import UsageError
 from .modes import Mode, Stack
 
 LAMINAR = "laminar"

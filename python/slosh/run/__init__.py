@@ -1,0 +1,1 @@
+"""Running a case: the runner, its checkpoints, output folder, probes, diagnostics, progress and ParaView files."""
