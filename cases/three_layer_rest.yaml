@@ -8,10 +8,10 @@
 #   at the cyclohexane/water interface, y = 0.10 m:       780 * 9.81 * 0.05 =  382.59 Pa
 #   at the water/dichloromethane interface, y = 0.05 m:  382.59 + 1000 * 9.81 * 0.05 =  873.09 Pa
 #   near the bottom, y = 0.01 m (2 spacings up): 873.09 + 1300 * 9.81 * 0.04 = 1383.21 Pa
-# The probe points lie midway between lattice rows and columns, so their averaging disc
-# (radius 2 spacings) is symmetric; at an interface the disc averages across the kink of p(y),
-# which reads 0.6% (y = 0.05 m) and 1.0% (y = 0.10 m) above the interface value on the rest
-# lattice. The regression test averages the last second of 3 s (the start-up transient, the
+# The probe points lie midway between lattice rows and columns. A probe fits the pressures of
+# the phase at its point (radius 2 spacings) and so does not average across the kink of p(y)
+# at an interface (a plain average there reads 0.6% at y = 0.05 m and 1.0% at y = 0.10 m
+# above the interface value on the rest lattice). The regression test averages the last second of 3 s (the start-up transient, the
 # particles settling under gravity, decays in the first); the interfaces should stay within
 # one spacing of their rest heights and no particle should cross them.
 name: three-layer rest

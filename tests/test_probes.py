@@ -78,6 +78,41 @@ def test_pressure_of_a_hydrostatic_field_is_exact(y):
     assert probe_pressure(position, kind, pressure, 0.2, y, 2 * s) == pytest.approx(expected, rel=1e-12)
 
 
+@pytest.mark.parametrize("jitter", [0.0, 0.2])
+@pytest.mark.parametrize("interface_y", [0.1, 0.1025])
+def test_pressure_about_an_interface_follows_the_phase_at_the_probe(jitter, interface_y):
+    # A heavy layer (1300 kg/m^3) under water at rest: p(y) has a kink at the interface, which a
+    # weighted mean across it reads high by (1300 - 1000) g <|y - y_i|> / 2 (+1.0% at y_i here).
+    # The fit of the phase at the probe reads the field exactly at the interface and wherever the
+    # nearest particle is of the phase the point is in.
+    s, heavy, top = 0.01, 1300.0, 0.2
+    position = lattice(40, 20, s)
+    position += np.random.default_rng(3).uniform(-jitter, jitter, position.shape) * s
+    phase = (position[:, 1] < interface_y).astype(np.uint32)
+    kind = np.full(len(position), FLUID, dtype=np.uint8)
+
+    def exact(y):
+        return RHO * G * (top - np.maximum(y, interface_y)) + heavy * G * np.maximum(interface_y - y, 0.0)
+
+    pressure = exact(position[:, 1])
+    for y in (interface_y, interface_y - 0.012, interface_y + 0.012):
+        assert probe_pressure(position, kind, pressure, 0.2, y, 2 * s, phase) == pytest.approx(exact(y), rel=1e-12)
+
+
+def test_pressure_of_a_lone_row_is_its_weighted_mean():
+    # One row of fluid gives no gradient across it: the probe below it reads the row's weighted
+    # mean, not a fit extrapolated off the row.
+    s = 0.01
+    position = lattice(10, 1, s)
+    kind = np.full(len(position), FLUID, dtype=np.uint8)
+    pressure = 100.0 + 1000.0 * position[:, 0]
+    r = np.hypot(position[:, 0] - 0.052, position[:, 1])
+    w = np.where(r < 2 * s, 1 - r / (2 * s), 0.0)
+    assert probe_pressure(position, kind, pressure, 0.052, 0.0, 2 * s) == pytest.approx(
+        w @ pressure / w.sum(), rel=1e-12
+    )
+
+
 def test_pressure_uses_walls_but_not_dummy_walls_and_is_nan_far_away():
     s = 0.01
     position, kind, pressure = still_tank(40, 30, s)

@@ -51,9 +51,17 @@ INTERFACE_METHOD = (
     "every layer flat (an initial wave left out)."
 )
 PRESSURE_METHOD = (
-    "gauge pressure: average of fluid and wall particle pressures within radius_m of "
-    "(x_m, y_m), weighted by 1 - r / radius_m; NaN when no such particle"
+    "gauge pressure at (x_m, y_m): the weighted linear least-squares fit, evaluated at the point, "
+    "of the pressures of the wall particles and of the fluid particles of the phase at the point "
+    "(that of the nearest fluid particle) within radius_m of it, weighted by 1 - r / radius_m, so "
+    "that the kink of p(y) at an interface is not averaged across; where those particles do not "
+    "span two directions, the weighted mean of every fluid and wall particle within radius_m; NaN "
+    "when there is no such particle"
 )
+FIT_SPREAD = 0.05
+"""The linear fit is taken when the smaller principal spread (standard deviation) of its
+particles' weighted offsets is at least this fraction of the probe's radius; below it they lie
+near a line (one row) and give no gradient across it."""
 FRONT_METHOD = (
     "leading edge on the floor: largest x of fluid particles with y < 2 spacings that have another "
     "fluid particle within 1.5 spacings (a lone particle ahead is spray, not the surge), plus half "
@@ -149,15 +157,45 @@ def interface_height(
 
 
 def probe_pressure(
-    position: np.ndarray, kind: np.ndarray, pressure: np.ndarray, x_m: float, y_m: float, radius_m: float
+    position: np.ndarray,
+    kind: np.ndarray,
+    pressure: np.ndarray,
+    x_m: float,
+    y_m: float,
+    radius_m: float,
+    phase: np.ndarray | None = None,
 ) -> float:
-    """Weighted mean gauge pressure (Pa) of fluid and wall particles within `radius_m` of (x_m, y_m)."""
-    r = np.hypot(position[:, 0] - x_m, position[:, 1] - y_m)
-    near = ((kind == FLUID) | (kind == WALL)) & (r < radius_m)
-    if not near.any():
+    """Gauge pressure (Pa) at (x_m, y_m) from the fluid and wall particles within `radius_m`, see
+    PRESSURE_METHOD (every fluid particle of one phase where `phase` is None)."""
+    offset = (position - np.array([x_m, y_m])) / radius_m
+    r = np.hypot(offset[:, 0], offset[:, 1])
+    fluid, near = kind == FLUID, r < 1.0
+    near_fluid = fluid & near
+    if not (near & (fluid | (kind == WALL))).any():
         return math.nan
-    weight = 1.0 - r[near] / radius_m
-    return float(np.sum(weight * pressure[near]) / np.sum(weight))
+    fitted = near & (kind == WALL)
+    if near_fluid.any():
+        at_point = 0 if phase is None else phase[np.flatnonzero(near_fluid)[np.argmin(r[near_fluid])]]
+        fitted |= near_fluid & (True if phase is None else phase == at_point)
+    weight = 1.0 - r
+    fit = _linear_fit_at_origin(weight[fitted], offset[fitted], pressure[fitted])
+    if fit is not None:
+        return fit
+    every = near & (fluid | (kind == WALL))
+    return float(weight[every] @ pressure[every] / weight[every].sum())
+
+
+def _linear_fit_at_origin(weight: np.ndarray, offset: np.ndarray, value: np.ndarray) -> float | None:
+    """Value at offset 0 of the weighted linear least-squares fit of `value` over `offset` (in
+    radii); None where the offsets span less than FIT_SPREAD across."""
+    w = weight / weight.sum()
+    centre = w @ offset
+    spread = (offset - centre).T @ ((offset - centre) * w[:, None])
+    if np.linalg.eigvalsh(spread)[0] < FIT_SPREAD**2:
+        return None
+    mean = float(w @ value)
+    gradient = np.linalg.solve(spread, (offset - centre).T @ (w * (value - mean)))
+    return mean - float(gradient @ centre)
 
 
 def front_position(position: np.ndarray, kind: np.ndarray, spacing_m: float) -> float:
@@ -269,7 +307,7 @@ class ProbeSet:
             elif isinstance(probe, ElevationProbe):
                 values.append(self._elevation(probe, pair, position, kind, phase, near_m=rest) - rest)
             elif isinstance(probe, PressureProbe):
-                values.append(probe_pressure(position, kind, pressure, probe.x_m, probe.y_m, self.radius(probe)))
+                values.append(probe_pressure(position, kind, pressure, probe.x_m, probe.y_m, self.radius(probe), phase))
             elif isinstance(probe, FrontProbe):
                 values.append(front_position(position, kind, self._spacing))
         return values

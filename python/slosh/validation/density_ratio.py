@@ -2,9 +2,8 @@
 density ratios, with the density smoothing of eq. (14) off and on.
 
 The scene and the measurement are those of the hydrostatic check (`hydrostatic.stack_scene`,
-`hydrostatic.measure`) with two layers, read at the bottom probe only: the interface probe's
-averaging disc straddles the kink of p(y), whose slopes differ by the density ratio, so what it
-reads there is the probe's bias as much as the solver's. A ratio breaks the method when its run
+`hydrostatic.measure`) with two layers, read at the bottom probe only, the requirement of the
+multiphase issue. A ratio breaks the method when its run
 diverges, mixes its phases (`hydrostatic.MIXED_FRACTION`) or misses the hydrostatic bottom
 pressure by more than BREAK_ERROR.
 """

@@ -3,9 +3,10 @@ against p(y) = sum over the layers above y of rho_i g h_i (docs/theory.md 3.2).
 
 The stack of `cases/three_layer_rest.yaml`: dichloromethane, water and cyclohexane
 (1300 / 1000 / 780 kg/m^3), 0.05 m each, in a 0.2 m x 0.2 m tank. The probes sit midway
-between lattice rows and columns at every spacing that divides the layer depth, so their
-averaging discs are symmetric; at an interface the disc averages across the kink of p(y),
-which reads 0.6% (water/dichloromethane) and 1.0% (cyclohexane/water) high on the rest lattice.
+between lattice rows and columns at every spacing that divides the layer depth. A probe fits
+the phase at its point (`slosh.run.probes.PRESSURE_METHOD`), so at an interface it does not
+average across the kink of p(y); a plain average over its disc reads 1.2 / 2.0% high
+(water/dichloromethane, cyclohexane/water) on the rest lattice at 5 per layer, 0.6 / 1.0% at 10.
 The mean over the second half of the run is compared: the start-up settling is over by then.
 """
 
