@@ -3,11 +3,12 @@
 (`density_relaxation_time_s`) instead of gamma's share per step, particle shifting and the free
 surface's velocity smoothing set per second (`particle_shifting_rate_per_s`,
 `velocity_smoothing_rate_per_s`), the contact repulsion without the confining head and the pair
-PPE, the projection at the step's start, no density smoothing, the relaxation's error read
+PPE, the projection at the step's start, the surface head added after a p = 0 solve, no density
+smoothing, the relaxation's error read
 with a smooth kernel and the lattice-scale divergence error projected per unit time on steps
 shorter than the lattice's response time (`divergence_relaxation_time_s`), a free internal wave
-keeps its frequency and most of its energy, and the step can follow the flow; its damping still
-rises as the step shrinks, less than before (xfail below)."""
+keeps its frequency and most of its energy, its damping does not follow the step, and the step
+can follow the flow."""
 
 from __future__ import annotations
 
@@ -61,14 +62,13 @@ def test_halving_the_step_keeps_the_internal_frequency(decays):
     assert shift < FREQUENCY_SPREAD, f"omega {fine.measured:.4f} at 1.25 ms, {coarse.measured:.4f} at 2.5 ms"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the internal wave's damping still rises as the step shrinks: three realisations read 0.009-0.016 at 1.25 ms against 0.002-0.005 at 2.5 ms; the surface particles' XSPH with the surface head feeds the waves on short steps, and one run scatters by about half its damping (docs/stabilisation.md)",
-)
 def test_halving_the_step_keeps_the_internal_damping(decays):
-    # The issue's dt independence. With the scheme's earlier settings (the predicted positions,
-    # density smoothing on) the two read 0.040 and 0.041, alike because the lattice's noise damped
-    # both; the per-step scheme on the same fixed steps read 0.20 and 0.090.
+    # The issue's dt independence. Measured with the uniform surface head (one thread): see the
+    # figures in docs/stabilisation.md, "The surface head after the solve". With the head in the
+    # Dirichlet set instead, three realisations read 0.009-0.016 at 1.25 ms against 0.002-0.005
+    # at 2.5 ms: the uneven set fed the waves on short steps. With the scheme's earlier settings
+    # (the predicted positions, density smoothing on) the two read 0.040 and 0.041, alike because
+    # the lattice's noise damped both; the per-step scheme on the same fixed steps read 0.20 and 0.090.
     fine, coarse = decays[0.00125], decays[0.0025]
     spread = abs(fine.damping_ratio / coarse.damping_ratio - 1)
     assert spread < DAMPING_SPREAD, f"zeta {fine.damping_ratio:.4f} at 1.25 ms, {coarse.damping_ratio:.4f} at 2.5 ms"

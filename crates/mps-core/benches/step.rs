@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mps_core::motion::frame::BodyForce;
 use mps_core::neighbours::NeighbourList;
-use mps_core::pressure::{mixed_source, PpeParams, PpePreconditioner, PressureSystem};
+use mps_core::pressure::{mixed_source, Head, PpeParams, PpePreconditioner, PressureSystem};
 use mps_core::{Advance, SimulationParams};
 
 #[path = "common/tank.rs"]
@@ -47,7 +47,7 @@ fn benches(c: &mut Criterion) {
                         PpeParams::default().free_surface_depth,
                         PpeParams::default().density_weighting,
                         None,
-                        None,
+                        Head::BodyForce,
                     );
                     system.solve(&mut pressure, &p.kind, &params).expect("converges")
                 })

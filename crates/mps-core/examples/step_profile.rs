@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use mps_core::motion::frame::BodyForce;
 use mps_core::pressure::linalg::multigrid::Hierarchy;
-use mps_core::pressure::{mixed_source, PpeParams, PpePreconditioner, PressureSystem};
+use mps_core::pressure::{mixed_source, Head, PpeParams, PpePreconditioner, PressureSystem};
 use mps_core::simulation::StepPhase;
 use mps_core::{Advance, Simulation, SimulationParams};
 
@@ -83,7 +83,7 @@ fn solve_alone(sim: &Simulation) {
         PpeParams::default().free_surface_depth,
         PpeParams::default().density_weighting,
         None,
-        None,
+        Head::BodyForce,
     );
     for preconditioner in [PpePreconditioner::Jacobi, PpePreconditioner::SmoothedAggregation] {
         let params = PpeParams { preconditioner, ..sim.params().ppe };

@@ -38,6 +38,7 @@ pub(crate) fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyRe
         match p.ppe.free_surface_head {
             SurfaceHead::BodyForce => "body_force",
             SurfaceHead::PressureGradient => "pressure_gradient",
+            SurfaceHead::Uniform => "uniform",
         },
     )?;
     d.set_item(
@@ -188,8 +189,11 @@ pub(crate) fn params_from_dict(d: &Bound<'_, PyDict>, phases: usize) -> PyResult
                 p.ppe.free_surface_head = match value.extract::<String>().map_err(bad)?.as_str() {
                     "body_force" => SurfaceHead::BodyForce,
                     "pressure_gradient" => SurfaceHead::PressureGradient,
+                    "uniform" => SurfaceHead::Uniform,
                     other => {
-                        return Err(input_error(format!("params.free_surface_head: '{other}' is not body_force or pressure_gradient")))
+                        return Err(input_error(format!(
+                            "params.free_surface_head: '{other}' is not body_force, pressure_gradient or uniform"
+                        )))
                     }
                 }
             }

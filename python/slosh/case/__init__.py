@@ -329,8 +329,8 @@ class Physics(StrictModel):
     free_surface_depth: Annotated[Real, Field(ge=0, le=1)] | None = (
         None  # surface particle's depth below the edge, l0; 0: p = 0
     )
-    free_surface_head: Literal["pressure_gradient", "body_force"] | None = (
-        None  # gradient that depth's head is taken along
+    free_surface_head: Literal["pressure_gradient", "body_force", "uniform"] | None = (
+        None  # gradient that depth's head is taken along; uniform: one head added after a p = 0 solve
     )
     velocity_smoothing_epsilon: Annotated[Real, Field(ge=0, le=0.5)] | None = None  # XSPH stabiliser; 0 turns it off
     velocity_smoothing_rate_per_s: NonNegative | None = None  # XSPH per second instead: epsilon = rate dt; 0 off

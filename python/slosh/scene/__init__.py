@@ -50,6 +50,7 @@ PER_UNIT_TIME = {
     "ppe_density": "pair",
     "projection_positions": "start",
     "divergence_relaxation_time_s": "auto",
+    "free_surface_head": "uniform",
 }
 """`physics.stabilisation: per_unit_time`: every stabiliser acts at a rate per second, none holds
 the confining head, and the projection reads the step's start (docs/stabilisation.md,

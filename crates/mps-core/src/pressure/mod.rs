@@ -116,6 +116,18 @@ pub enum SurfaceHead {
     /// instead of 0.010 and its frequency reads 3.5% low instead of 0.4%,
     /// so it is not the default.
     PressureGradient,
+    /// One head for the whole surface, the body force's over the mean
+    /// density and body force of the free-surface fluid particles, added to
+    /// every pressure after a solve that holds those particles at p = 0, the
+    /// paper's condition. The dynamics are then the paper's (no part of the
+    /// step reads the absolute pressure: the gradient takes differences and
+    /// the dummies a weighted mean), and every reading carries the head of
+    /// the liquid above the surface particles' centres. A head in the
+    /// Dirichlet set itself is uniform only over the surface fluid: the dry
+    /// wall particles at the waterline hold 0 and the clamp at zero bites
+    /// at another level, and that unevenness feeds the waves' energy on
+    /// short steps (docs/stabilisation.md).
+    Uniform,
 }
 
 /// How the divergence error a step starts with is projected: the divergence
@@ -270,6 +282,9 @@ pub struct PressureSystem {
     /// Per particle, the Dirichlet pressure of a free-surface fluid particle
     /// (see [`surface_pressure`]); zero for every other particle.
     dirichlet: Vec<f64>,
+    /// The head [`SurfaceHead::Uniform`] adds to every pressure after the
+    /// solve, Pa; zero under the other heads.
+    uniform_head: f64,
     particle_of_row: Vec<u32>,
     matrix: Csr,
     inv_diag: Vec<f64>,
@@ -291,6 +306,44 @@ const ROWS_PER_TASK: usize = 512;
 #[inline]
 pub fn surface_pressure(density: f64, f: [f64; 2], depth: f64) -> f64 {
     density * f[0].hypot(f[1]) * depth
+}
+
+/// The surface head of one assembly: [`SurfaceHead`] with the data it reads.
+#[derive(Clone, Copy, Debug)]
+pub enum Head<'a> {
+    /// [`SurfaceHead::BodyForce`].
+    BodyForce,
+    /// [`SurfaceHead::PressureGradient`]: each particle's pressure-gradient
+    /// magnitude, Pa/m (zero but at free-surface fluid particles).
+    Gradient(&'a [f64]),
+    /// [`SurfaceHead::Uniform`].
+    Uniform,
+}
+
+/// The head of [`SurfaceHead::Uniform`], Pa: [`surface_pressure`] of the
+/// mean density and the mean body force's magnitude over the free-surface
+/// fluid particles, `depth` (m) deep; zero where there are none. Summed in
+/// particle order, so that it is the same at any thread count.
+pub fn uniform_surface_head(
+    position: &[[f64; 2]],
+    kind: &[ParticleKind],
+    free_surface: &[u8],
+    density: &[f64],
+    body: &BodyForce,
+    depth: f64,
+) -> f64 {
+    let (mut rho, mut f, mut count) = (0.0, 0.0, 0usize);
+    for i in (0..kind.len()).filter(|&i| kind[i] == ParticleKind::Fluid && free_surface[i] != 0) {
+        rho += density[i];
+        let a = body.at(position[i]);
+        f += a[0].hypot(a[1]);
+        count += 1;
+    }
+    if count == 0 {
+        return 0.0;
+    }
+    let n = count as f64;
+    surface_pressure(rho / n, [f / n, 0.0], depth)
 }
 
 /// Whether a particle takes part in the PPE sum of eq. (6).
@@ -341,9 +394,9 @@ impl PressureSystem {
     /// right-hand side per particle (only read for unknowns); `capillary`,
     /// where tension at the free surface is on, the Young-Laplace pressure
     /// (Pa) each free-surface fluid particle adds to its surface head;
-    /// `head_gradient`, for [`SurfaceHead::PressureGradient`], the magnitude
-    /// of each particle's pressure gradient (Pa/m) the head is taken along
-    /// (`None`: the body force's, [`surface_pressure`]).
+    /// `head`, the surface head of [`PpeParams::free_surface_head`] (for
+    /// [`SurfaceHead::PressureGradient`], with the magnitude of each
+    /// particle's pressure gradient, Pa/m, the head is taken along).
     ///
     /// A wall particle of the second type j inside the Laplacian radius of
     /// row i enters with the hydrostatic difference p_j - p_i =
@@ -373,17 +426,20 @@ impl PressureSystem {
         free_surface_depth: f64,
         weighting: DensityWeighting,
         capillary: Option<&[f64]>,
-        head_gradient: Option<&[f64]>,
+        head: Head,
     ) {
         let n = position.len();
         let depth = free_surface_depth * refv.spacing;
+        let uniform = matches!(head, Head::Uniform);
+        self.uniform_head = if uniform { uniform_surface_head(position, kind, free_surface, density, body, depth) } else { 0.0 };
+        let depth = if uniform { 0.0 } else { depth };
         self.dirichlet.clear();
         self.dirichlet.resize(n, 0.0);
         self.dirichlet.par_iter_mut().enumerate().for_each(|(i, p)| {
             if kind[i] == ParticleKind::Fluid && free_surface[i] != 0 {
-                let head = match head_gradient {
-                    Some(g) => g[i] * depth,
-                    None => surface_pressure(density[i], body.at(position[i]), depth),
+                let head = match head {
+                    Head::Gradient(g) => g[i] * depth,
+                    Head::BodyForce | Head::Uniform => surface_pressure(density[i], body.at(position[i]), depth),
                 };
                 *p = head + capillary.map_or(0.0, |c| c[i]);
             }
@@ -504,8 +560,10 @@ impl PressureSystem {
     pub fn solve(&mut self, pressure: &mut [f64], kind: &[ParticleKind], params: &PpeParams) -> Result<PpeInfo, PpeFailure> {
         let rows = self.unknowns();
         self.solution.resize(rows, 0.0);
+        // The warm start in the frame of the solve, whose surface holds p = 0
+        // under the uniform head.
         for (x, &i) in self.solution.iter_mut().zip(&self.particle_of_row) {
-            *x = pressure[i as usize];
+            *x = pressure[i as usize] - self.uniform_head;
         }
         let mut info = PpeInfo { unknowns: rows, ..Default::default() };
         if rows > 0 {
@@ -539,7 +597,8 @@ impl PressureSystem {
         for i in 0..pressure.len() {
             if kind[i] != ParticleKind::DummyWall {
                 let row = self.row_of[i];
-                pressure[i] = if row == NOT_A_ROW { self.dirichlet[i] } else { self.solution[row as usize].max(0.0) };
+                let solved = if row == NOT_A_ROW { self.dirichlet[i] } else { self.solution[row as usize].max(0.0) };
+                pressure[i] = solved + self.uniform_head;
             }
         }
         Ok(info)
@@ -574,7 +633,7 @@ pub(crate) mod tests {
             0.0,
             DensityWeighting::default(),
             None,
-            None,
+            Head::BodyForce,
         );
         (sys, pos, kind)
     }

@@ -17,7 +17,11 @@
 //!    prediction moves particles to x* = x + dt u*, unless the projection
 //!    reads the step's start ([`ProjectionPositions::Start`]: phases 3-6 then
 //!    see x^n, and the particles move once, by dt u, after the correction);
-//! 3. collision (23)-(24) corrects close approaching pairs;
+//! 3. collision (23)-(24) corrects the approaching pairs the step brings
+//!    closer than the collision distance (at x*, or under
+//!    [`ProjectionPositions::Start`] at x + dt u*, where the move is still
+//!    to come: tested at x^n, a pair would be caught only once it is too
+//!    close);
 //! 4. number density (7) at x* and free-surface detection (10)-(12);
 //!
 //!    4b. the Young-Laplace pressure of the free-surface particles, if tension
@@ -48,7 +52,7 @@ use crate::operators::ReferenceValues;
 use crate::operators::{divergence, lattice_scale_part, number_density, smooth_number_density};
 use crate::params::{ProjectionPositions, SimulationParams};
 use crate::particles::{ParticleKind, Particles};
-use crate::pressure::{mixed_source, projected_share, relaxation_source, relaxation_target, DivergenceRelaxation, SurfaceHead};
+use crate::pressure::{mixed_source, projected_share, relaxation_source, relaxation_target, DivergenceRelaxation, Head, SurfaceHead};
 
 impl Simulation {
     /// Takes one step of length `dt`. On failure the particle store is put back
@@ -208,9 +212,19 @@ impl Simulation {
         let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
         let Some(c) = params.collision else { return };
         let distance = c.distance * refv.spacing;
+        // The pairs the step brings too close: at x* where the particles have
+        // moved to it, else at the end of the move by dt u* still to come.
+        let at = if params.projection_positions == ProjectionPositions::Start {
+            scratch.collision_position.par_iter_mut().zip(p.position.par_iter().zip(&p.velocity)).for_each(|(x, (x0, u))| {
+                *x = [x0[0] + dt * u[0], x0[1] + dt * u[1]];
+            });
+            &scratch.collision_position
+        } else {
+            &p.position
+        };
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
             *du = if p.kind[i] == ParticleKind::Fluid {
-                collision::velocity_change(i, neighbours.of(i), &p.position, &p.velocity, &p.density, &p.kind, distance, c.epsilon)
+                collision::velocity_change(i, neighbours.of(i), at, &p.velocity, &p.density, &p.kind, distance, c.epsilon)
             } else {
                 [0.0; 2]
             };
@@ -355,7 +369,11 @@ impl Simulation {
             scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| *s = source_and_error(i).0);
         }
         let capillary = (!scratch.capillary.is_empty()).then_some(&scratch.capillary[..]);
-        let head_gradient = head_gradient.then_some(&scratch.head_gradient[..]);
+        let head = match params.ppe.free_surface_head {
+            SurfaceHead::PressureGradient if head_gradient => Head::Gradient(&scratch.head_gradient),
+            SurfaceHead::PressureGradient | SurfaceHead::BodyForce => Head::BodyForce,
+            SurfaceHead::Uniform => Head::Uniform,
+        };
         ppe.assemble(
             &p.position,
             neighbours,
@@ -368,7 +386,7 @@ impl Simulation {
             params.ppe.free_surface_depth,
             params.ppe.density_weighting,
             capillary,
-            head_gradient,
+            head,
         );
     }
 
