@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from slosh import run
 from slosh.kinds import FLUID
+from slosh.theory.interface_modes import cosine_modes, interface_profile
 from slosh.validation import free_decay as decay
 from slosh.validation.spec import Run, build_case, snapshots
 
@@ -143,27 +144,61 @@ FREE_SURFACE_DAMPING = 0.005
 """The issue's limit on the free-surface mode's damping ratio at 20 per depth (laminar: 0.0011)."""
 
 
-def free_surface_decay(tmp_path, overrides: tuple[str, ...]):
+SURFACE_SNAPSHOT_S = 0.02
+"""The free-surface decay's snapshot interval: about 22 a period of the mode, for its a_1."""
+SURFACE_COLUMNS = 40
+
+
+@pytest.fixture(scope="module")
+def surface_decay(tmp_path_factory):
     """The free-surface mode's free decay of `slosh validate` at 20 per depth on the scheme's own
-    adaptive step, one thread."""
+    adaptive step, one thread: its measurement and the mode-1 amplitude a_1 of the surface's
+    profile (`slosh.theory.interface_modes`) at every snapshot, as (times, a_1)."""
     spacing = decay.FREE_SURFACE_DEPTH_M / FREE_SURFACE_PER_DEPTH
     end = FREE_SURFACE_PERIODS * decay.period_s(decay.free_surface_scene(spacing, 1.0), 0)
+    scene = decay.free_surface_scene(spacing, end)
+    scene["time"]["snapshot_interval_s"] = SURFACE_SNAPSHOT_S
     spec = Run("free_surface_decay", spacing, f"{FREE_SURFACE_PER_DEPTH}/depth", end,
-               overrides=(*PER_UNIT_TIME, *overrides, "solver.threads=1"))  # fmt: skip
-    case = build_case(decay.free_surface_scene(spacing, end), spec)
-    out = tmp_path / "surface"
+               overrides=(*PER_UNIT_TIME, "solver.threads=1"))  # fmt: skip
+    case = build_case(scene, spec)
+    out = tmp_path_factory.mktemp("surface") / "out"
     run(case, out, progress=False)
-    return decay.FREE_SURFACE.measure(out, case)
+    length = case.tank.length_m
+    profiles = [
+        (float(f["t_s"][0]), interface_profile(f["x_m"], f["phase"], f["kind"], None, length, spacing, SURFACE_COLUMNS))
+        for f in snapshots(out)
+    ]
+    times = np.array([t for t, _ in profiles])
+    flat = case.layers[0].depth_m
+    a1 = np.array([cosine_modes(h - flat, 1)[0] for _, h in profiles])
+    return decay.FREE_SURFACE.measure(out, case), times, a1
 
 
-def test_the_projection_at_the_step_start_keeps_the_free_surface_wave(tmp_path):
+def test_the_projection_at_the_step_start_keeps_the_free_surface_wave(surface_decay):
     # With the projection at the predicted positions the scheme's 4-5 ms step damps this mode at
     # zeta 0.015 (a backward-Euler step on the gravity wave, about omega dt / 2); at the step's
-    # start it is a symplectic Euler step. Measured: zeta 0.000 (damped fit, R^2 0.98), omega -0.3%;
+    # start it is a symplectic Euler step. Measured: zeta 0.000 (damped fit, R^2 0.98), omega -0.8%;
     # at the predicted positions zeta 0.016.
-    m = free_surface_decay(tmp_path, ("physics.projection_positions=start",))
+    m, _, _ = surface_decay
     assert m.damping_ratio <= FREE_SURFACE_DAMPING, f"zeta {m.damping_ratio:.4f}"
     assert abs(m.error) < 0.03, f"omega {m.error:+.2%}"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the free-surface mode still gains energy: its a_1 grows at a damping ratio of -0.0023 over 4 periods "
+    "(laminar +0.0011; about 2.5 times as fast with the head in the Dirichlet set), fed by the surface particles' XSPH "
+    'through the projection (docs/stabilisation.md, "The surface head after the solve made the default")',
+)
+def test_the_free_surface_mode_does_not_grow(surface_decay):
+    # The probe's damped fit bounds the damping below by zero, so the test above cannot see a
+    # growing mode: a_1's largest magnitude in each half period of the mode, fitted by a decay.
+    m, times, a1 = surface_decay
+    half = np.pi / m.theory
+    starts = np.arange(times[0], times[-1] - half + 1e-9, half)
+    peaks = np.array([np.abs(a1[(times >= a) & (times < a + half)]).max() for a in starts])
+    zeta = -np.polyfit(np.arange(len(peaks)), np.log(peaks), 1)[0] / np.pi
+    assert zeta >= 0.0, f"a_1 half-period peaks {np.round(peaks * 1e3, 2).tolist()} mm: zeta {zeta:.4f}"
 
 
 def still_stack_speeds(tmp_path, dt_s: float) -> tuple[float, float]:
