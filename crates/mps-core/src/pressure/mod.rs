@@ -6,10 +6,11 @@
 //!
 //! Unknowns are the fluid particles and the wall particles of the first type
 //! that are not on the free surface; free-surface particles carry a
-//! Dirichlet condition (the paper's p = 0, or by default the head of the half
-//! spacing of liquid above the particle's centre, see
-//! [`PpeParams::free_surface_depth`]), and wall particles of the second type
-//! do not take part (their pressure is interpolated afterwards).
+//! Dirichlet condition (the paper's p = 0, or the head of the half spacing of
+//! liquid above the particle's centre, see [`PpeParams::free_surface_depth`];
+//! under [`SurfaceHead::Uniform`] that head is added to every pressure after
+//! a solve at p = 0), and wall particles of the second type do not take part
+//! (their pressure is interpolated afterwards).
 
 pub mod linalg;
 
@@ -195,10 +196,11 @@ pub struct PpeParams {
     pub preconditioner: PpePreconditioner,
     /// Depth of a free-surface particle's centre below the liquid's edge,
     /// ratio of the spacing: the particle stands for the cell of side l0
-    /// around it, so the liquid ends half a spacing above it. Its Dirichlet
-    /// pressure is the head of that depth ([`surface_pressure`]); 0 gives the
-    /// paper's p = 0 at the particle, which leaves every pressure below short
-    /// by rho g l0 / 2.
+    /// around it, so the liquid ends half a spacing above it. Its pressure is
+    /// the head of that depth ([`surface_pressure`]), in its Dirichlet value
+    /// or after the solve ([`SurfaceHead::Uniform`]); 0 gives the paper's
+    /// p = 0 at the particle, which leaves every pressure below short by
+    /// rho g l0 / 2.
     pub free_surface_depth: f64,
     /// Which pressure gradient the head of that depth is taken along.
     pub free_surface_head: SurfaceHead,
