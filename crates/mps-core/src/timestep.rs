@@ -6,11 +6,8 @@
 /// (Brackbill, Kothe & Zemach 1992, with Morris's 2000 factor 0.25 for
 /// particles), rho_ab the mean density of the pair (half the liquid's against
 /// air): the explicit surface force resolves the shortest capillary wave of
-/// the lattice only on steps below it. Measured (docs/stabilisation.md): the
-/// Laplace drop of `slosh.validation.laplace` at 20 per side under the
-/// per-unit-time scheme, whose acceleration limit alone gave 1.3 ms steps,
-/// read its jump with a snapshot scatter of 19 Pa against sigma / R = 4.4 Pa;
-/// on 0.5 ms (this limit: 0.45 ms) 6.9 Pa and the mean within 2%.
+/// the lattice only on steps below it (docs/stabilisation.md, "The capillary
+/// limit of the step").
 pub const CAPILLARY_NUMBER: f64 = 0.25;
 
 /// The share of the per-unit-time scheme's adaptive step, less its capillary

@@ -117,19 +117,15 @@ pub struct ContactRepulsion {
     /// every contact of a shear flow a friction, so that rows of particles
     /// sliding past each other in an internal wave lose half its amplitude
     /// in half a period. 0 leaves the pressure noise only, and still water
-    /// does not stay still. 1 by default: at 0.2 the internal wave keeps 0.68
-    /// of its amplitude and still water stays about as still as at 1, but the
-    /// internal mode's fitted frequency is then 8% low and a density-smoothed
-    /// heavy layer's pressure 2.3% off. All measured in docs/stabilisation.md.
+    /// does not stay still. 1 by default, the per-step scheme's; the
+    /// per-unit-time scheme sets 0 (docs/stabilisation.md has the figures).
     pub head: f64,
 }
 
 impl Default for ContactRepulsion {
-    /// r_c = l0 and kappa = 5, measured (docs/stabilisation.md): kappa = 20
-    /// jams buoyant flow (Rayleigh-Taylor growth -38%) and a hard cut-off
-    /// that gives pairs inside l0 their full eq. (13) weight does too
-    /// (-64%); a kernel of radius l0 (about kappa = 0.7) is too soft, and
-    /// a swayed tank's surface runs away at its natural modes.
+    /// r_c = l0 and kappa = 5: a stiffer or harder weight jams buoyant flow,
+    /// a softer one lets a swayed tank's surface run away at its natural
+    /// modes (docs/stabilisation.md, the contact weight's table).
     fn default() -> Self {
         Self { radius: 1.0, stiffness: 5.0, head: 1.0 }
     }

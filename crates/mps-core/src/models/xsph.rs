@@ -34,14 +34,13 @@ pub struct VelocitySmoothing {
     /// (at most [`MAX_EPSILON`]; see [`crate::strength`]). Per step: In the
     /// alternating row-sliding mode on the square lattice (r_e = 2.1 l0) the
     /// rows above and below hold 64 % of n0, so a step removes 2 x 0.64 x
-    /// epsilon of the mode. Measured on the still tank of
-    /// `tests/hydrostatic.rs` (0.3 m deep, l0 = 0.01 m, 2 s): epsilon = 0.05
-    /// still lets the shear mode reach 0.14 m/s, 0.1 holds it to 0.016 m/s but
-    /// it still creeps up, 0.2 keeps it below 0.01 m/s; hence 0.2, at or below
-    /// the 0.5 Monaghan used. On a smooth field the pass acts like a viscosity
-    /// epsilon lambda / (2 D dt) (about 9e-3 m^2/s at l0 = 0.01 m, dt = 0.8
-    /// ms), which vanishes on irrotational flow (grad^2 u = 0) but not near
-    /// the free surface or in shear layers: set `None` to study its effect.
+    /// epsilon of the mode; the per-step scheme's 0.2, at or below the 0.5
+    /// Monaghan used, is the least that keeps the still tank still
+    /// (docs/stabilisation.md, "XSPH's share per step"). On a smooth field
+    /// the pass acts like a viscosity epsilon lambda / (2 D dt) (about 9e-3
+    /// m^2/s at l0 = 0.01 m, dt = 0.8 ms), which vanishes on irrotational
+    /// flow (grad^2 u = 0) but not near the free surface or in shear layers:
+    /// set `None` to study its effect.
     pub strength: Strength,
     /// Which fluid particles are smoothed: the free surface by default (with
     /// the corrected gradient), every particle for eq. (13).

@@ -63,11 +63,8 @@ pub enum DensityWeighting {
     /// correction with the same 1 / rho_ij per pair. A pressure that is
     /// hydrostatic in each layer, with its kink at the interface, then gives
     /// grad(p) / rho = g on both sides; with one density it is `Particle`.
-    /// Measured (docs/stabilisation.md): a still two-layer column's
-    /// interface opens at 0.05 mm/s in its first 0.1 s against 0.28 mm/s
-    /// with `Particle`; not the default, because with the default contact
-    /// repulsion an accelerated tank's interface then tilts 3.4% short of
-    /// atan(a / g) and the internal mode's frequency comes out 3.9% low.
+    /// The per-unit-time scheme's choice; the per-step scheme's confining
+    /// contact repulsion keeps `Particle` (figures: docs/stabilisation.md).
     Pair,
 }
 
@@ -109,13 +106,9 @@ pub enum SurfaceHead {
     /// pressure of the previous step at the current positions (the body
     /// force's on the first step, when the liquid is at rest): in a still
     /// tank the same head as `BodyForce`, and in a flow the head the flow
-    /// gives. Measured (docs/stabilisation.md): on the dam break of
-    /// `cases/dam_break.yaml` at a / 20 the kinetic energy's excess over the
-    /// potential energy released falls from 8.7% to 4.3% and the front's
-    /// lead over Martin & Moyce from 18.1% to 13.2%; but the free-surface
-    /// mode of a 13-per-depth tank then decays at a damping ratio of 0.046
-    /// instead of 0.010 and its frequency reads 3.5% low instead of 0.4%,
-    /// so it is not the default.
+    /// gives. It halves a dam break's energy gain but damps the free-surface
+    /// mode, so it is not the default (docs/stabilisation.md, "The surface
+    /// head along the flow's own gradient").
     PressureGradient,
     /// One head for the whole surface, the body force's over the mean
     /// density and body force of the free-surface fluid particles, added to
