@@ -608,6 +608,12 @@ pub(crate) mod tests {
 
     /// An n x n lattice of fluid whose outer ring is free surface.
     pub(crate) fn lattice_system(n: usize, source: f64) -> (PressureSystem, Vec<[f64; 2]>, Vec<ParticleKind>) {
+        lattice_system_with_head(n, source, 0.0, Head::BodyForce)
+    }
+
+    /// An n x n lattice of water whose edge rows and columns are free surface,
+    /// assembled with the surface head `head` of `depth` (m).
+    fn lattice_system_with_head(n: usize, source: f64, depth: f64, head: Head) -> (PressureSystem, Vec<[f64; 2]>, Vec<ParticleKind>) {
         let l0 = 0.01;
         let pos: Vec<[f64; 2]> = (0..n * n).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect();
         let kind = vec![ParticleKind::Fluid; n * n];
@@ -625,12 +631,30 @@ pub(crate) mod tests {
             &vec![1000.0; n * n],
             &BodyForce::still([0.0, -9.81]),
             &refv,
-            0.0,
+            depth / l0,
             DensityWeighting::default(),
             None,
-            Head::BodyForce,
+            head,
         );
         (sys, pos, kind)
+    }
+
+    #[test]
+    fn the_uniform_head_is_the_p_zero_solve_plus_the_head() {
+        // The surface at p = 0, then rho g d added to every pressure: the same solve as the
+        // paper's p = 0 (the warm start less the head), every reading raised by the head.
+        let (depth, source) = (0.005, -1.0e4);
+        let (mut zero, _, kind) = lattice_system_with_head(16, source, 0.0, Head::BodyForce);
+        let (mut uniform, _, _) = lattice_system_with_head(16, source, depth, Head::Uniform);
+        let params = PpeParams { rel_tolerance: 1e-12, ..Default::default() };
+        let (mut p0, mut pu) = (vec![0.0; kind.len()], vec![0.0; kind.len()]);
+        zero.solve(&mut p0, &kind, &params).expect("converges");
+        uniform.solve(&mut pu, &kind, &params).expect("converges");
+        let head = surface_pressure(1000.0, [0.0, -9.81], depth);
+        assert!((head - 49.05).abs() < 1e-9);
+        for (a, b) in p0.iter().zip(&pu) {
+            assert!((b - a - head).abs() < 1e-6 * head, "{b} against {a} + {head}");
+        }
     }
 
     #[test]
