@@ -169,19 +169,17 @@ def probe_pressure(
     PRESSURE_METHOD (every fluid particle of one phase where `phase` is None)."""
     offset = (position - np.array([x_m, y_m])) / radius_m
     r = np.hypot(offset[:, 0], offset[:, 1])
-    fluid, near = kind == FLUID, r < 1.0
-    near_fluid = fluid & near
-    if not (near & (fluid | (kind == WALL))).any():
+    near_fluid, near_wall = (kind == FLUID) & (r < 1.0), (kind == WALL) & (r < 1.0)
+    every = near_fluid | near_wall
+    if not every.any():
         return math.nan
-    fitted = near & (kind == WALL)
-    if near_fluid.any():
-        at_point = 0 if phase is None else phase[np.flatnonzero(near_fluid)[np.argmin(r[near_fluid])]]
-        fitted |= near_fluid & (True if phase is None else phase == at_point)
+    if phase is not None and near_fluid.any():
+        near_fluid &= phase == phase[np.flatnonzero(near_fluid)[np.argmin(r[near_fluid])]]
+    fitted = near_fluid | near_wall
     weight = 1.0 - r
     fit = _linear_fit_at_origin(weight[fitted], offset[fitted], pressure[fitted])
     if fit is not None:
         return fit
-    every = near & (fluid | (kind == WALL))
     return float(weight[every] @ pressure[every] / weight[every].sum())
 
 

@@ -22,7 +22,8 @@ impl Default for CollisionParams {
 }
 
 /// Velocity change of fluid particle `i` from all its colliding neighbours,
-/// eq. (23) summed over pairs. Each pair's exchange uses the velocities
+/// eq. (23) summed over pairs, the pairs closer than `distance` at the
+/// positions `lead` seconds on (x + lead u; 0 tests them where they are). Each pair's exchange uses the velocities
 /// before any collision, so the sum over both partners of rho * du is exactly
 /// zero: momentum is conserved pairwise. A wall neighbour is infinitely
 /// heavy and moves with `velocity[j]`.
@@ -37,13 +38,17 @@ pub fn velocity_change(
     kind: &[ParticleKind],
     distance: f64,
     epsilon: f64,
+    lead: f64,
 ) -> [f64; 2] {
-    let (p, u, rho_i) = (position[i], velocity[i], density[i]);
+    // Pairs are tested where the particles will be `lead` seconds on: x + lead u.
+    let ahead = |k: usize| [position[k][0] + lead * velocity[k][0], position[k][1] + lead * velocity[k][1]];
+    let (p, u, rho_i) = (ahead(i), velocity[i], density[i]);
     let d2 = distance * distance;
     let mut du = [0.0; 2];
     for &j in nbr {
         let j = j as usize;
-        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let q = ahead(j);
+        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
         let r2 = dx * dx + dy * dy;
         if r2 >= d2 || r2 == 0.0 {
             continue;
@@ -79,8 +84,8 @@ mod tests {
             let velocity = vec![[ux, uy], [vx, vy]];
             let density = vec![1000.0, rho_b];
             let kind = vec![ParticleKind::Fluid; 2];
-            let da = velocity_change(0, &[1], &position, &velocity, &density, &kind, 1.0, 0.5);
-            let db = velocity_change(1, &[0], &position, &velocity, &density, &kind, 1.0, 0.5);
+            let da = velocity_change(0, &[1], &position, &velocity, &density, &kind, 1.0, 0.5, 0.0);
+            let db = velocity_change(1, &[0], &position, &velocity, &density, &kind, 1.0, 0.5, 0.0);
             for d in 0..2 {
                 prop_assert!((density[0] * da[d] + density[1] * db[d]).abs() < 1e-9);
             }

@@ -1,7 +1,7 @@
 //! The per-step work buffers of a simulation, and the copy of the state a
 //! failed step is put back to.
 
-use crate::params::{ProjectionPositions, SimulationParams};
+use crate::params::SimulationParams;
 use crate::particles::Particles;
 use crate::pressure::DivergenceRelaxation;
 
@@ -35,9 +35,6 @@ pub(crate) struct Scratch {
     /// divergence of u* less the density relaxation's target; empty where
     /// [`crate::pressure::DivergenceRelaxation`] is off.
     pub divergence_error: Vec<f64>,
-    /// Where each particle ends the step's move by dt u*, for the collision
-    /// under [`crate::params::ProjectionPositions::Start`]; empty otherwise.
-    pub collision_position: Vec<[f64; 2]>,
     saved_position: Vec<[f64; 2]>,
     saved_velocity: Vec<[f64; 2]>,
     saved_pressure: Vec<f64>,
@@ -62,11 +59,6 @@ impl Scratch {
                 Vec::new()
             },
             divergence_error: if params.ppe.divergence_relaxation != DivergenceRelaxation::Off { vec![0.0; n] } else { Vec::new() },
-            collision_position: if params.collision.is_some() && params.projection_positions == ProjectionPositions::Start {
-                vec![[0.0; 2]; n]
-            } else {
-                Vec::new()
-            },
             saved_position: vec![[0.0; 2]; n],
             saved_velocity: vec![[0.0; 2]; n],
             saved_pressure: vec![0.0; n],

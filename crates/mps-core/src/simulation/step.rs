@@ -214,17 +214,10 @@ impl Simulation {
         let distance = c.distance * refv.spacing;
         // The pairs the step brings too close: at x* where the particles have
         // moved to it, else at the end of the move by dt u* still to come.
-        let at = if params.projection_positions == ProjectionPositions::Start {
-            scratch.collision_position.par_iter_mut().zip(p.position.par_iter().zip(&p.velocity)).for_each(|(x, (x0, u))| {
-                *x = [x0[0] + dt * u[0], x0[1] + dt * u[1]];
-            });
-            &scratch.collision_position
-        } else {
-            &p.position
-        };
+        let lead = if params.projection_positions == ProjectionPositions::Start { dt } else { 0.0 };
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
             *du = if p.kind[i] == ParticleKind::Fluid {
-                collision::velocity_change(i, neighbours.of(i), at, &p.velocity, &p.density, &p.kind, distance, c.epsilon)
+                collision::velocity_change(i, neighbours.of(i), &p.position, &p.velocity, &p.density, &p.kind, distance, c.epsilon, lead)
             } else {
                 [0.0; 2]
             };
