@@ -59,7 +59,7 @@ def test_case_keys_map_onto_core_params(write_case):
     params, models = core_params(load_case(write_case(MINIMAL_CASE), overrides), CORE_DEFAULTS)
     assert generic(params) == generic(CORE_DEFAULTS | {
         "gravity_m_s2": [0.0, -9.8], "radius_laplacian": 2.5, "collision": False, "gamma": 0.05,
-        "ppe_rel_tolerance": 1e-6, "ppe_max_iterations": 300, "threads": 2, "dt_s": 2e-4,
+        "ppe_tolerance": 1e-6, "ppe_max_iterations": 300, "threads": 2, "dt_s": 2e-4,
     })  # fmt: skip
     assert models["collision"]["setting"] == "off" and not models["collision"]["enabled"]
     assert models["viscosity"]["enabled"] and models["viscosity"]["why"].startswith("auto: on")
@@ -96,9 +96,3 @@ def test_per_unit_time_is_the_default_sets_rates_and_the_step_of_the_flow_and_ca
     fixed = ["physics.stabilisation=per_unit_time", "solver.time_step.rule=fixed", "solver.time_step.dt_s=0.002"]
     params, _ = core_params(load_case(write_case(MINIMAL_CASE), fixed), CORE_DEFAULTS)
     assert params["dt_s"] == 0.002 and params["acceleration_number"] == 0.0
-
-
-def test_a_core_without_a_parameter_is_a_clear_bug(write_case):
-    defaults = {k: v for k, v in CORE_DEFAULTS.items() if k != "gamma"}
-    with pytest.raises(RuntimeError, match="gamma"):
-        core_params(load_case(write_case(MINIMAL_CASE), ["physics.stabilisation=per_step"]), defaults)

@@ -9,7 +9,9 @@
 //! [`kernel`]); one module per physical model of section 1 ([`models`]); the
 //! pressure Poisson equation and the linear algebra that solves it
 //! ([`pressure`]); the tank's motion ([`motion`]); and the simulation that
-//! steps them in time ([`simulation`], with the step rule of [`timestep`]).
+//! steps them in time ([`simulation`], with the step rule of [`timestep`]),
+//! set by the parameters of [`params`], whose [`params::settings`] are the
+//! names a front end gives them.
 
 pub mod error;
 pub mod kernel;

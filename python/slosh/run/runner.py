@@ -38,6 +38,10 @@ from .paraview import ParticleSeries
 from .probes import SAMPLING_METHOD, ProbeColumn, ProbeSet
 from .progress import Progress
 
+RENAMED_PARAMS = {"ppe_rel_tolerance": "ppe_tolerance"}
+"""Keys of run.json's `params` from earlier versions, each kept beside the core's present name (the
+case's own key) so that scripts that read them go on working."""
+
 
 @dataclass(frozen=True)
 class RunResult:
@@ -239,7 +243,7 @@ def _initial_record(case: Case, scene: Scene, tank: dict[str, np.ndarray]) -> di
             "by_phase": {name: int(np.sum((kind == FLUID) & (phase == i))) for i, name in enumerate(scene.phases)},
         },
         "models": scene.models,
-        "params": scene.params,
+        "params": scene.params | {old: scene.params[new] for old, new in RENAMED_PARAMS.items()},
         "frame": FRAME,
         "pressure": "gauge, Pa",
         "diagnostic": None,

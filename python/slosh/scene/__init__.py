@@ -13,33 +13,8 @@ from typing import Any
 from ..case import STABILISER_RATES, Case
 from ..case.fluids import FluidProperties, antonov_tension
 
-# Case physics keys that map one to one onto core parameters of the same name.
-_PHYSICS_PARAMS = (
-    "collision_distance",
-    "collision_epsilon",
-    "gamma",
-    "density_relaxation_time_s",
-    "divergence_relaxation_time_s",
-    "free_surface_depth",
-    "free_surface_head",
-    "velocity_smoothing_epsilon",
-    "velocity_smoothing_rate_per_s",
-    "velocity_smoothing_scope",
-    "particle_shifting",
-    "particle_shifting_rate_per_s",
-    "pressure_gradient",
-    "ppe_density",
-    "pressure_repulsion_radius",
-    "pressure_repulsion_stiffness",
-    "pressure_repulsion_head",
-    "projection_positions",
-    "radius_number_density",
-    "radius_gradient",
-    "radius_laplacian",
-    "surface_alpha",
-    "surface_beta1",
-    "surface_beta2",
-)
+SWITCHES = ("viscosity", "collision", "density_smoothing", "surface_tension")
+"""The models a case switches `auto`, `on` or `off`: each decided here, into `models`."""
 PER_UNIT_TIME = {
     "pressure_repulsion_head": 0.0,
     "gamma": 0.0,
@@ -226,45 +201,35 @@ def pair_tension(case: Case, a: str, b: str) -> tuple[float, str]:
 def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
     """The core's parameter dict (its `defaults` overridden by the case) and the `auto` decisions."""
     params = dict(defaults)
-    physics, solver, step = case.physics, case.solver, case.solver.time_step
-
-    def put(key: str, value: Any) -> None:
-        if key not in params:
-            raise RuntimeError(f"the core has no parameter {key!r}; the front-end and slosh._core disagree")
-        if value is not None:
-            params[key] = value
-
+    physics, step = case.physics, case.solver.time_step
     if physics.stabilisation == "per_unit_time":
         for key, value in PER_UNIT_TIME.items():
             rate_of = dict(STABILISER_RATES).get(key)
             if rate_of is None or getattr(physics, rate_of) is None:
                 params[key] = value
-    for key in _PHYSICS_PARAMS:
-        put(key, getattr(physics, key))
+        if step.rule == "adaptive":
+            params |= PER_UNIT_TIME_STEP
+    # The case's keys are the core's names: each value it sets goes through as it is, but gravity,
+    # a magnitude in the case, and the switches, decided below.
+    given = {
+        key: value
+        for section in (physics, case.solver, step)
+        for key, value in section
+        if value is not None and key in params and key not in SWITCHES
+    }
+    if physics.gravity_m_s2 is not None:
+        given["gravity_m_s2"] = [0.0, -physics.gravity_m_s2]
+    params |= given
     # A stabiliser's rate per second stands in for its default share per step, and the reverse;
     # either set to 0 turns it off.
     for share, rate in STABILISER_RATES:
-        if getattr(physics, rate) is not None and getattr(physics, share) is None:
+        if rate in given and share not in given:
             params[share] = 0.0
-        if getattr(physics, share) is not None and getattr(physics, rate) is None:
+        if share in given and rate not in given:
             params[rate] = 0.0
-    put("gravity_m_s2", None if physics.gravity_m_s2 is None else [0.0, -physics.gravity_m_s2])
     if physics.stabilisation == "per_unit_time" and physics.density_relaxation_time_s is None:
         g = math.hypot(*params["gravity_m_s2"])
         params["density_relaxation_time_s"] = relaxation_time_s(case.resolution.spacing_m, g)
-    put("ppe_rel_tolerance", solver.ppe_tolerance)
-    put("ppe_max_iterations", solver.ppe_max_iterations)
-    put("ppe_preconditioner", solver.ppe_preconditioner)
-    put("neighbour_skin", solver.neighbour_skin)
-    put("threads", solver.threads)
-    put("dt_s", step.dt_s if step.rule == "fixed" else 0.0)
-    put("courant", step.courant)
-    put("viscous_number", step.viscous_number)
-    if physics.stabilisation == "per_unit_time" and step.rule == "adaptive":
-        params |= PER_UNIT_TIME_STEP
-    put("dt_max_s", step.dt_max_s)
-    put("acceleration_number", step.acceleration_number)
-    put("viscosity_mean", physics.viscosity_mean)
 
     phases = phase_names(case)
     gravity = math.hypot(*params["gravity_m_s2"])
@@ -292,19 +257,15 @@ def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], d
         }
         for c in contacts
     ]
-    for key in ("viscosity", "collision", "density_smoothing", "surface_tension"):
-        put(key, models[key]["enabled"])
+    for key in SWITCHES:
+        params[key] = models[key]["enabled"]
 
     fluids = case.fluid_table()
     # Every pair, touching or not: phases apart at the start may meet later.
     tension = [[0.0 if a == b else pair_tension(case, a, b)[0] for b in phases] for a in phases]
     free = [fluids[n].surface_tension_n_m if physics.free_surface_tension == "on" else 0.0 for n in phases]
-    for key, value in (
-        ("surface_tension_radius", physics.surface_tension_radius),
-        ("interfacial_tension_n_m", tension),
-        ("free_surface_tension_n_m", free),
-    ):
-        put(key, value)
+    params["interfacial_tension_n_m"] = tension
+    params["free_surface_tension_n_m"] = free
     return params, models
 
 

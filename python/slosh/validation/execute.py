@@ -70,7 +70,7 @@ def _settings(params: dict[str, Any]) -> dict[str, Any]:
     """The knobs' values the run used, from run.json's params."""
     fixed = params["dt_s"] > 0
     return {
-        "ppe_tolerance": params["ppe_rel_tolerance"],
+        "ppe_tolerance": params["ppe_tolerance"],
         "gamma": params["gamma"],
         "time_step": "fixed" if fixed else "adaptive",
         "courant": None if fixed else params["courant"],

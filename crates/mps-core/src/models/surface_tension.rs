@@ -28,6 +28,9 @@ pub struct SurfaceTensionParams {
 }
 
 impl SurfaceTensionParams {
+    /// The default radius r_s, ratio of the spacing (see [`SurfaceTensionParams::radius`]).
+    pub const DEFAULT_RADIUS: f64 = 3.1;
+
     /// sigma of the pair (a, b), N/m.
     #[inline]
     pub fn tension(&self, a: u32, b: u32) -> f64 {

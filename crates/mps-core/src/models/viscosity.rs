@@ -5,9 +5,11 @@
 use crate::kernel::weight_between;
 use crate::operators::ReferenceValues;
 use crate::particles::ParticleKind;
+use serde::{Deserialize, Serialize};
 
 /// How the viscosity of a pair of particles is averaged, eq. (15).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ViscosityMean {
     /// theta = -1: `2 mu_i mu_j / (mu_i + mu_j)`, eq. (16). Shakibaeinia & Jin
     /// (2012) found it closest to theory for layered flows, so it is the default.

@@ -22,6 +22,7 @@
 use crate::kernel::weighted_fluid_neighbours;
 use crate::particles::ParticleKind;
 use crate::strength::Strength;
+use serde::{Deserialize, Serialize};
 
 /// The largest share a step may smooth, Monaghan's (1989) 0.5.
 pub const MAX_EPSILON: f64 = 0.5;
@@ -48,7 +49,8 @@ pub struct VelocitySmoothing {
 }
 
 /// The fluid particles the velocity smoothing acts on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum SmoothingScope {
     /// Every fluid particle.
     All,

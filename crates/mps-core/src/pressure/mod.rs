@@ -15,6 +15,7 @@
 pub mod linalg;
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::kernel::weight;
 use crate::motion::frame::BodyForce;
@@ -26,7 +27,8 @@ use crate::pressure::linalg::reuse::HierarchyReuse;
 use crate::pressure::linalg::sparse::Csr;
 
 /// The preconditioner of the conjugate gradients.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum PpePreconditioner {
     /// Multiplication by the inverse diagonal. Cheapest per iteration, but
     /// the iterations grow as the square root of the unknowns.
@@ -39,12 +41,14 @@ pub enum PpePreconditioner {
     /// of rows per thread, so the pressure is reproducible for a given
     /// thread count, not across thread counts.
     #[default]
+    #[serde(rename = "multigrid")]
     SmoothedAggregation,
 }
 
 /// How the density enters the pressure Poisson equation and the pressure
 /// gradient of the correction step.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum DensityWeighting {
     /// Eq. (9) as the paper writes it: the constant-coefficient Laplacian
     /// with the particle's own density on the source, lap(p) = rho_i / dt
@@ -92,7 +96,8 @@ impl DensityWeighting {
 
 /// The gradient along which a free-surface particle's Dirichlet head is
 /// taken over the depth of its centre below the liquid's edge.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum SurfaceHead {
     /// The hydrostatic gradient rho |f| of the body force: exact in a still
     /// or uniformly accelerated tank and close to it under sloshing, but

@@ -1,4 +1,7 @@
-//! Every model switch and parameter of a simulation, with defaults.
+//! Every model switch and parameter of a simulation, with defaults, and
+//! their names as a front end sets them ([`settings`]).
+
+pub mod settings;
 
 use crate::error::MpsError;
 use crate::models::collision::CollisionParams;
@@ -10,8 +13,9 @@ use crate::models::viscosity::ViscosityMean;
 use crate::models::xsph::VelocitySmoothing;
 use crate::operators::Radii;
 use crate::pressure::PpeParams;
-use crate::strength::Strength;
 use crate::timestep::TimeStepRule;
+use serde::{Deserialize, Serialize};
+pub use settings::Settings;
 
 /// Parameters of a simulation. A model set to `None` is off and costs nothing.
 #[derive(Clone, Debug, PartialEq)]
@@ -90,7 +94,8 @@ impl Default for SimulationParams {
 
 /// The positions at which a step's projection (number density, free
 /// surface, source, PPE and pressure gradient) is evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ProjectionPositions {
     /// At x* = x + dt u*, the order of section 1.4 (Koshizuka & Oka 1996):
     /// the restoring pressure of a displaced surface or interface is read
@@ -102,14 +107,6 @@ pub enum ProjectionPositions {
     /// symplectic Euler step of the wave, which keeps its energy at any
     /// stable dt.
     Start,
-}
-
-fn require(ok: bool, field: &str, reason: &str) -> Result<(), MpsError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(MpsError::InvalidInput(format!("{field}: {reason}")))
-    }
 }
 
 impl SimulationParams {
@@ -126,81 +123,9 @@ impl SimulationParams {
         self.interaction_radius() + self.neighbour_skin
     }
 
-    /// Checks every parameter; the error names the first bad one.
+    /// Checks every parameter in force; the error names the first bad one by
+    /// its setting ([`Settings::validate`]).
     pub fn validate(&self) -> Result<(), MpsError> {
-        require(self.gravity.iter().all(|g| g.is_finite()), "gravity_m_s2", "must be finite")?;
-        let r = &self.radii;
-        for (name, v) in [("radius_number_density", r.number_density), ("radius_gradient", r.gradient), ("radius_laplacian", r.laplacian)] {
-            require(v.is_finite() && v > 1.0, name, "must be a ratio of the spacing above 1")?;
-        }
-        require(self.neighbour_skin >= 0.0, "neighbour_skin", "must be >= 0")?;
-        let fs = &self.free_surface;
-        require(fs.beta1 > 0.0 && fs.beta1 <= fs.beta2 && fs.beta2 <= 1.0, "surface_beta1/surface_beta2", "need 0 < beta1 <= beta2 <= 1")?;
-        require(fs.alpha > 0.0, "surface_alpha", "must be > 0")?;
-        require((0.0..1.0).contains(&self.ppe.gamma), "gamma", "must be in [0, 1)")?;
-        if let crate::pressure::DivergenceRelaxation::Time(theta) = self.ppe.divergence_relaxation {
-            require(theta.is_finite() && theta > 0.0, "divergence_relaxation_time_s", "must be > 0 s, 0 for off, or auto")?;
-        }
-        if let Some(tau) = self.ppe.density_relaxation_time {
-            require(tau.is_finite() && tau > 0.0, "density_relaxation_time_s", "must be > 0 s, or 0 for off")?;
-        }
-        require((0.0..=1.0).contains(&self.ppe.free_surface_depth), "free_surface_depth", "must be a ratio of the spacing in [0, 1]")?;
-        require(self.ppe.rel_tolerance > 0.0 && self.ppe.rel_tolerance < 1.0, "ppe_rel_tolerance", "must be in (0, 1)")?;
-        require(self.ppe.max_iterations > 0, "ppe_max_iterations", "must be > 0")?;
-        if let Some(c) = &self.collision {
-            require(c.distance > 0.0 && c.distance < 1.0, "collision_distance", "must be a ratio of the spacing in (0, 1)")?;
-            require((0.0..=1.0).contains(&c.epsilon), "collision_epsilon", "must be in [0, 1]")?;
-        }
-        if let Some(st) = &self.surface_tension {
-            require(st.radius > 1.0, "surface_tension_radius", "must be a ratio of the spacing above 1")?;
-            require(st.pair_tension.len() == st.phases * st.phases, "interfacial_tension_n_m", "must be a P x P table for P phases")?;
-            for a in 0..st.phases {
-                for b in 0..st.phases {
-                    let (s_ab, s_ba) = (st.pair_tension[a * st.phases + b], st.pair_tension[b * st.phases + a]);
-                    require(
-                        s_ab.is_finite() && s_ab >= 0.0 && s_ab == s_ba,
-                        "interfacial_tension_n_m",
-                        "must be symmetric, finite and >= 0",
-                    )?;
-                }
-            }
-            if let Some(sigma) = &st.free_surface_tension {
-                require(sigma.len() == st.phases, "free_surface_tension_n_m", "needs one value per phase")?;
-                require(sigma.iter().all(|s| s.is_finite() && *s >= 0.0), "free_surface_tension_n_m", "must be finite and >= 0")?;
-            }
-        }
-        if let PressureGradientModel::Corrected(c) = &self.pressure_gradient {
-            require(
-                c.radius > 0.0 && c.radius <= self.radii.gradient,
-                "pressure_repulsion_radius",
-                "must be a ratio of the spacing in (0, radius_gradient]",
-            )?;
-            require(c.stiffness.is_finite() && c.stiffness >= 0.0, "pressure_repulsion_stiffness", "must be finite and >= 0")?;
-            require((0.0..=1.0).contains(&c.head), "pressure_repulsion_head", "must be a share in [0, 1]")?;
-        }
-        match self.velocity_smoothing.map(|s| s.strength) {
-            Some(Strength::PerStep(e)) => require((0.0..=0.5).contains(&e), "velocity_smoothing_epsilon", "must be in [0, 0.5]")?,
-            Some(Strength::PerSecond(r)) => {
-                require(r.is_finite() && r > 0.0, "velocity_smoothing_rate_per_s", "must be > 0, or 0 for off")?
-            }
-            None => {}
-        }
-        match self.particle_shifting.map(|s| s.coefficient) {
-            Some(Strength::PerStep(a)) => require(a > 0.0 && a <= 1.0, "particle_shifting", "must be in (0, 1], or 0 for off")?,
-            Some(Strength::PerSecond(r)) => require(r.is_finite() && r > 0.0, "particle_shifting_rate_per_s", "must be > 0, or 0 for off")?,
-            None => {}
-        }
-        match self.time_step {
-            TimeStepRule::Fixed(dt) => require(dt > 0.0 && dt.is_finite(), "dt_s", "must be > 0")?,
-            TimeStepRule::Adaptive { courant, viscous_number, dt_max, acceleration_number } => {
-                require(courant > 0.0 && courant <= 1.0, "courant", "must be in (0, 1]")?;
-                if let Some(c_a) = acceleration_number {
-                    require(c_a > 0.0 && c_a <= 1.0, "acceleration_number", "must be in (0, 1], or 0 for off")?;
-                }
-                require(viscous_number > 0.0, "viscous_number", "must be > 0")?;
-                require(dt_max > 0.0 && dt_max.is_finite(), "dt_max_s", "must be > 0")?;
-            }
-        }
-        Ok(())
+        Settings::from(self).validate()
     }
 }
