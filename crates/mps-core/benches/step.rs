@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mps_core::motion::frame::BodyForce;
 use mps_core::neighbours::NeighbourList;
-use mps_core::pressure::{mixed_source, Head, PpeParams, PpePreconditioner, PressureSystem};
+use mps_core::pressure::{mixed_source, Head, PpeParams, PpePreconditioner, PressureSystem, RightHandSide};
 use mps_core::{Advance, SimulationParams};
 
 #[path = "common/tank.rs"]
@@ -36,18 +36,12 @@ fn benches(c: &mut Criterion) {
                 b.iter(|| {
                     pressure.copy_from_slice(&p.pressure);
                     system.assemble(
-                        &p.position,
+                        p,
                         &list,
-                        &p.kind,
-                        &p.free_surface,
-                        &source,
-                        &p.density,
                         &BodyForce::still([0.0, -9.81]),
                         &refv,
-                        PpeParams::default().free_surface_depth,
-                        PpeParams::default().density_weighting,
-                        None,
-                        Head::BodyForce,
+                        &PpeParams::default(),
+                        RightHandSide { source: &source, capillary: None, head: Head::BodyForce },
                     );
                     system.solve(&mut pressure, &p.kind, &params).expect("converges")
                 })

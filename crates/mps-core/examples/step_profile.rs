@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use mps_core::motion::frame::BodyForce;
 use mps_core::pressure::linalg::multigrid::Hierarchy;
-use mps_core::pressure::{mixed_source, Head, PpeParams, PpePreconditioner, PressureSystem};
+use mps_core::pressure::{mixed_source, Head, PpeParams, PpePreconditioner, PressureSystem, RightHandSide};
 use mps_core::simulation::StepPhase;
 use mps_core::{Advance, Simulation, SimulationParams};
 
@@ -72,18 +72,12 @@ fn solve_alone(sim: &Simulation) {
         (0..p.len()).map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density)).collect();
     let mut system = PressureSystem::default();
     system.assemble(
-        &p.position,
+        p,
         &list,
-        &p.kind,
-        &p.free_surface,
-        &source,
-        &p.density,
         &BodyForce::still([0.0, -9.81]),
         refv,
-        PpeParams::default().free_surface_depth,
-        PpeParams::default().density_weighting,
-        None,
-        Head::BodyForce,
+        &PpeParams::default(),
+        RightHandSide { source: &source, capillary: None, head: Head::BodyForce },
     );
     for preconditioner in [PpePreconditioner::Jacobi, PpePreconditioner::SmoothedAggregation] {
         let params = PpeParams { preconditioner, ..sim.params().ppe };

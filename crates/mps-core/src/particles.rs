@@ -100,3 +100,15 @@ impl Particles {
         self.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count()
     }
 }
+
+#[cfg(test)]
+impl Particles {
+    /// A store at rest of the given positions, kinds and phases, every phase
+    /// of water (1000 kg/m^3, 1e-3 Pa s): for the models' tests, which set
+    /// the other columns they read.
+    pub(crate) fn at_rest(position: Vec<[f64; 2]>, kind: Vec<ParticleKind>, phase: Vec<u32>) -> Self {
+        let phases = vec![Phase { density: 1000.0, viscosity: 1e-3 }; phase.iter().max().map_or(1, |&p| p as usize + 1)];
+        let n = position.len();
+        Self::new(position, vec![[0.0; 2]; n], kind, phase, &phases)
+    }
+}

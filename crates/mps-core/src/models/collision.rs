@@ -2,7 +2,7 @@
 //! after Shakibaeinia & Jin (2012): particles closer than a threshold
 //! exchange normal momentum like spheres of unequal mass.
 
-use crate::particles::ParticleKind;
+use crate::particles::{ParticleKind, Particles};
 
 /// Parameters of the collision model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,20 +26,11 @@ impl Default for CollisionParams {
 /// positions `lead` seconds on (x + lead u; 0 tests them where they are). Each pair's exchange uses the velocities
 /// before any collision, so the sum over both partners of rho * du is exactly
 /// zero: momentum is conserved pairwise. A wall neighbour is infinitely
-/// heavy and moves with `velocity[j]`.
+/// heavy and moves with its velocity. Reads the positions, velocities,
+/// densities and kinds of `particles`.
 #[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn velocity_change(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    velocity: &[[f64; 2]],
-    density: &[f64],
-    kind: &[ParticleKind],
-    distance: f64,
-    epsilon: f64,
-    lead: f64,
-) -> [f64; 2] {
+pub fn velocity_change(i: usize, nbr: &[u32], particles: &Particles, distance: f64, epsilon: f64, lead: f64) -> [f64; 2] {
+    let Particles { position, velocity, density, kind, .. } = particles;
     // Pairs are tested where the particles will be `lead` seconds on: x + lead u.
     let ahead = |k: usize| [position[k][0] + lead * velocity[k][0], position[k][1] + lead * velocity[k][1]];
     let (p, u, rho_i) = (ahead(i), velocity[i], density[i]);
@@ -80,12 +71,12 @@ mod tests {
             dx in -0.4f64..0.4, dy in -0.4f64..0.4, rho_b in 500.0f64..2000.0,
         ) {
             prop_assume!(dx * dx + dy * dy > 1e-6);
-            let position = vec![[0.0, 0.0], [dx, dy]];
-            let velocity = vec![[ux, uy], [vx, vy]];
-            let density = vec![1000.0, rho_b];
-            let kind = vec![ParticleKind::Fluid; 2];
-            let da = velocity_change(0, &[1], &position, &velocity, &density, &kind, 1.0, 0.5, 0.0);
-            let db = velocity_change(1, &[0], &position, &velocity, &density, &kind, 1.0, 0.5, 0.0);
+            let mut particles = Particles::at_rest(vec![[0.0, 0.0], [dx, dy]], vec![ParticleKind::Fluid; 2], vec![0; 2]);
+            particles.velocity = vec![[ux, uy], [vx, vy]];
+            particles.density = vec![1000.0, rho_b];
+            let da = velocity_change(0, &[1], &particles, 1.0, 0.5, 0.0);
+            let db = velocity_change(1, &[0], &particles, 1.0, 0.5, 0.0);
+            let density = &particles.density;
             for d in 0..2 {
                 prop_assert!((density[0] * da[d] + density[1] * db[d]).abs() < 1e-9);
             }

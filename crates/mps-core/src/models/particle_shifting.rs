@@ -28,7 +28,7 @@
 
 use crate::kernel::weight_of_squared;
 use crate::operators::{ReferenceValues, DIM};
-use crate::particles::ParticleKind;
+use crate::particles::{ParticleKind, Particles};
 use crate::strength::Strength;
 
 /// Parameters of the particle shifting.
@@ -55,17 +55,11 @@ pub struct Concentration {
 }
 
 /// grad C_i, the interface normal and the free surface's nearness, over the
-/// particles within the number-density radius of `i`.
+/// particles within the number-density radius of `i`. Reads the positions,
+/// phases, kinds and free-surface flags of `particles`.
 #[inline]
-pub fn concentration(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    phase: &[u32],
-    kind: &[ParticleKind],
-    free_surface: &[u8],
-    refv: &ReferenceValues,
-) -> Concentration {
+pub fn concentration(i: usize, nbr: &[u32], particles: &Particles, refv: &ReferenceValues) -> Concentration {
+    let Particles { position, phase, kind, free_surface, .. } = particles;
     let re = refv.re_number_density;
     let p = position[i];
     let (mut g, mut other) = ([0.0; 2], [0.0; 2]);
@@ -113,18 +107,17 @@ fn without_normal(v: [f64; 2], n: [f64; 2]) -> [f64; 2] {
 
 /// The shift of fluid particle `i`, m, from the [`Concentration`] of every
 /// particle (see the module notes), for the step's coefficient A (in l0^2).
+/// Reads the positions, kinds and free-surface flags of `particles`.
 #[inline]
-#[allow(clippy::too_many_arguments)]
 pub fn shift(
     i: usize,
     nbr: &[u32],
-    position: &[[f64; 2]],
-    kind: &[ParticleKind],
-    free_surface: &[u8],
+    particles: &Particles,
     concentration: &[Concentration],
     refv: &ReferenceValues,
     coefficient: f64,
 ) -> [f64; 2] {
+    let Particles { position, kind, free_surface, .. } = particles;
     let Concentration { gradient: g, interface, near_surface } = concentration[i];
     let mut v = g;
     if near_surface {
@@ -167,16 +160,15 @@ mod tests {
     #[test]
     fn a_full_lattice_has_no_gradient_and_a_displaced_particle_is_pushed_back() {
         let refv = ReferenceValues::from_lattice(1.0, &Radii::default());
-        let (mut position, all) = lattice(9);
+        let (position, all) = lattice(9);
         let n = position.len();
-        let (phase, kind) = (vec![0; n], vec![ParticleKind::Fluid; n]);
+        let mut particles = Particles::at_rest(position, vec![ParticleKind::Fluid; n], vec![0; n]);
         let centre = 4 * 9 + 4;
-        let c = concentration(centre, &all, &position, &phase, &kind, &vec![0; n], &refv);
+        let c = concentration(centre, &all, &particles, &refv);
         assert!(c.gradient[0].abs() < 1e-12 && c.gradient[1].abs() < 1e-12 && c.interface == [0.0; 2] && !c.near_surface);
-        position[centre][0] += 0.1;
-        let free_surface = vec![0; n];
-        let gradient: Vec<_> = (0..n).map(|i| concentration(i, &all, &position, &phase, &kind, &free_surface, &refv)).collect();
-        let s = shift(centre, &all, &position, &kind, &free_surface, &gradient, &refv, 0.1);
+        particles.position[centre][0] += 0.1;
+        let gradient: Vec<_> = (0..n).map(|i| concentration(i, &all, &particles, &refv)).collect();
+        let s = shift(centre, &all, &particles, &gradient, &refv, 0.1);
         assert!(s[0] < -0.001 && s[1].abs() < 1e-12, "shift {s:?} must point back towards the lattice site");
     }
 
@@ -192,13 +184,15 @@ mod tests {
         free_surface[8 * 9..].iter_mut().for_each(|f| *f = 1);
         let kind = vec![ParticleKind::Fluid; n];
         let phase: Vec<u32> = (0..n).map(|k| u32::from(k >= 5 * 9)).collect();
-        let gradient: Vec<_> = (0..n).map(|i| concentration(i, &all, &position, &phase, &kind, &free_surface, &refv)).collect();
-        let s = shift(top, &all, &position, &kind, &free_surface, &gradient, &refv, 0.1);
+        let mut particles = Particles::at_rest(position, kind, phase);
+        particles.free_surface = free_surface;
+        let gradient: Vec<_> = (0..n).map(|i| concentration(i, &all, &particles, &refv)).collect();
+        let s = shift(top, &all, &particles, &gradient, &refv, 0.1);
         assert!(s[0] < 0.0 && s[1].abs() < 0.1 * s[0].abs(), "surface shift {s:?} must run along the surface");
         let below = 5 * 9 + 4;
-        position[below][1] -= 0.2;
-        let gradient: Vec<_> = (0..n).map(|i| concentration(i, &all, &position, &phase, &kind, &free_surface, &refv)).collect();
-        let s = shift(below, &all, &position, &kind, &free_surface, &gradient, &refv, 0.1);
+        particles.position[below][1] -= 0.2;
+        let gradient: Vec<_> = (0..n).map(|i| concentration(i, &all, &particles, &refv)).collect();
+        let s = shift(below, &all, &particles, &gradient, &refv, 0.1);
         assert!(s[1].abs() < 1e-12, "interface shift {s:?} must not cross the interface");
     }
 }

@@ -6,22 +6,16 @@ use crate::kernel::{weight, weight_of_squared};
 use crate::models::xsph::SmoothingScope;
 use crate::motion::frame::BodyForce;
 use crate::operators::{gradient, ReferenceValues, DIM};
-use crate::particles::ParticleKind;
+use crate::particles::{ParticleKind, Particles};
 
 /// Pressure gradient at particle `i` by eq. (13): the gradient model with
 /// P_i replaced by the smallest pressure of the particle and its neighbours,
 /// so that every pair repels and the tensile instability cannot start.
 /// `pair(j)` weights each pair's difference (the density weighting, 1 for
-/// one fluid).
+/// one fluid). Reads the positions and pressures of `particles`.
 #[inline]
-pub fn modified_gradient(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    pressure: &[f64],
-    pair: impl Fn(usize) -> f64,
-    refv: &ReferenceValues,
-) -> [f64; 2] {
+pub fn modified_gradient(i: usize, nbr: &[u32], particles: &Particles, pair: impl Fn(usize) -> f64, refv: &ReferenceValues) -> [f64; 2] {
+    let Particles { position, pressure, .. } = particles;
     let p = position[i];
     let re2 = refv.re_gradient * refv.re_gradient;
     let p_min = nbr
@@ -38,19 +32,11 @@ pub fn modified_gradient(
 /// Pressure of a wall particle of the second type: the kernel-weighted mean
 /// of its PPE neighbours' pressures, each carried to the dummy's position
 /// along the hydrostatic gradient rho_j f_j of the body force at j. Zero
-/// with no such neighbour.
+/// with no such neighbour. Reads the positions, pressures, densities and
+/// kinds of `particles`.
 #[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn interpolated_wall_pressure(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    pressure: &[f64],
-    density: &[f64],
-    kind: &[ParticleKind],
-    body: &BodyForce,
-    refv: &ReferenceValues,
-) -> f64 {
+pub fn interpolated_wall_pressure(i: usize, nbr: &[u32], particles: &Particles, body: &BodyForce, refv: &ReferenceValues) -> f64 {
+    let Particles { position, pressure, density, kind, .. } = particles;
     let re = refv.re_number_density;
     let p = position[i];
     let (mut sum, mut wsum) = (0.0, 0.0);
@@ -157,19 +143,19 @@ const MIN_MOMENT_DETERMINANT: f64 = 0.25;
 /// r_c, where it stops clumping; its weight rises continuously from zero at
 /// r_c. p_min is the lowest neighbour pressure, each carried the share 1 -
 /// beta of the way to i's level along `head` = rho_i f, the hydrostatic
-/// gradient at i (see [`ContactRepulsion::head`]).
+/// gradient at i (see [`ContactRepulsion::head`]). Reads the positions and
+/// pressures of `particles`.
 #[inline]
-#[allow(clippy::too_many_arguments)]
 pub fn corrected_gradient(
     i: usize,
     nbr: &[u32],
-    position: &[[f64; 2]],
-    pressure: &[f64],
+    particles: &Particles,
     pair: impl Fn(usize) -> f64,
     refv: &ReferenceValues,
     contact: &ContactRepulsion,
     head: [f64; 2],
 ) -> [f64; 2] {
+    let Particles { position, pressure, .. } = particles;
     let re = refv.re_gradient;
     let w_contact = weight(contact.radius * refv.spacing, re);
     // The share 1 - beta of the hydrostatic gradient along which neighbours' pressures are carried.
@@ -215,16 +201,24 @@ mod tests {
         test_lattice::block(n, rows, |refv| refv.re_gradient)
     }
 
+    /// A store of fluid particles at `position` under `pressure`.
+    fn store(position: &[[f64; 2]], pressure: &[f64]) -> Particles {
+        let n = position.len();
+        let mut particles = Particles::at_rest(position.to_vec(), vec![ParticleKind::Fluid; n], vec![0; n]);
+        particles.pressure = pressure.to_vec();
+        particles
+    }
+
     #[test]
     fn corrected_gradient_of_a_linear_field_is_exact_at_the_free_surface() {
         let (position, refv, list) = block(11, 6);
         let pressure: Vec<f64> = position.iter().map(|q| 900.0 - 9810.0 * q[1] + 300.0 * q[0]).collect();
         let surface = 5 * 11 + 5; // middle of the top row: no neighbour above
         let contact = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
-        let g = corrected_gradient(surface, list.of(surface), &position, &pressure, |_| 1.0, &refv, &contact, [0.0; 2]);
+        let g = corrected_gradient(surface, list.of(surface), &store(&position, &pressure), |_| 1.0, &refv, &contact, [0.0; 2]);
         assert!((g[0] - 300.0).abs() < 1e-9 && (g[1] + 9810.0).abs() < 1e-9, "{g:?}");
         // Eq. (13) there sees only half the hydrostatic gradient.
-        let m = modified_gradient(surface, list.of(surface), &position, &pressure, |_| 1.0, &refv);
+        let m = modified_gradient(surface, list.of(surface), &store(&position, &pressure), |_| 1.0, &refv);
         assert!(m[1] > -0.8 * 9810.0, "{m:?}");
     }
 
@@ -241,13 +235,19 @@ mod tests {
         let (position, refv, list) = block(11, 11);
         let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.1 - q[1])).collect();
         let centre = 5 * 11 + 5;
-        let with =
-            corrected_gradient(centre, list.of(centre), &position, &pressure, |_| 1.0, &refv, &ContactRepulsion::default(), [0.0; 2]);
+        let with = corrected_gradient(
+            centre,
+            list.of(centre),
+            &store(&position, &pressure),
+            |_| 1.0,
+            &refv,
+            &ContactRepulsion::default(),
+            [0.0; 2],
+        );
         let without = corrected_gradient(
             centre,
             list.of(centre),
-            &position,
-            &pressure,
+            &store(&position, &pressure),
             |_| 1.0,
             &refv,
             &ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() },
@@ -263,7 +263,8 @@ mod tests {
         let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.2 - q[1])).collect();
         let (centre, right) = (5 * 11 + 5, 5 * 11 + 6);
         let push = |position: &[[f64; 2]], list: &NeighbourList| {
-            corrected_gradient(centre, list.of(centre), position, &pressure, |_| 1.0, &refv, &ContactRepulsion::default(), [0.0; 2])[0]
+            corrected_gradient(centre, list.of(centre), &store(position, &pressure), |_| 1.0, &refv, &ContactRepulsion::default(), [0.0; 2])
+                [0]
         };
         let mut previous = push(&position, &list);
         for gap in [0.95, 0.9, 0.8] {
@@ -288,7 +289,7 @@ mod tests {
         let with_head = |head: f64| ContactRepulsion { head, ..ContactRepulsion::default() };
         let none = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
         let gradient = |pressure: &[f64], contact: &ContactRepulsion| {
-            corrected_gradient(centre, list.of(centre), &position, pressure, |_| 1.0, &refv, contact, rho_f)
+            corrected_gradient(centre, list.of(centre), &store(&position, pressure), |_| 1.0, &refv, contact, rho_f)
         };
         let still = gradient(&pressure, &with_head(0.0));
         assert!(still[0].abs() < 1e-6 && (still[1] + 9810.0).abs() < 1e-6, "{still:?}");

@@ -7,7 +7,7 @@
 //! eq. (22) from the liquid's own smoothed particle distribution (see
 //! [`free_surface_curvature`]).
 
-use crate::particles::{ParticleKind, Phase};
+use crate::particles::{ParticleKind, Particles, Phase};
 
 /// Parameters of the surface-tension model.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,19 +102,11 @@ fn contour_curvature(d: &[f64; 6], spacing: f64) -> Option<f64> {
 /// weighting makes the acceleration equal on both sides.
 ///
 /// Zero where no other phase lies within r_s, so the model costs nothing
-/// away from interfaces.
+/// away from interfaces. Reads the positions, phases, densities and kinds of
+/// `particles`.
 #[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn acceleration(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    phase: &[u32],
-    density: &[f64],
-    kind: &[ParticleKind],
-    params: &SurfaceTensionParams,
-    spacing: f64,
-) -> [f64; 2] {
+pub fn acceleration(i: usize, nbr: &[u32], particles: &Particles, params: &SurfaceTensionParams, spacing: f64) -> [f64; 2] {
+    let Particles { position, phase, density, kind, .. } = particles;
     let rs = params.radius * spacing;
     let rs2 = rs * rs;
     let c = 18.0 / rs2;
@@ -165,16 +157,10 @@ pub fn acceleration(
 /// direction of the gradient of the liquid's smoothed particle distribution
 /// f = sum_j G(r_ij, r_s) over the fluid particles of every phase (air has
 /// no particles, so the colour of eq. (19) cannot be a quotient here); zero
-/// where that gradient vanishes.
+/// where that gradient vanishes. Reads the positions and kinds of `particles`.
 #[inline]
-pub fn free_surface_normal(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    kind: &[ParticleKind],
-    params: &SurfaceTensionParams,
-    spacing: f64,
-) -> [f64; 2] {
+pub fn free_surface_normal(i: usize, nbr: &[u32], particles: &Particles, params: &SurfaceTensionParams, spacing: f64) -> [f64; 2] {
+    let Particles { position, kind, .. } = particles;
     let rs2 = (params.radius * spacing).powi(2);
     let c = 18.0 / rs2;
     let p = position[i];
@@ -224,19 +210,19 @@ pub fn free_surface_normal(
 /// band and give about half the jump, while the condition puts the whole
 /// Young-Laplace jump where the PPE already imposes the pressure of the
 /// free surface.
+///
+/// Reads the positions, kinds and free-surface flags of `particles`.
 #[inline]
-#[allow(clippy::too_many_arguments)]
 pub fn free_surface_curvature(
     i: usize,
     nbr: &[u32],
-    position: &[[f64; 2]],
-    kind: &[ParticleKind],
-    free_surface: &[u8],
+    particles: &Particles,
     normal: &[[f64; 2]],
     params: &SurfaceTensionParams,
     spacing: f64,
     depth: f64,
 ) -> f64 {
+    let Particles { position, kind, free_surface, .. } = particles;
     let rs2 = (params.radius * spacing).powi(2);
     let (p, n_i) = (position[i], normal[i]);
     let (mut turn, mut spread) = (0.0, 0.0);
@@ -292,8 +278,9 @@ mod tests {
         let (l0, radius, sigma) = (0.001, 0.015, 0.05);
         let (pos, phase) = disc(radius, l0);
         let n = pos.len();
-        let density = vec![1000.0; n];
-        let kind = vec![ParticleKind::Fluid; n];
+        let mut particles = Particles::at_rest(pos, vec![ParticleKind::Fluid; n], phase);
+        particles.density = vec![1000.0; n];
+        let (pos, density) = (&particles.position, &particles.density);
         let params =
             SurfaceTensionParams { radius: 3.1, pair_tension: vec![0.0, sigma, sigma, 0.0], phases: 2, free_surface_tension: None };
         let rs = 3.1 * l0;
@@ -305,7 +292,7 @@ mod tests {
             }
             let nbr: Vec<u32> =
                 (0..n as u32).filter(|&j| j as usize != k && (pos[j as usize][0] - p[0]).hypot(pos[j as usize][1] - p[1]) < rs).collect();
-            let a = acceleration(k, &nbr, &pos, &phase, &density, &kind, &params, l0);
+            let a = acceleration(k, &nbr, &particles, &params, l0);
             total[0] += a[0] * density[k] * l0 * l0;
             total[1] += a[1] * density[k] * l0 * l0;
         }
@@ -354,14 +341,13 @@ mod tests {
         for radius in [0.0085, 0.0113, 0.0141] {
             let drop = free_drop(radius, l0, 3.1 * l0);
             let pos: Vec<[f64; 2]> = drop.iter().map(|(x, _)| *x).collect();
-            let kind = vec![ParticleKind::Fluid; pos.len()];
-            let surface: Vec<u8> = pos.iter().map(|x| u8::from(x[0].hypot(x[1]) > radius - l0)).collect();
-            let normal: Vec<[f64; 2]> = (0..pos.len()).map(|k| free_surface_normal(k, &drop[k].1, &pos, &kind, &params, l0)).collect();
-            let edge: Vec<usize> = (0..pos.len()).filter(|&k| surface[k] != 0).collect();
-            let kappa: Vec<f64> = edge
-                .iter()
-                .map(|&k| free_surface_curvature(k, &drop[k].1, &pos, &kind, &surface, &normal, &params, l0, 0.5 * l0))
-                .collect();
+            let n = pos.len();
+            let mut particles = Particles::at_rest(pos, vec![ParticleKind::Fluid; n], vec![0; n]);
+            particles.free_surface = particles.position.iter().map(|x| u8::from(x[0].hypot(x[1]) > radius - l0)).collect();
+            let normal: Vec<[f64; 2]> = (0..n).map(|k| free_surface_normal(k, &drop[k].1, &particles, &params, l0)).collect();
+            let edge: Vec<usize> = (0..n).filter(|&k| particles.free_surface[k] != 0).collect();
+            let kappa: Vec<f64> =
+                edge.iter().map(|&k| free_surface_curvature(k, &drop[k].1, &particles, &normal, &params, l0, 0.5 * l0)).collect();
             let mean = kappa.iter().sum::<f64>() / kappa.len() as f64;
             assert!((mean * radius - 1.0).abs() < 0.01, "R/l0 = {}: mean kappa R = {}", radius / l0, mean * radius);
             assert!(kappa.iter().all(|&k| (k * radius - mean * radius).abs() < 0.01), "uniform along the edge");
@@ -384,9 +370,10 @@ mod tests {
                 .filter(|&j| j as usize != k && (pos[j as usize][0] - pos[k][0]).hypot(pos[j as usize][1] - pos[k][1]) < 3.1 * l0)
                 .collect()
         };
-        let surface: Vec<u8> = (0..pos.len()).map(|k| u8::from(k < 21)).collect();
-        let normal: Vec<[f64; 2]> = (0..pos.len()).map(|k| free_surface_normal(k, &near(k), &pos, &kind, &params, l0)).collect();
-        let kappa = |k: usize| free_surface_curvature(k, &near(k), &pos, &kind, &surface, &normal, &params, l0, 0.5 * l0);
+        let mut particles = Particles::at_rest(pos.clone(), kind, vec![0; pos.len()]);
+        particles.free_surface = (0..pos.len()).map(|k| u8::from(k < 21)).collect();
+        let normal: Vec<[f64; 2]> = (0..pos.len()).map(|k| free_surface_normal(k, &near(k), &particles, &params, l0)).collect();
+        let kappa = |k: usize| free_surface_curvature(k, &near(k), &particles, &normal, &params, l0, 0.5 * l0);
         let (middle, beside_wall) = (10, 2);
         assert!(kappa(middle).abs() < 1e-9, "{}", kappa(middle));
         assert_eq!(kappa(beside_wall), 0.0);

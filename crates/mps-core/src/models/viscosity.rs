@@ -4,7 +4,7 @@
 
 use crate::kernel::weight_between;
 use crate::operators::ReferenceValues;
-use crate::particles::ParticleKind;
+use crate::particles::{ParticleKind, Particles};
 use serde::{Deserialize, Serialize};
 
 /// How the viscosity of a pair of particles is averaged, eq. (15).
@@ -38,19 +38,11 @@ impl ViscosityMean {
 
 /// Viscous acceleration F^V / rho_i of fluid particle `i`, eq. (16). A wall
 /// neighbour takes the viscosity of `i` (no-slip against the wall's velocity).
+/// Reads the positions, velocities, viscosities, densities and kinds of
+/// `particles`.
 #[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn acceleration(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    velocity: &[[f64; 2]],
-    viscosity: &[f64],
-    density: &[f64],
-    kind: &[ParticleKind],
-    mean: ViscosityMean,
-    refv: &ReferenceValues,
-) -> [f64; 2] {
+pub fn acceleration(i: usize, nbr: &[u32], particles: &Particles, mean: ViscosityMean, refv: &ReferenceValues) -> [f64; 2] {
+    let Particles { position, velocity, viscosity, density, kind, .. } = particles;
     let re = refv.re_laplacian;
     let (p, u, mu_i) = (position[i], velocity[i], viscosity[i]);
     let mut a = [0.0; 2];

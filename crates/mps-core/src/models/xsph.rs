@@ -20,7 +20,7 @@
 //! alone ([`SmoothingScope::FreeSurface`]), and the bulk flow is untouched.
 
 use crate::kernel::weighted_fluid_neighbours;
-use crate::particles::ParticleKind;
+use crate::particles::Particles;
 use crate::strength::Strength;
 use serde::{Deserialize, Serialize};
 
@@ -76,20 +76,11 @@ impl Default for VelocitySmoothing {
 /// over its fluid neighbours within `re`. The density weight makes
 /// `rho_i du_i` antisymmetric in the pair, so the smoothing conserves
 /// momentum exactly (Monaghan's m_j / rho_ij in the MPS form). Walls are left
-/// out, so that it adds no wall friction.
+/// out, so that it adds no wall friction. Reads the positions, velocities,
+/// densities and kinds of `particles`.
 #[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn velocity_change(
-    i: usize,
-    nbr: &[u32],
-    position: &[[f64; 2]],
-    velocity: &[[f64; 2]],
-    density: &[f64],
-    kind: &[ParticleKind],
-    re: f64,
-    n0: f64,
-    epsilon: f64,
-) -> [f64; 2] {
+pub fn velocity_change(i: usize, nbr: &[u32], particles: &Particles, re: f64, n0: f64, epsilon: f64) -> [f64; 2] {
+    let Particles { position, velocity, density, kind, .. } = particles;
     let (u, rho_i) = (velocity[i], density[i]);
     let mut du = [0.0; 2];
     for (j, w) in weighted_fluid_neighbours(position[i], nbr, position, kind, re) {
@@ -104,6 +95,7 @@ pub fn velocity_change(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::particles::ParticleKind;
     use proptest::prelude::*;
 
     proptest! {
@@ -112,17 +104,17 @@ mod tests {
             ux in -2.0f64..2.0, uy in -2.0f64..2.0, vx in -2.0f64..2.0, vy in -2.0f64..2.0,
             dx in -0.02f64..0.02, dy in -0.02f64..0.02, rho_b in 500.0f64..2000.0,
         ) {
-            let position = vec![[0.0, 0.0], [dx, dy]];
-            let density = vec![1000.0, rho_b];
-            let kind = vec![ParticleKind::Fluid; 2];
-            let velocity = vec![[ux, uy], [vx, vy]];
-            let da = velocity_change(0, &[1], &position, &velocity, &density, &kind, 0.021, 4.9, 0.1);
-            let db = velocity_change(1, &[0], &position, &velocity, &density, &kind, 0.021, 4.9, 0.1);
+            let mut particles = Particles::at_rest(vec![[0.0, 0.0], [dx, dy]], vec![ParticleKind::Fluid; 2], vec![0; 2]);
+            particles.density = vec![1000.0, rho_b];
+            particles.velocity = vec![[ux, uy], [vx, vy]];
+            let da = velocity_change(0, &[1], &particles, 0.021, 4.9, 0.1);
+            let db = velocity_change(1, &[0], &particles, 0.021, 4.9, 0.1);
+            let density = &particles.density;
             for d in 0..2 {
                 prop_assert!((density[0] * da[d] + density[1] * db[d]).abs() < 1e-9);
             }
-            let uniform = vec![[ux, uy]; 2];
-            let du = velocity_change(0, &[1], &position, &uniform, &density, &kind, 0.021, 4.9, 0.1);
+            let uniform = Particles { velocity: vec![[ux, uy]; 2], ..particles.clone() };
+            let du = velocity_change(0, &[1], &uniform, 0.021, 4.9, 0.1);
             prop_assert!(du == [0.0, 0.0]);
         }
     }

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use crate::kernel::weight;
 use crate::motion::frame::BodyForce;
 use crate::operators::ReferenceValues;
-use crate::particles::ParticleKind;
+use crate::particles::{ParticleKind, Particles};
 use crate::pressure::linalg::cg::{self as cg, CgError, CgParams, CgWork, Jacobi};
 use crate::pressure::linalg::multigrid::Hierarchy;
 use crate::pressure::linalg::reuse::HierarchyReuse;
@@ -320,6 +320,20 @@ pub enum Head<'a> {
     Uniform,
 }
 
+/// What the right-hand side of one assembly reads beside the particle state.
+#[derive(Clone, Copy, Debug)]
+pub struct RightHandSide<'a> {
+    /// Eq. (9)'s right-hand side per particle (only read for unknowns).
+    pub source: &'a [f64],
+    /// Where tension at the free surface is on, the Young-Laplace pressure
+    /// (Pa) each free-surface fluid particle adds to its surface head.
+    pub capillary: Option<&'a [f64]>,
+    /// The surface head of [`PpeParams::free_surface_head`] (for
+    /// [`SurfaceHead::PressureGradient`], with the magnitude of each
+    /// particle's pressure gradient, Pa/m, the head is taken along).
+    pub head: Head<'a>,
+}
+
 /// The head of [`SurfaceHead::Uniform`], Pa: [`surface_pressure`] of the
 /// mean density and the mean body force's magnitude over the free-surface
 /// fluid particles, `depth` (m) deep; zero where there are none. Summed in
@@ -390,13 +404,12 @@ impl PressureSystem {
         &self.rhs
     }
 
-    /// Assembles the system for the particle state. `source` is eq. (9)'s
-    /// right-hand side per particle (only read for unknowns); `capillary`,
-    /// where tension at the free surface is on, the Young-Laplace pressure
-    /// (Pa) each free-surface fluid particle adds to its surface head;
-    /// `head`, the surface head of [`PpeParams::free_surface_head`] (for
-    /// [`SurfaceHead::PressureGradient`], with the magnitude of each
-    /// particle's pressure gradient, Pa/m, the head is taken along).
+    /// Assembles the system for the particle state: the positions, kinds,
+    /// free-surface flags and densities of `particles`, with eq. (9)'s
+    /// source, the Young-Laplace pressures and the surface head of `rhs`
+    /// ([`RightHandSide`]). Of `params` it reads the depth of the free
+    /// surface, [`PpeParams::free_surface_depth`], and the
+    /// [`PpeParams::density_weighting`]; the head to take is `rhs.head`.
     ///
     /// A wall particle of the second type j inside the Laplacian radius of
     /// row i enters with the hydrostatic difference p_j - p_i =
@@ -412,22 +425,18 @@ impl PressureSystem {
     /// layer have no row on the wall side, and more of them are missing at
     /// the corners, so the pressure sags towards the side walls and drives a
     /// circulation in a still tank.
-    #[allow(clippy::too_many_arguments)]
     pub fn assemble(
         &mut self,
-        position: &[[f64; 2]],
+        particles: &Particles,
         neighbours: &crate::neighbours::NeighbourList,
-        kind: &[ParticleKind],
-        free_surface: &[u8],
-        source: &[f64],
-        density: &[f64],
         body: &BodyForce,
         refv: &ReferenceValues,
-        free_surface_depth: f64,
-        weighting: DensityWeighting,
-        capillary: Option<&[f64]>,
-        head: Head,
+        params: &PpeParams,
+        rhs: RightHandSide,
     ) {
+        let Particles { position, kind, free_surface, density, .. } = particles;
+        let (free_surface_depth, weighting) = (params.free_surface_depth, params.density_weighting);
+        let RightHandSide { source, capillary, head } = rhs;
         let n = position.len();
         let depth = free_surface_depth * refv.spacing;
         let uniform = matches!(head, Head::Uniform);
@@ -621,27 +630,17 @@ pub(crate) mod tests {
     fn lattice_system_with_head(n: usize, source: f64, depth: f64, head: Head) -> (PressureSystem, Vec<[f64; 2]>, Vec<ParticleKind>) {
         let l0 = 0.01;
         let pos: Vec<[f64; 2]> = (0..n * n).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect();
-        let kind = vec![ParticleKind::Fluid; n * n];
-        let fs: Vec<u8> = (0..n * n).map(|k| u8::from(k / n == n - 1 || k % n == 0 || k % n == n - 1 || k / n == 0)).collect();
+        let mut particles = Particles::at_rest(pos, vec![ParticleKind::Fluid; n * n], vec![0; n * n]);
+        particles.free_surface = (0..n * n).map(|k| u8::from(k / n == n - 1 || k % n == 0 || k % n == n - 1 || k / n == 0)).collect();
+        particles.density = vec![1000.0; n * n];
         let refv = ReferenceValues::from_lattice(l0, &Radii::default());
         let mut list = NeighbourList::default();
-        list.build(&pos, refv.re_laplacian);
+        list.build(&particles.position, refv.re_laplacian);
         let mut sys = PressureSystem::default();
-        sys.assemble(
-            &pos,
-            &list,
-            &kind,
-            &fs,
-            &vec![source; n * n],
-            &vec![1000.0; n * n],
-            &BodyForce::still([0.0, -9.81]),
-            &refv,
-            depth / l0,
-            DensityWeighting::default(),
-            None,
-            head,
-        );
-        (sys, pos, kind)
+        let params = PpeParams { free_surface_depth: depth / l0, density_weighting: DensityWeighting::default(), ..Default::default() };
+        let rhs = RightHandSide { source: &vec![source; n * n], capillary: None, head };
+        sys.assemble(&particles, &list, &BodyForce::still([0.0, -9.81]), &refv, &params, rhs);
+        (sys, particles.position, particles.kind)
     }
 
     #[test]

@@ -52,7 +52,9 @@ use crate::operators::ReferenceValues;
 use crate::operators::{divergence, lattice_scale_part, number_density, smooth_number_density};
 use crate::params::{ProjectionPositions, SimulationParams};
 use crate::particles::{ParticleKind, Particles};
-use crate::pressure::{mixed_source, projected_share, relaxation_source, relaxation_target, DivergenceRelaxation, Head, SurfaceHead};
+use crate::pressure::{
+    mixed_source, projected_share, relaxation_source, relaxation_target, DivergenceRelaxation, Head, RightHandSide, SurfaceHead,
+};
 
 impl Simulation {
     /// Takes one step of length `dt`. On failure the particle store is put back
@@ -141,18 +143,20 @@ impl Simulation {
     /// Phase 1b: fluid densities by eq. (14) where smoothing is on (phase
     /// densities otherwise), and wall densities from the adjacent liquid.
     fn update_density(&mut self) {
-        let Simulation { particles: p, neighbours, refv, params, phase_density, .. } = self;
+        let Simulation { particles: p, neighbours, refv, params, phase_density, scratch, .. } = self;
         let re = refv.re_number_density;
         let smoothing = params.density_smoothing;
-        let (position, phase, kind) = (&p.position, &p.phase, &p.kind);
-        p.density.par_iter_mut().enumerate().for_each(|(i, rho)| {
+        // Into the free scratch scalar first (the models read the store), then into the store.
+        scratch.source.par_iter_mut().enumerate().for_each(|(i, rho)| {
             let nbr = neighbours.of(i);
-            *rho = match kind[i] {
-                ParticleKind::Fluid if smoothing => density_smoothing::smoothed_density(i, nbr, position, phase, kind, phase_density, re),
-                ParticleKind::Fluid => phase_density[phase[i] as usize],
-                _ => density_smoothing::wall_density(i, nbr, position, phase, kind, phase_density, re, phase_density[phase[i] as usize]),
+            let own = phase_density[p.phase[i] as usize];
+            *rho = match p.kind[i] {
+                ParticleKind::Fluid if smoothing => density_smoothing::smoothed_density(i, nbr, p, phase_density, re),
+                ParticleKind::Fluid => own,
+                _ => density_smoothing::wall_density(i, nbr, p, phase_density, re, own),
             };
         });
+        p.density.copy_from_slice(&scratch.source);
     }
 
     /// Phase 1c: the surface-tension acceleration of every fluid particle.
@@ -161,7 +165,7 @@ impl Simulation {
         let Some(st) = &params.surface_tension else { return };
         scratch.surface.par_iter_mut().enumerate().for_each(|(i, a)| {
             *a = if p.kind[i] == ParticleKind::Fluid {
-                surface_tension::acceleration(i, neighbours.of(i), &p.position, &p.phase, &p.density, &p.kind, st, refv.spacing)
+                surface_tension::acceleration(i, neighbours.of(i), p, st, refv.spacing)
             } else {
                 [0.0; 2]
             };
@@ -179,17 +183,7 @@ impl Simulation {
                 [0.0; 2]
             } else {
                 let v = match viscosity_mean {
-                    Some(mean) => viscosity::acceleration(
-                        i,
-                        neighbours.of(i),
-                        &p.position,
-                        &p.velocity,
-                        &p.viscosity,
-                        &p.density,
-                        &p.kind,
-                        mean,
-                        refv,
-                    ),
+                    Some(mean) => viscosity::acceleration(i, neighbours.of(i), p, mean, refv),
                     None => [0.0; 2],
                 };
                 let s = surface.map_or([0.0; 2], |s| s[i]);
@@ -217,7 +211,7 @@ impl Simulation {
         let lead = if params.projection_positions == ProjectionPositions::Start { dt } else { 0.0 };
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
             *du = if p.kind[i] == ParticleKind::Fluid {
-                collision::velocity_change(i, neighbours.of(i), &p.position, &p.velocity, &p.density, &p.kind, distance, c.epsilon, lead)
+                collision::velocity_change(i, neighbours.of(i), p, distance, c.epsilon, lead)
             } else {
                 [0.0; 2]
             };
@@ -266,26 +260,12 @@ impl Simulation {
         let Some(sigma) = &st.free_surface_tension else { return };
         let on_surface = |i: usize| p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0 && sigma[p.phase[i] as usize] > 0.0;
         scratch.surface_normal.par_iter_mut().enumerate().for_each(|(i, n)| {
-            *n = if on_surface(i) {
-                surface_tension::free_surface_normal(i, neighbours.of(i), &p.position, &p.kind, st, refv.spacing)
-            } else {
-                [0.0; 2]
-            };
+            *n = if on_surface(i) { surface_tension::free_surface_normal(i, neighbours.of(i), p, st, refv.spacing) } else { [0.0; 2] };
         });
         let (normal, depth) = (&scratch.surface_normal, params.ppe.free_surface_depth * refv.spacing);
         scratch.capillary.par_iter_mut().enumerate().for_each(|(i, pc)| {
             *pc = if on_surface(i) {
-                let kappa = surface_tension::free_surface_curvature(
-                    i,
-                    neighbours.of(i),
-                    &p.position,
-                    &p.kind,
-                    &p.free_surface,
-                    normal,
-                    st,
-                    refv.spacing,
-                    depth,
-                );
+                let kappa = surface_tension::free_surface_curvature(i, neighbours.of(i), p, normal, st, refv.spacing, depth);
                 sigma[p.phase[i] as usize] * kappa
             } else {
                 0.0
@@ -367,20 +347,7 @@ impl Simulation {
             SurfaceHead::PressureGradient | SurfaceHead::BodyForce => Head::BodyForce,
             SurfaceHead::Uniform => Head::Uniform,
         };
-        ppe.assemble(
-            &p.position,
-            neighbours,
-            &p.kind,
-            &p.free_surface,
-            &scratch.source,
-            &p.density,
-            body,
-            refv,
-            params.ppe.free_surface_depth,
-            params.ppe.density_weighting,
-            capillary,
-            head,
-        );
+        ppe.assemble(p, neighbours, body, refv, &params.ppe, RightHandSide { source: &scratch.source, capillary, head });
     }
 
     /// For [`SurfaceHead::PressureGradient`] after the first step: the
@@ -399,7 +366,7 @@ impl Simulation {
         scratch.head_gradient.par_iter_mut().enumerate().for_each(|(i, g)| {
             *g = if p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0 {
                 let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
-                let v = corrected_gradient(i, neighbours.of(i), &p.position, &p.pressure, pair, refv, &consistent, [0.0; 2]);
+                let v = corrected_gradient(i, neighbours.of(i), p, pair, refv, &consistent, [0.0; 2]);
                 v[0].hypot(v[1])
             } else {
                 0.0
@@ -418,7 +385,7 @@ impl Simulation {
         let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
         scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
             *s = if p.kind[i] == ParticleKind::DummyWall {
-                interpolated_wall_pressure(i, neighbours.of(i), &p.position, &p.pressure, &p.density, &p.kind, body, refv)
+                interpolated_wall_pressure(i, neighbours.of(i), p, body, refv)
             } else {
                 p.pressure[i]
             };
@@ -485,7 +452,7 @@ impl Simulation {
         let surface_only = scope == SmoothingScope::FreeSurface;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
             *du = if p.kind[i] == ParticleKind::Fluid && (!surface_only || p.free_surface[i] != 0) {
-                xsph::velocity_change(i, neighbours.of(i), &p.position, &p.velocity, &p.density, &p.kind, re, n0, epsilon)
+                xsph::velocity_change(i, neighbours.of(i), p, re, n0, epsilon)
             } else {
                 [0.0; 2]
             };
@@ -503,7 +470,7 @@ impl Simulation {
         let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
         scratch.concentration.par_iter_mut().enumerate().for_each(|(i, c)| {
             *c = if p.kind[i] == ParticleKind::Fluid {
-                particle_shifting::concentration(i, neighbours.of(i), &p.position, &p.phase, &p.kind, &p.free_surface, refv)
+                particle_shifting::concentration(i, neighbours.of(i), p, refv)
             } else {
                 particle_shifting::Concentration::default()
             };
@@ -511,7 +478,7 @@ impl Simulation {
         let concentration = &scratch.concentration;
         scratch.delta.par_iter_mut().enumerate().for_each(|(i, s)| {
             *s = if p.kind[i] == ParticleKind::Fluid {
-                particle_shifting::shift(i, neighbours.of(i), &p.position, &p.kind, &p.free_surface, concentration, refv, coefficient)
+                particle_shifting::shift(i, neighbours.of(i), p, concentration, refv, coefficient)
             } else {
                 [0.0; 2]
             };
@@ -558,7 +525,7 @@ fn pressure_gradient_at(
     let weighting = params.ppe.density_weighting;
     let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
     match &params.pressure_gradient {
-        PressureGradientModel::Modified => modified_gradient(i, nbr, &p.position, &p.pressure, pair, refv),
+        PressureGradientModel::Modified => modified_gradient(i, nbr, p, pair, refv),
         PressureGradientModel::Corrected(contact) => {
             // The hydrostatic gradient rho_i f matters only where the repulsion sheds part of the head.
             let head = if contact.head < 1.0 {
@@ -567,7 +534,7 @@ fn pressure_gradient_at(
             } else {
                 [0.0; 2]
             };
-            corrected_gradient(i, nbr, &p.position, &p.pressure, pair, refv, contact, head)
+            corrected_gradient(i, nbr, p, pair, refv, contact, head)
         }
     }
 }
