@@ -61,6 +61,8 @@ def test_run_writes_the_output_layout(write_case, tmp_path):
     assert 0 <= record["neighbour_rebuilds"] <= 4 * record["steps"]
     assert record["models"]["viscosity"]["enabled"] and "auto" in record["models"]["viscosity"]["why"]
     assert record["wrong_side"] == {"water": 0}
+    # The settings by the case's keys, and the key earlier versions wrote beside the present one.
+    assert record["params"]["ppe_tolerance"] == record["params"]["ppe_rel_tolerance"] == 1e-7
 
     frames = [pq.read_table(out / "snapshots" / f"{k:06d}.parquet") for k in range(4)]
     assert all(f.column_names == SNAPSHOT_COLUMNS for f in frames)
