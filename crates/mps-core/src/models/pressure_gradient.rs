@@ -235,24 +235,11 @@ mod tests {
         let (position, refv, list) = block(11, 11);
         let pressure: Vec<f64> = position.iter().map(|q| 1000.0 * (0.1 - q[1])).collect();
         let centre = 5 * 11 + 5;
-        let with = corrected_gradient(
-            centre,
-            list.of(centre),
-            &store(&position, &pressure),
-            |_| 1.0,
-            &refv,
-            &ContactRepulsion::default(),
-            [0.0; 2],
-        );
-        let without = corrected_gradient(
-            centre,
-            list.of(centre),
-            &store(&position, &pressure),
-            |_| 1.0,
-            &refv,
-            &ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() },
-            [0.0; 2],
-        );
+        let particles = store(&position, &pressure);
+        let gradient =
+            |contact: &ContactRepulsion| corrected_gradient(centre, list.of(centre), &particles, |_| 1.0, &refv, contact, [0.0; 2]);
+        let with = gradient(&ContactRepulsion::default());
+        let without = gradient(&ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() });
         // Equal up to the rounding of lattice distances a hair under l0.
         assert!((with[0] - without[0]).abs() < 1e-9 && (with[1] - without[1]).abs() < 1e-9, "{with:?} vs {without:?}");
     }
