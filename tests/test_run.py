@@ -90,8 +90,11 @@ def test_divergence_exits_3_and_keeps_the_outputs(write_case, tmp_path):
 
 def test_ctrl_c_exits_130_and_keeps_the_outputs(write_case, tmp_path):
     case = write_case(MINIMAL_CASE.replace("end_s: 0.05", "end_s: 100.0"))
+    # A suite started as a background job of a script inherits SIGINT ignored, and so would the run:
+    # the run gets Ctrl-C's default, as from a terminal.
     proc = subprocess.Popen([sys.executable, "-m", "slosh", "run", str(case), "--out", "out"], cwd=tmp_path,
-                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # fmt: skip
     parts = tmp_path / "out" / "probes.parts"
     deadline = time.monotonic() + 60
     while not any(parts.glob("part-*.parquet")) and time.monotonic() < deadline:
