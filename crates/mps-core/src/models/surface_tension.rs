@@ -278,8 +278,7 @@ mod tests {
         let (l0, radius, sigma) = (0.001, 0.015, 0.05);
         let (pos, phase) = disc(radius, l0);
         let n = pos.len();
-        let mut particles = Particles::at_rest(pos, vec![ParticleKind::Fluid; n], phase);
-        particles.density = vec![1000.0; n];
+        let particles = Particles::at_rest(pos, vec![ParticleKind::Fluid; n], phase);
         let (pos, density) = (&particles.position, &particles.density);
         let params =
             SurfaceTensionParams { radius: 3.1, pair_tension: vec![0.0, sigma, sigma, 0.0], phases: 2, free_surface_tension: None };

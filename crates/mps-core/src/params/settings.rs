@@ -216,6 +216,7 @@ impl Settings {
     /// The simulation's parameters for a scene of `phases` phases; the error
     /// names the first bad setting.
     pub fn to_params(&self, phases: usize) -> Result<SimulationParams, MpsError> {
+        self.validate()?;
         let s = self;
         require!(s.gravity_m_s2.len() == 2, s.gravity_m_s2, "needs two components [gx, gy]");
         let pair_tension = if s.interfacial_tension_n_m.is_empty() {
@@ -266,7 +267,7 @@ impl Settings {
             s.particle_shifting_rate_per_s,
             "set particle_shifting (a share per step) or this (a rate per second), not both"
         );
-        let params = SimulationParams {
+        Ok(SimulationParams {
             gravity: [s.gravity_m_s2[0], s.gravity_m_s2[1]],
             radii: Radii { number_density: s.radius_number_density, gradient: s.radius_gradient, laplacian: s.radius_laplacian },
             neighbour_skin: s.neighbour_skin,
@@ -311,9 +312,7 @@ impl Settings {
                 }
             },
             threads: s.threads,
-        };
-        params.validate()?;
-        Ok(params)
+        })
     }
 
     /// Checks the ranges of the settings in force (a model that is off is

@@ -632,7 +632,6 @@ pub(crate) mod tests {
         let pos: Vec<[f64; 2]> = (0..n * n).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect();
         let mut particles = Particles::at_rest(pos, vec![ParticleKind::Fluid; n * n], vec![0; n * n]);
         particles.free_surface = (0..n * n).map(|k| u8::from(k / n == n - 1 || k % n == 0 || k % n == n - 1 || k / n == 0)).collect();
-        particles.density = vec![1000.0; n * n];
         let refv = ReferenceValues::from_lattice(l0, &Radii::default());
         let mut list = NeighbourList::default();
         list.build(&particles.position, refv.re_laplacian);

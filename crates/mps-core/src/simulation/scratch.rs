@@ -10,8 +10,9 @@ use crate::pressure::DivergenceRelaxation;
 pub(crate) struct Scratch {
     /// A per-particle vector: acceleration or velocity change.
     pub delta: Vec<[f64; 2]>,
-    /// A per-particle scalar: the densities of phase 1b before they enter the
-    /// store, the PPE source, then interpolated pressures.
+    /// A per-particle scalar: the densities of phase 1b before they are swapped
+    /// into the store (leaving the old ones here), the PPE source, then
+    /// interpolated pressures.
     pub source: Vec<f64>,
     /// Surface-tension acceleration, m/s^2; empty where surface tension is
     /// off, which the parameters fix for the simulation's life.

@@ -146,7 +146,7 @@ impl Simulation {
         let Simulation { particles: p, neighbours, refv, params, phase_density, scratch, .. } = self;
         let re = refv.re_number_density;
         let smoothing = params.density_smoothing;
-        // Into the free scratch scalar first (the models read the store), then into the store.
+        // Into the free scratch scalar first (the models read the store), then swapped into the store.
         scratch.source.par_iter_mut().enumerate().for_each(|(i, rho)| {
             let nbr = neighbours.of(i);
             let own = phase_density[p.phase[i] as usize];
@@ -156,7 +156,7 @@ impl Simulation {
                 _ => density_smoothing::wall_density(i, nbr, p, phase_density, re, own),
             };
         });
-        p.density.copy_from_slice(&scratch.source);
+        std::mem::swap(&mut p.density, &mut scratch.source);
     }
 
     /// Phase 1c: the surface-tension acceleration of every fluid particle.
