@@ -675,7 +675,7 @@ What differs from the paper, and why:
 - **Resolution.** Cases 1 and 2 run at {spacing_m} m ({round(0.2 / spacing_m)} particles per
   0.2 m layer), the violent case at {VIOLENT_SPACING_M} m, the baffle study at {BAFFLE_SPACING_M} m ({round(0.2 / BAFFLE_SPACING_M)} per layer) and the two-layer case at
   {TWO_LAYER_SPACING_M} m, against the paper's 0.005 m and 0.002 m: the coarser runs had to fit a two-core machine. At 8 particles per layer our internal-wave frequency is within 3% of linear
-  theory (tests/test_free_decay.py), so the modes are resolved; breaking and splashes are coarser.
+  theory (tests/physics/test_free_decay.py), so the modes are resolved; breaking and splashes are coarser.
 - **Geometry.** The tank length, layer depths and roll centre are not in the paper; the case files
   give the values assumed and why (docs/theory.md section 1). The baffle is two spacings thick.
 - **Data.** The experiments' and the IVOF series could not be retrieved, so where the paper compares
@@ -686,10 +686,10 @@ What differs from the paper, and why:
 - **Frame.** Snapshots and probes are in the tank's frame (the solver's), elevations against the
   rest level in that frame; the paper's snapshots show the tank moving.
 - **Fig. 12** (the paper's interfaces with and without its multiphase models) has its counterpart
-  in tests rather than in a run here: `tests/test_density_smoothing.py` (a layer five times as
+  in tests rather than in a run here: `tests/physics/test_density_smoothing.py` (a layer five times as
   dense as water: under the per-step scheme +0.3% hydrostatic error with smoothing against +1.4%
   without; the defaults' pair PPE holds it to +0.3% without smoothing) and
-  `tests/test_collision.py` (a heavy drop's impact, closest pair 0.50 l0 with the collision
+  `tests/physics/test_collision.py` (a heavy drop's impact, closest pair 0.50 l0 with the collision
   model against 0.43 l0 without).
 
 | run | case | spacing (m) | particles | simulated / planned (s) | wall (min) | status |

@@ -30,7 +30,7 @@
 #   interface's shear layer as a viscosity epsilon lambda / (4 dt), with the MPS lambda =
 #   1.39 l0^2 of r_e = 2.1 l0: 0.017 m^2/s = 7 nu at this spacing and dt = 2.5 ms (19 nu at
 #   dt = 1 ms, since it acts per step), and it cuts the measured growth rate by a fifth (by
-#   nearly half at dt = 1 ms); tests/test_rayleigh_taylor.py measures it.
+#   nearly half at dt = 1 ms); tests/physics/test_rayleigh_taylor.py measures it.
 # End 1.5 s: the wave grows to k a = 0.5 by then, the end of the linear window.
 name: rayleigh-taylor
 tank: {length_m: 1.0, height_m: 1.1}

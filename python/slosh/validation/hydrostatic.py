@@ -28,7 +28,7 @@ STACK = ("dichloromethane", "water", "cyclohexane")
 """Bottom to top."""
 MIXED_FRACTION = 0.005
 """A run whose particles past their interfaces (run.json's wrong_side) exceed this fraction of
-the fluid has mixed its phases: the limit of tests/test_physics.py."""
+the fluid has mixed its phases: the limit of tests/physics/test_physics.py."""
 
 
 def layered_pressure(case: Case, y: float) -> float:

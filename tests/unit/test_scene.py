@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import MINIMAL_CASE
+from helpers import MINIMAL_CASE
 from slosh import _core, load_case
 from slosh.scene import build_scene, core_params
 
@@ -18,7 +18,7 @@ SCENE_DERIVED = (
     "interfacial_tension_n_m",
     "free_surface_tension_n_m",
 )
-"""The multiphase parameters a scene derives from its fluids (tests/test_multiphase.py checks them)."""
+"""The multiphase parameters a scene derives from its fluids (tests/unit/test_multiphase.py checks them)."""
 
 
 def generic(params: dict) -> dict:

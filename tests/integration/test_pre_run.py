@@ -7,7 +7,7 @@ import json
 import math
 
 import pytest
-from conftest import MINIMAL_CASE, run_slosh
+from helpers import MINIMAL_CASE, run_slosh
 from slosh.case import load_case
 from slosh.theory.modes import natural_modes, stack
 

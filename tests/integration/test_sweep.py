@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from conftest import run_slosh
+from helpers import run_slosh
 from PIL import Image
 from slosh.analysis.analyze import analyze_run
 from slosh.sweep.cluster import available_cores

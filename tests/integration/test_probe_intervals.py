@@ -7,7 +7,7 @@ import json
 
 import pyarrow.parquet as pq
 import pytest
-from conftest import MINIMAL_CASE, run_slosh
+from helpers import MINIMAL_CASE, run_slosh
 
 END_S = 0.2
 # FS at the case-wide 0.01 s; the same gauge again at 0.05 s; a pressure probe at 0.025 s.

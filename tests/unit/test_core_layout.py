@@ -7,7 +7,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-SRC = Path(__file__).resolve().parents[1] / "crates" / "mps-core" / "src"
+SRC = Path(__file__).resolve().parents[2] / "crates" / "mps-core" / "src"
 
 
 def module_name(path: Path) -> str:

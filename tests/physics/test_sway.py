@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pytest
 import yaml
-from conftest import run_slosh
+from helpers import run_slosh
 from slosh import load_case
 from slosh.validation import sway
 

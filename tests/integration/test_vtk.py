@@ -10,7 +10,7 @@ import meshio
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from conftest import MINIMAL_CASE, run_slosh
+from helpers import MINIMAL_CASE, run_slosh
 
 CASE = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 0.06, snapshot_interval_s: 0.02}")
 

@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import REPO, SWAYING_STEADY_TOLERANCE
+from helpers import REPO, SWAYING_STEADY_TOLERANCE
 from PIL import Image
 from slosh.analysis.analyze import analyze_run
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from conftest import CASES, run_slosh
+from helpers import CASES, run_slosh
 from slosh import load_case
 from slosh.theory import transient
 

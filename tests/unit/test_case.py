@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import MINIMAL_CASE, run_slosh
+from helpers import MINIMAL_CASE, run_slosh
 from slosh import CaseError, load_case
 from slosh.case.fluids import BUILTIN_FLUIDS
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from conftest import CASES, run_slosh
+from helpers import CASES, run_slosh
 from hypothesis import given
 from hypothesis import strategies as st
 from slosh import _core, load_case

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import run_slosh
+from helpers import run_slosh
 from slosh import CaseError, _core, load_case
 from slosh.kinds import FLUID
 from slosh.run.diagnostics import layer_bands, wrong_side

@@ -4,7 +4,7 @@ the diagnostics get the solve figures of every advance since their last sample."
 from __future__ import annotations
 
 import pytest
-from conftest import MINIMAL_CASE
+from helpers import MINIMAL_CASE
 from slosh import load_case
 from slosh.run.diagnostics import accumulate_solves
 from slosh.run.runner import _advance_all

@@ -4,7 +4,7 @@ defaults, kept as a case-file option), each against what it is for (docs/stabili
 closed; `physics.pressure_repulsion_head: 0` takes the friction of the contact repulsion off an
 internal wave; `physics.particle_shifting` keeps a tank without that friction at rest;
 `physics.free_surface_head: pressure_gradient` keeps a collapsing column from gaining energy. The scheme of the defaults carries its own checks
-(tests/test_stabiliser_rates.py)."""
+(tests/physics/test_stabiliser_rates.py)."""
 
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ from slosh.validation.spec import build_case, probe_log
 
 pytestmark = pytest.mark.slow
 
-CASES = Path(__file__).resolve().parent.parent / "cases"
+CASES = Path(__file__).resolve().parents[2] / "cases"
 LAYER_M = decay.INTERNAL_LAYER_M
 SPACING_M = LAYER_M / 8
 PER_STEP = {"stabilisation": "per_step"}

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from conftest import run_slosh
+from helpers import run_slosh
 from slosh.validation import dam_break
 from slosh.validation.checks import CHECKS
 from slosh.validation.execute import STATUSES
@@ -68,7 +68,7 @@ def test_a_diverged_run_is_a_recorded_result(tmp_path):
     from slosh.validation.execute import execute
     from slosh.validation.spec import Run
 
-    # The per-step scheme's gamma / dt^2 blows up on a 50 ms step (tests/test_run.py).
+    # The per-step scheme's gamma / dt^2 blows up on a 50 ms step (tests/integration/test_run.py).
     step = ("solver.time_step.rule=fixed", "solver.time_step.dt_s=0.05", "physics.stabilisation=per_step")
     run = Run("dam_break", 0.0146, "a/10", 0.25, "time_step", step)
     row = execute(CHECK, run, tmp_path)

@@ -11,7 +11,7 @@ import math
 from pathlib import Path
 
 import pytest
-from conftest import CASES, run_slosh
+from helpers import CASES, run_slosh
 from slosh import load_case
 from slosh.validation.rayleigh_taylor import MIN_WINDOW_S, case_growth_rate, growth, viscous_growth_rate
 

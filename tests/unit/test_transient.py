@@ -12,7 +12,7 @@ from slosh.case import load_case
 from slosh.scene.motion import ramp_duration
 from slosh.theory import modes, transient
 
-CASES = Path(__file__).resolve().parent.parent / "cases"
+CASES = Path(__file__).resolve().parents[2] / "cases"
 
 
 def steady(case, x_m: float, damping: float) -> np.ndarray:

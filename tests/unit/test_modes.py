@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import CASES, REPO, run_slosh
+from helpers import CASES, REPO, run_slosh
 from slosh.theory.modes import Stack, natural_modes, steady_elevation
 
 G = 9.81

@@ -12,7 +12,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "compare_builds.py"
+SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "compare_builds.py"
 spec = importlib.util.spec_from_file_location("compare_builds", SCRIPT)
 compare_builds = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(compare_builds)

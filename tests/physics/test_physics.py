@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from conftest import CASES, run_slosh
+from helpers import CASES, run_slosh
 from slosh import load_case
 from slosh.validation.dam_break import front_errors
 from slosh.validation.hydrostatic import layered_pressure

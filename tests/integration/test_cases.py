@@ -11,7 +11,7 @@ import json
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from conftest import CASES, run_slosh
+from helpers import CASES, run_slosh
 
 CASE_FILES = sorted(CASES.glob("*.yaml"))
 SMOKE_END_S = "0.002"  # about ten steps at the finest spacing shipped (0.002 m)

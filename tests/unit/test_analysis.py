@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import SWAYING_STEADY_TOLERANCE, run_slosh
+from helpers import SWAYING_STEADY_TOLERANCE, run_slosh
 from slosh.analysis.analyze import ANALYSIS_FILE, analyze_run, excitation_of
 from slosh.analysis.signals import STEADY_TOLERANCE
 from slosh.run.output import ProbeLog, write_run_json

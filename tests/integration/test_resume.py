@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from conftest import MINIMAL_CASE, run_slosh
+from helpers import MINIMAL_CASE, run_slosh
 from slosh.run.checkpoint import read_checkpoint
 
 # FS_slow samples at its own interval: its column is null between its times, and must resume so.

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from conftest import run_slosh
+from helpers import run_slosh
 
 pytestmark = pytest.mark.slow
 

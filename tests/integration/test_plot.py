@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import MINIMAL_CASE, run_slosh
+from helpers import MINIMAL_CASE, run_slosh
 from PIL import Image
 
 ROLLING_CASE = (

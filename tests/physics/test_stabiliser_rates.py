@@ -238,7 +238,7 @@ def test_a_still_two_layer_column_keeps_its_interface_and_surface(tmp_path):
     # Issue 16's rest check: over 10 s at rest the interface and the free surface stay within half a
     # spacing of their start. The pair-weighted gradient is exact for the hydrostatic kink only on
     # pairs that the interface halves, so the scheme's interface opens at first (1.6 mm/s at 0.1 s,
-    # where the per-step scheme's gamma holds it to 0.05, tests/test_projection_options.py) until the
+    # where the per-step scheme's gamma holds it to 0.05, tests/physics/test_projection_options.py) until the
     # relaxation balances it, the facing rows 0.16 l0 further apart. Measured: the interface within
     # 0.015 l0 of its start and the free surface within 0.063 l0.
     spacing = decay.INTERNAL_LAYER_M / PER_LAYER

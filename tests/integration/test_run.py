@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
-from conftest import CASES, MINIMAL_CASE, run_slosh
+from helpers import CASES, MINIMAL_CASE, run_slosh
 
 RUN_KEYS = {
     "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame",
