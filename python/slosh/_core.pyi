@@ -172,8 +172,8 @@ class Simulation:
     def particle_id(self) -> npt.NDArray[np.uint64]:
         """(N,) stable particle id, fixed at construction."""
     @property
-    def free_surface(self) -> npt.NDArray[np.uint8]:
-        """(N,) 1 where eqs. (11)-(12) flag the particle as free surface."""
+    def free_surface(self) -> npt.NDArray[np.bool_]:
+        """(N,) True where eqs. (11)-(12) flag the particle as free surface."""
     @property
     def density(self) -> npt.NDArray[np.float64]:
         """(N,) density used in the PPE and the pressure gradient, kg/m^3."""

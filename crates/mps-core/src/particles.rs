@@ -58,8 +58,8 @@ pub struct Particles {
     pub density: Vec<f64>,
     /// Dynamic viscosity of the particle, Pa s.
     pub viscosity: Vec<f64>,
-    /// 1 where the free-surface test, eqs. (11)-(12), holds.
-    pub free_surface: Vec<u8>,
+    /// Whether the free-surface test, eqs. (11)-(12), holds.
+    pub free_surface: Vec<bool>,
     /// Stable identifier, fixed at construction.
     pub particle_id: Vec<u64>,
 }
@@ -90,7 +90,7 @@ impl Particles {
             phase,
             density,
             viscosity,
-            free_surface: vec![0; n],
+            free_surface: vec![false; n],
             particle_id: (0..n as u64).collect(),
         }
     }

@@ -27,7 +27,7 @@ pub const LATTICE_TIME_SHARE: f64 = 2.0;
 /// stability limit, not a share of a flow's time: a tense interface's lattice
 /// moves on each such step, so a step of it projects all of the error. At
 /// [`LATTICE_TIME_SHARE`] instead, the Laplace drop of
-/// `tests/test_laplace.py` read its jump -20% (limit 10%, snapshot scatter
+/// `tests/physics/test_laplace.py` read its jump -20% (limit 10%, snapshot scatter
 /// 11 Pa against the jump's 4.4 Pa).
 pub const CAPILLARY_LATTICE_SHARE: f64 = 0.5;
 

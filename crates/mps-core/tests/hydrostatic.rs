@@ -82,7 +82,7 @@ fn pressure_gradient_head_of_still_water_is_the_hydrostatic_head() {
     sim.advance(Advance::Steps(20)).expect("stable");
     let p = sim.particles();
     let heads: Vec<f64> = (0..p.len())
-        .filter(|&i| p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0)
+        .filter(|&i| p.kind[i] == ParticleKind::Fluid && p.free_surface[i])
         .filter(|&i| (0.05..0.35).contains(&p.position[i][0]) && p.position[i][1] > depth - spacing)
         .map(|i| p.pressure[i])
         .collect();

@@ -220,7 +220,7 @@ impl Simulation {
 
     /// (N,) free-surface flag (live read-only view).
     #[getter]
-    fn free_surface<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u8>>> {
+    fn free_surface<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<bool>>> {
         column_view(&slf, |p| &p.free_surface)
     }
 

@@ -26,7 +26,10 @@
 //! the other phase's particles) is removed too, so that shifting does not
 //! mix the layers. Measured in docs/stabilisation.md.
 
+use rayon::prelude::*;
+
 use crate::kernel::weight_of_squared;
+use crate::neighbours::NeighbourList;
 use crate::operators::{ReferenceValues, DIM};
 use crate::particles::{ParticleKind, Particles};
 use crate::strength::Strength;
@@ -85,8 +88,8 @@ pub fn concentration(i: usize, nbr: &[u32], particles: &Particles, refv: &Refere
 }
 
 /// Whether particle `j` is a free-surface fluid particle.
-fn at_surface(j: usize, kind: &[ParticleKind], free_surface: &[u8]) -> bool {
-    kind[j] == ParticleKind::Fluid && free_surface[j] != 0
+fn at_surface(j: usize, kind: &[ParticleKind], free_surface: &[bool]) -> bool {
+    kind[j] == ParticleKind::Fluid && free_surface[j]
 }
 
 /// `v` scaled to unit length, zero for a zero vector.
@@ -145,6 +148,56 @@ pub fn shift(
     s
 }
 
+/// The shifting's per-particle state in a simulation: present only where
+/// it is on.
+#[derive(Debug)]
+pub(crate) struct ShiftingField {
+    pub params: ParticleShifting,
+    /// The [`Concentration`] of each particle; default off the fluid.
+    concentration: Vec<Concentration>,
+}
+
+impl ShiftingField {
+    /// The state of `n` particles under `params`.
+    pub(crate) fn new(n: usize, params: ParticleShifting) -> Self {
+        Self { params, concentration: vec![Concentration::default(); n] }
+    }
+
+    /// Moves every fluid particle by its [`shift`] for the step's
+    /// `coefficient` A (in l0^2), all shifts computed from the positions
+    /// before any is applied; `shifts` is a work buffer of one entry per
+    /// particle.
+    pub(crate) fn shift_particles(
+        &mut self,
+        particles: &mut Particles,
+        neighbours: &NeighbourList,
+        refv: &ReferenceValues,
+        coefficient: f64,
+        shifts: &mut [[f64; 2]],
+    ) {
+        let store = &*particles;
+        self.concentration.par_iter_mut().enumerate().for_each(|(i, c)| {
+            *c = if store.kind[i] == ParticleKind::Fluid {
+                concentration(i, neighbours.of(i), store, refv)
+            } else {
+                Concentration::default()
+            };
+        });
+        let concentration = &self.concentration;
+        shifts.par_iter_mut().enumerate().for_each(|(i, s)| {
+            *s = if store.kind[i] == ParticleKind::Fluid {
+                shift(i, neighbours.of(i), store, concentration, refv, coefficient)
+            } else {
+                [0.0; 2]
+            };
+        });
+        particles.position.par_iter_mut().zip(shifts.par_iter()).for_each(|(x, s)| {
+            x[0] += s[0];
+            x[1] += s[1];
+        });
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -180,8 +233,8 @@ mod tests {
         let top = 8 * 9 + 4;
         position[top][0] += 0.2;
         position[top][1] -= 0.1;
-        let mut free_surface = vec![0; n];
-        free_surface[8 * 9..].iter_mut().for_each(|f| *f = 1);
+        let mut free_surface = vec![false; n];
+        free_surface[8 * 9..].iter_mut().for_each(|f| *f = true);
         let kind = vec![ParticleKind::Fluid; n];
         let phase: Vec<u32> = (0..n).map(|k| u32::from(k >= 5 * 9)).collect();
         let mut particles = Particles::at_rest(position, kind, phase);

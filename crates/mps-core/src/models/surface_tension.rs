@@ -7,6 +7,9 @@
 //! eq. (22) from the liquid's own smoothed particle distribution (see
 //! [`free_surface_curvature`]).
 
+use rayon::prelude::*;
+
+use crate::neighbours::NeighbourList;
 use crate::particles::{ParticleKind, Particles, Phase};
 
 /// Parameters of the surface-tension model.
@@ -236,7 +239,7 @@ pub fn free_surface_curvature(
         if kind[j] != ParticleKind::Fluid {
             return 0.0;
         }
-        if free_surface[j] != 0 && normal[j] != [0.0; 2] {
+        if free_surface[j] && normal[j] != [0.0; 2] {
             let g = gaussian(r2, rs2);
             turn += g * ((normal[j][0] - n_i[0]) * dx + (normal[j][1] - n_i[1]) * dy);
             spread += g * r2;
@@ -249,6 +252,79 @@ pub fn free_surface_curvature(
     let edge = 1.0 + kappa * depth;
     let kappa = if edge > 0.0 { kappa / edge } else { f64::NEG_INFINITY };
     kappa.clamp(-1.0 / spacing, 1.0 / spacing)
+}
+
+/// The model's per-particle state in a simulation, sized once from its
+/// parameters: present only where surface tension is on.
+#[derive(Debug)]
+pub(crate) struct TensionField {
+    params: SurfaceTensionParams,
+    /// Eq. (17)'s acceleration F^S / rho of each particle, m/s^2; zero off
+    /// the fluid.
+    pub acceleration: Vec<[f64; 2]>,
+    /// Where tension at the free surface is on, its normals and pressures.
+    pub capillary: Option<CapillaryField>,
+}
+
+/// The free surface's share of the model: present only where tension at the
+/// free surface is on.
+#[derive(Debug)]
+pub(crate) struct CapillaryField {
+    /// Tension of each phase against air, N/m.
+    sigma: Vec<f64>,
+    /// [`free_surface_normal`] at each free-surface fluid particle, zero
+    /// elsewhere.
+    normal: Vec<[f64; 2]>,
+    /// Young-Laplace pressure sigma kappa of each free-surface fluid particle,
+    /// Pa, added to its Dirichlet pressure; zero elsewhere.
+    pub pressure: Vec<f64>,
+}
+
+impl TensionField {
+    /// The state of `n` particles under `params`.
+    pub(crate) fn new(n: usize, params: &SurfaceTensionParams) -> Self {
+        let capillary = params.free_surface_tension.as_ref().map(|sigma| CapillaryField {
+            sigma: sigma.clone(),
+            normal: vec![[0.0; 2]; n],
+            pressure: vec![0.0; n],
+        });
+        Self { params: params.clone(), acceleration: vec![[0.0; 2]; n], capillary }
+    }
+
+    /// [`acceleration`] of every fluid particle at spacing `spacing`, m.
+    pub(crate) fn update_acceleration(&mut self, particles: &Particles, neighbours: &NeighbourList, spacing: f64) {
+        let params = &self.params;
+        self.acceleration.par_iter_mut().enumerate().for_each(|(i, a)| {
+            *a = if particles.kind[i] == ParticleKind::Fluid {
+                acceleration(i, neighbours.of(i), particles, params, spacing)
+            } else {
+                [0.0; 2]
+            };
+        });
+    }
+
+    /// sigma kappa at every free-surface fluid particle, sigma its phase's
+    /// tension against air and kappa [`free_surface_curvature`] of the
+    /// liquid's edge `depth` (m) outside its centre; zero elsewhere. Nothing
+    /// where tension at the free surface is off.
+    pub(crate) fn update_capillary_pressure(&mut self, particles: &Particles, neighbours: &NeighbourList, spacing: f64, depth: f64) {
+        let Some(CapillaryField { sigma, normal, pressure }) = &mut self.capillary else { return };
+        let params = &self.params;
+        let on_surface =
+            |i: usize| particles.kind[i] == ParticleKind::Fluid && particles.free_surface[i] && sigma[particles.phase[i] as usize] > 0.0;
+        normal.par_iter_mut().enumerate().for_each(|(i, n)| {
+            *n = if on_surface(i) { free_surface_normal(i, neighbours.of(i), particles, params, spacing) } else { [0.0; 2] };
+        });
+        let normal = &*normal;
+        pressure.par_iter_mut().enumerate().for_each(|(i, pc)| {
+            *pc = if on_surface(i) {
+                let kappa = free_surface_curvature(i, neighbours.of(i), particles, normal, params, spacing, depth);
+                sigma[particles.phase[i] as usize] * kappa
+            } else {
+                0.0
+            };
+        });
+    }
 }
 
 #[cfg(test)]
@@ -342,9 +418,9 @@ mod tests {
             let pos: Vec<[f64; 2]> = drop.iter().map(|(x, _)| *x).collect();
             let n = pos.len();
             let mut particles = Particles::at_rest(pos, vec![ParticleKind::Fluid; n], vec![0; n]);
-            particles.free_surface = particles.position.iter().map(|x| u8::from(x[0].hypot(x[1]) > radius - l0)).collect();
+            particles.free_surface = particles.position.iter().map(|x| x[0].hypot(x[1]) > radius - l0).collect();
             let normal: Vec<[f64; 2]> = (0..n).map(|k| free_surface_normal(k, &drop[k].1, &particles, &params, l0)).collect();
-            let edge: Vec<usize> = (0..n).filter(|&k| particles.free_surface[k] != 0).collect();
+            let edge: Vec<usize> = (0..n).filter(|&k| particles.free_surface[k]).collect();
             let kappa: Vec<f64> =
                 edge.iter().map(|&k| free_surface_curvature(k, &drop[k].1, &particles, &normal, &params, l0, 0.5 * l0)).collect();
             let mean = kappa.iter().sum::<f64>() / kappa.len() as f64;
@@ -370,7 +446,7 @@ mod tests {
                 .collect()
         };
         let mut particles = Particles::at_rest(pos.clone(), kind, vec![0; pos.len()]);
-        particles.free_surface = (0..pos.len()).map(|k| u8::from(k < 21)).collect();
+        particles.free_surface = (0..pos.len()).map(|k| k < 21).collect();
         let normal: Vec<[f64; 2]> = (0..pos.len()).map(|k| free_surface_normal(k, &near(k), &particles, &params, l0)).collect();
         let kappa = |k: usize| free_surface_curvature(k, &near(k), &particles, &normal, &params, l0, 0.5 * l0);
         let (middle, beside_wall) = (10, 2);

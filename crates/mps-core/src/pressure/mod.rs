@@ -341,13 +341,13 @@ pub struct RightHandSide<'a> {
 pub fn uniform_surface_head(
     position: &[[f64; 2]],
     kind: &[ParticleKind],
-    free_surface: &[u8],
+    free_surface: &[bool],
     density: &[f64],
     body: &BodyForce,
     depth: f64,
 ) -> f64 {
     let (mut rho, mut f, mut count) = (0.0, 0.0, 0usize);
-    for i in (0..kind.len()).filter(|&i| kind[i] == ParticleKind::Fluid && free_surface[i] != 0) {
+    for i in (0..kind.len()).filter(|&i| kind[i] == ParticleKind::Fluid && free_surface[i]) {
         rho += density[i];
         let a = body.at(position[i]);
         f += a[0].hypot(a[1]);
@@ -445,7 +445,7 @@ impl PressureSystem {
         self.dirichlet.clear();
         self.dirichlet.resize(n, 0.0);
         self.dirichlet.par_iter_mut().enumerate().for_each(|(i, p)| {
-            if kind[i] == ParticleKind::Fluid && free_surface[i] != 0 {
+            if kind[i] == ParticleKind::Fluid && free_surface[i] {
                 let head = match head {
                     Head::Gradient(g) => g[i] * depth,
                     Head::BodyForce | Head::Uniform => surface_pressure(density[i], body.at(position[i]), depth),
@@ -457,7 +457,7 @@ impl PressureSystem {
         self.row_of.resize(n, NOT_A_ROW);
         self.particle_of_row.clear();
         for i in 0..n {
-            if in_laplacian(kind[i]) && free_surface[i] == 0 {
+            if in_laplacian(kind[i]) && !free_surface[i] {
                 self.row_of[i] = self.particle_of_row.len() as u32;
                 self.particle_of_row.push(i as u32);
             }
@@ -631,7 +631,7 @@ pub(crate) mod tests {
         let l0 = 0.01;
         let pos: Vec<[f64; 2]> = (0..n * n).map(|k| [(k % n) as f64 * l0, (k / n) as f64 * l0]).collect();
         let mut particles = Particles::at_rest(pos, vec![ParticleKind::Fluid; n * n], vec![0; n * n]);
-        particles.free_surface = (0..n * n).map(|k| u8::from(k / n == n - 1 || k % n == 0 || k % n == n - 1 || k / n == 0)).collect();
+        particles.free_surface = (0..n * n).map(|k| k / n == n - 1 || k % n == 0 || k % n == n - 1 || k / n == 0).collect();
         let refv = ReferenceValues::from_lattice(l0, &Radii::default());
         let mut list = NeighbourList::default();
         list.build(&particles.position, refv.re_laplacian);

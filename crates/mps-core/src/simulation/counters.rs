@@ -16,6 +16,16 @@ pub struct SolveStats {
     pub max_residual: f64,
 }
 
+impl SolveStats {
+    /// Counts one solve of `iterations` reaching `residual`.
+    pub(crate) fn record(&mut self, iterations: usize, residual: f64) {
+        self.solves += 1;
+        self.iterations += iterations as u64;
+        self.max_iterations = self.max_iterations.max(iterations);
+        self.max_residual = self.max_residual.max(residual);
+    }
+}
+
 /// What [`super::Simulation::advance`] did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AdvanceInfo {

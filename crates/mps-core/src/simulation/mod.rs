@@ -6,13 +6,15 @@ use std::sync::Arc;
 use rayon::{ThreadPool, ThreadPoolBuilder};
 
 use crate::error::{Divergence, MpsError};
+use crate::models::particle_shifting::ShiftingField;
+use crate::models::surface_tension::TensionField;
 use crate::motion::frame::BodyForce;
 use crate::motion::{Kinematics, TankMotion};
 use crate::neighbours::NeighbourList;
 use crate::operators::ReferenceValues;
 use crate::params::SimulationParams;
 use crate::particles::{ParticleKind, Particles, Phase};
-use crate::pressure::{DivergenceRelaxation, PressureSystem};
+use crate::pressure::{DivergenceRelaxation, PressureSystem, SurfaceHead};
 
 mod counters;
 mod scratch;
@@ -44,12 +46,25 @@ pub struct Simulation {
     pub(crate) neighbours: NeighbourList,
     pub(crate) ppe: PressureSystem,
     pub(crate) scratch: Scratch,
+    /// The surface-tension model's state; `None` where it is off.
+    pub(crate) tension: Option<TensionField>,
+    /// The particle shifting's state; `None` where it is off.
+    pub(crate) shifting: Option<ShiftingField>,
+    /// Each PPE particle's divergence error, 1/s: the share 1 - gamma of the
+    /// divergence of u* less the density relaxation's target; `None` where
+    /// [`DivergenceRelaxation`] is off.
+    pub(crate) divergence_error: Option<Vec<f64>>,
+    /// Magnitude of the previous pressure's gradient at each free-surface
+    /// fluid particle, Pa/m, zero elsewhere: the gradient its Dirichlet head
+    /// is taken along; `None` unless that head is
+    /// [`SurfaceHead::PressureGradient`].
+    pub(crate) head_gradient: Option<Vec<f64>>,
     pub(crate) timers: PhaseTimes,
     /// The tank's prescribed motion; `None` for a tank at rest.
     pub(crate) motion: Option<TankMotion>,
     pub(crate) time: f64,
     pub(crate) steps: u64,
-    solve_stats: SolveStats,
+    pub(crate) solve_stats: SolveStats,
     /// Rebuilds of the neighbour list by steps, since construction.
     pub(crate) neighbour_rebuilds: u64,
     /// Velocity scale below which the adaptive step without an acceleration
@@ -130,7 +145,11 @@ impl Simulation {
             domain,
             neighbours: NeighbourList::default(),
             ppe: PressureSystem::default(),
-            scratch: Scratch::new(n, &params),
+            scratch: Scratch::new(n),
+            tension: params.surface_tension.as_ref().map(|st| TensionField::new(n, st)),
+            shifting: params.particle_shifting.map(|shifting| ShiftingField::new(n, shifting)),
+            divergence_error: (params.ppe.divergence_relaxation != DivergenceRelaxation::Off).then(|| vec![0.0; n]),
+            head_gradient: (params.ppe.free_surface_head == SurfaceHead::PressureGradient).then(|| vec![0.0; n]),
             timers: PhaseTimes::default(),
             motion: None,
             time: 0.0,
@@ -153,7 +172,7 @@ impl Simulation {
     fn initialise_number_density(&mut self) {
         let pool = Arc::clone(&self.pool);
         pool.install(|| {
-            self.build_neighbours();
+            self.neighbours.build(&self.particles.position, self.params.neighbour_radius() * self.refv.spacing);
             let re = self.refv.re_number_density;
             for i in 0..self.particles.len() {
                 self.particles.number_density[i] = crate::operators::number_density(i, self.neighbours.of(i), &self.particles.position, re);
@@ -247,14 +266,6 @@ impl Simulation {
             max_residual: after.max_residual,
         };
         Ok(info)
-    }
-
-    pub(crate) fn record_solve(&mut self, iterations: usize, residual: f64) {
-        let s = &mut self.solve_stats;
-        s.solves += 1;
-        s.iterations += iterations as u64;
-        s.max_iterations = s.max_iterations.max(iterations);
-        s.max_residual = s.max_residual.max(residual);
     }
 
     /// The particle store.

@@ -36,18 +36,19 @@
 use rayon::prelude::*;
 
 use super::counters::{PhaseTimes, StepInfo, StepPhase};
+use super::scratch::Scratch;
 use super::Simulation;
 use crate::error::{Divergence, MpsError};
 use crate::models::collision;
+use crate::models::density_smoothing;
 use crate::models::free_surface::{asymmetry, is_free_surface};
-use crate::models::particle_shifting;
 use crate::models::pressure_gradient::{
     corrected_gradient, interpolated_wall_pressure, modified_gradient, ContactRepulsion, PressureGradientModel,
 };
 use crate::models::viscosity;
 use crate::models::xsph::{self, SmoothingScope};
-use crate::models::{density_smoothing, surface_tension};
 use crate::motion::frame::BodyForce;
+use crate::neighbours::NeighbourList;
 use crate::operators::ReferenceValues;
 use crate::operators::{divergence, lattice_scale_part, number_density, smooth_number_density};
 use crate::params::{ProjectionPositions, SimulationParams};
@@ -55,6 +56,26 @@ use crate::particles::{ParticleKind, Particles};
 use crate::pressure::{
     mixed_source, projected_share, relaxation_source, relaxation_target, DivergenceRelaxation, Head, RightHandSide, SurfaceHead,
 };
+
+/// What the phases of a step read and none changes.
+#[derive(Clone, Copy)]
+struct Scene<'a> {
+    params: &'a SimulationParams,
+    refv: &'a ReferenceValues,
+    /// Density of each phase, kg/m^3.
+    phase_density: &'a [f64],
+    /// Fluid must stay inside [x0, x1] x [y0, y1], m.
+    domain: [f64; 4],
+}
+
+/// The lattice-scale part of the divergence error that a step leaves to the
+/// next (see [`DivergenceRelaxation`]), with the buffer of each particle's
+/// error it is read from.
+struct LatticeCarry<'a> {
+    /// The share of the error carried, 1 - [`projected_share`].
+    share: f64,
+    error: &'a mut [f64],
+}
 
 impl Simulation {
     /// Takes one step of length `dt`. On failure the particle store is put back
@@ -81,341 +102,102 @@ impl Simulation {
         result
     }
 
-    /// The phases of one step, in order, each timed into `timers`.
-    fn run_phases(&mut self, dt: f64, timers: &mut PhaseTimes) -> Result<StepInfo, Divergence> {
-        let body = self.body_force(self.time + 0.5 * dt);
-        // The list may predate the positions: a failed step or a restored
-        // state put back positions it was not checked against.
-        timers.time(StepPhase::Neighbours, || self.refresh_neighbours())?;
-        if self.phases.len() > 1 {
-            timers.time(StepPhase::Density, || self.update_density());
-        }
-        if self.params.surface_tension.is_some() {
-            timers.time(StepPhase::SurfaceTension, || self.surface_tension());
-        }
-        timers.time(StepPhase::ExplicitForces, || self.predict(dt, &body));
-        timers.time(StepPhase::Neighbours, || self.refresh_neighbours())?;
-        if self.params.collision.is_some() {
-            timers.time(StepPhase::Collision, || self.collide(dt));
-            timers.time(StepPhase::Neighbours, || self.refresh_neighbours())?;
-        }
-        timers.time(StepPhase::NumberDensity, || self.detect_free_surface());
-        if !self.scratch.capillary.is_empty() {
-            timers.time(StepPhase::SurfaceTension, || self.capillary_pressure());
-        }
-        timers.time(StepPhase::PpeAssembly, || self.assemble_pressure(dt, &body));
-        let info = timers.time(StepPhase::PpeSolve, || self.solve_pressure(&body))?;
-        timers.time(StepPhase::Correction, || self.correct(dt, &body));
-        // Smoothing moves no particle, so one refresh serves it and the shift.
-        if self.params.velocity_smoothing.is_some() || self.params.particle_shifting.is_some() {
-            timers.time(StepPhase::Neighbours, || self.refresh_neighbours())?;
-        }
-        if let Some(smoothing) = self.params.velocity_smoothing {
-            timers.time(StepPhase::Correction, || self.smooth_velocity(smoothing.epsilon(dt), smoothing.scope));
-        }
-        if let Some(shifting) = self.params.particle_shifting {
-            timers.time(StepPhase::ParticleShifting, || self.shift_particles(shifting.coefficient.per_step(dt)));
-        }
-        self.check_state(0.0)?;
-        Ok(StepInfo { dt, cg_iterations: info.iterations, cg_residual: info.residual })
-    }
-
-    /// Phase 1: rebuilds the neighbour list unless it still holds every pair
-    /// within the interaction radius at the present positions. A state to
-    /// be gridded must be finite with its fluid no farther outside the
-    /// domain than the list reaches: a particle beyond that has diverged
-    /// within the step, and a grid stretched out to it could outgrow memory.
-    fn refresh_neighbours(&mut self) -> Result<(), Divergence> {
-        let reach = self.params.interaction_radius() * self.refv.spacing;
-        if !self.neighbours.covers(&self.particles.position, reach) {
-            self.check_state(self.params.neighbour_radius() * self.refv.spacing)?;
-            self.build_neighbours();
-            self.neighbour_rebuilds += 1;
-        }
-        Ok(())
-    }
-
-    /// Builds the neighbour list for the present positions.
-    pub(crate) fn build_neighbours(&mut self) {
-        self.neighbours.build(&self.particles.position, self.params.neighbour_radius() * self.refv.spacing);
-    }
-
-    /// Phase 1b: fluid densities by eq. (14) where smoothing is on (phase
-    /// densities otherwise), and wall densities from the adjacent liquid.
-    fn update_density(&mut self) {
-        let Simulation { particles: p, neighbours, refv, params, phase_density, scratch, .. } = self;
-        let re = refv.re_number_density;
-        let smoothing = params.density_smoothing;
-        // Into the free scratch scalar first (the models read the store), then swapped into the store.
-        scratch.source.par_iter_mut().enumerate().for_each(|(i, rho)| {
-            let nbr = neighbours.of(i);
-            let own = phase_density[p.phase[i] as usize];
-            *rho = match p.kind[i] {
-                ParticleKind::Fluid if smoothing => density_smoothing::smoothed_density(i, nbr, p, phase_density, re),
-                ParticleKind::Fluid => own,
-                _ => density_smoothing::wall_density(i, nbr, p, phase_density, re, own),
-            };
-        });
-        std::mem::swap(&mut p.density, &mut scratch.source);
-    }
-
-    /// Phase 1c: the surface-tension acceleration of every fluid particle.
-    fn surface_tension(&mut self) {
-        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
-        let Some(st) = &params.surface_tension else { return };
-        scratch.surface.par_iter_mut().enumerate().for_each(|(i, a)| {
-            *a = if p.kind[i] == ParticleKind::Fluid {
-                surface_tension::acceleration(i, neighbours.of(i), p, st, refv.spacing)
-            } else {
-                [0.0; 2]
-            };
-        });
-    }
-
-    /// Phase 2: u* = u + dt (F^V / rho + F^S / rho + f_body + f_Coriolis),
-    /// and x* = x + dt u* where the projection reads the predicted positions.
-    fn predict(&mut self, dt: f64, body: &BodyForce) {
-        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
-        let surface = params.surface_tension.is_some().then_some(&scratch.surface);
-        let viscosity_mean = params.viscosity;
-        scratch.delta.par_iter_mut().enumerate().for_each(|(i, a)| {
-            *a = if p.kind[i] != ParticleKind::Fluid {
-                [0.0; 2]
-            } else {
-                let v = match viscosity_mean {
-                    Some(mean) => viscosity::acceleration(i, neighbours.of(i), p, mean, refv),
-                    None => [0.0; 2],
-                };
-                let s = surface.map_or([0.0; 2], |s| s[i]);
-                let (f, c) = (body.at(p.position[i]), body.coriolis(p.velocity[i]));
-                [v[0] + s[0] + f[0] + c[0], v[1] + s[1] + f[1] + c[1]]
-            };
-        });
-        let delta = &scratch.delta;
-        p.velocity.par_iter_mut().zip(delta.par_iter()).for_each(|(u, a)| {
-            u[0] += dt * a[0];
-            u[1] += dt * a[1];
-        });
-        if params.projection_positions == ProjectionPositions::Predicted {
-            advect(&mut p.position, &p.velocity, dt);
-        }
-    }
-
-    /// Phase 3: velocity and position corrections of colliding fluid pairs.
-    fn collide(&mut self, dt: f64) {
-        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
-        let Some(c) = params.collision else { return };
-        let distance = c.distance * refv.spacing;
-        // The pairs the step brings too close: at x* where the particles have
-        // moved to it, else at the end of the move by dt u* still to come.
-        let lead = if params.projection_positions == ProjectionPositions::Start { dt } else { 0.0 };
-        scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
-            *du = if p.kind[i] == ParticleKind::Fluid {
-                collision::velocity_change(i, neighbours.of(i), p, distance, c.epsilon, lead)
-            } else {
-                [0.0; 2]
-            };
-        });
-        apply_velocity_change(
-            &mut p.velocity,
-            &mut p.position,
-            &scratch.delta,
-            dt,
-            PositionUpdate::before_correction(params.projection_positions),
-        );
-    }
-
-    /// Phase 4: number density at x* (or x^n) for every particle, and the free-surface
-    /// flag for the particles that take part in the PPE: eqs. (10)-(12) for
-    /// fluid, the density test alone for wall particles of the first type.
-    fn detect_free_surface(&mut self) {
-        let Simulation { particles: p, neighbours, refv, params, .. } = self;
-        let re = refv.re_number_density;
-        let fs_params = params.free_surface;
-        p.number_density.par_iter_mut().zip(p.free_surface.par_iter_mut()).enumerate().for_each(|(i, (n, fs))| {
-            let nbr = neighbours.of(i);
-            *n = number_density(i, nbr, &p.position, re);
-            *fs = u8::from(match p.kind[i] {
-                ParticleKind::Fluid => is_free_surface(*n, || asymmetry(i, nbr, &p.position, refv), refv, &fs_params),
-                // Behind a wall particle the dummies fill the kernel by
-                // construction, so the asymmetry (10) cannot see the water
-                // line; a wall particle is dry when fluid is missing from
-                // its support, the density test of Koshizuka & Oka (1996)
-                // with beta2. Without it the wall particle level with the
-                // surface row keeps a positive pressure and pushes the
-                // surface particles off the wall.
-                ParticleKind::Wall => *n < fs_params.beta2 * refv.n0_number_density,
-                ParticleKind::DummyWall => false,
-            });
-        });
-    }
-
-    /// Phase 4b: sigma kappa at every free-surface fluid particle, sigma its
-    /// phase's tension against air and kappa the curvature of the liquid's
-    /// edge there from the normals of its free-surface neighbours
-    /// ([`surface_tension::free_surface_curvature`]); zero elsewhere.
-    fn capillary_pressure(&mut self) {
-        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
-        let Some(st) = &params.surface_tension else { return };
-        let Some(sigma) = &st.free_surface_tension else { return };
-        let on_surface = |i: usize| p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0 && sigma[p.phase[i] as usize] > 0.0;
-        scratch.surface_normal.par_iter_mut().enumerate().for_each(|(i, n)| {
-            *n = if on_surface(i) { surface_tension::free_surface_normal(i, neighbours.of(i), p, st, refv.spacing) } else { [0.0; 2] };
-        });
-        let (normal, depth) = (&scratch.surface_normal, params.ppe.free_surface_depth * refv.spacing);
-        scratch.capillary.par_iter_mut().enumerate().for_each(|(i, pc)| {
-            *pc = if on_surface(i) {
-                let kappa = surface_tension::free_surface_curvature(i, neighbours.of(i), p, normal, st, refv.spacing, depth);
-                sigma[p.phase[i] as usize] * kappa
-            } else {
-                0.0
-            };
-        });
-    }
-
-    /// Phase 5a: the source term (9) and the PPE matrix.
-    fn assemble_pressure(&mut self, dt: f64, body: &BodyForce) {
-        let head_gradient = self.surface_head_gradient();
+    /// The share of the lattice-scale divergence error a step of length `dt`
+    /// leaves to the next; zero where the relaxation is off, or where the
+    /// lattice has no response time (a still tank without gravity) and all
+    /// of it is projected.
+    fn carried_share(&self, dt: f64) -> f64 {
         let theta = match self.params.ppe.divergence_relaxation {
             DivergenceRelaxation::Off => None,
             DivergenceRelaxation::Time(theta) => Some(theta),
             DivergenceRelaxation::Lattice => Some(self.lattice_time),
         };
-        // The share of the lattice-scale divergence error this step leaves to the next; all of
-        // it is projected where the lattice has no response time (a still tank without gravity).
-        let carried = theta.filter(|theta| theta.is_finite()).map_or(0.0, |theta| 1.0 - projected_share(dt, theta));
-        let Simulation { particles: p, neighbours, refv, params, scratch, ppe, .. } = self;
-        let (gamma, relaxation) = (params.ppe.gamma, params.ppe.density_relaxation_time);
-        let n0 = refv.n0_number_density;
-        // The divergence sees the walls moving with u_wall + dt f: the body
-        // force's share of u* is carried to the walls by the hydrostatic
-        // Neumann closure of the assembly, so counting the jump of dt g
-        // between fluid and walls here too would load the walls twice (a still
-        // tank then starts at twice rho g h). What is left is the velocity
-        // relative to the wall, the impermeability the walls must enforce.
-        scratch.delta.par_iter_mut().enumerate().for_each(|(i, u)| {
-            let v = p.velocity[i];
-            *u = if p.kind[i] == ParticleKind::Fluid {
-                v
-            } else {
-                let f = body.at(p.position[i]);
-                [v[0] + dt * f[0], v[1] + dt * f[1]]
+        theta.filter(|theta| theta.is_finite()).map_or(0.0, |theta| 1.0 - projected_share(dt, theta))
+    }
+
+    /// The phases of one step, in order, each timed into `timers` and handed
+    /// what it reads and writes.
+    fn run_phases(&mut self, dt: f64, timers: &mut PhaseTimes) -> Result<StepInfo, Divergence> {
+        let body = self.body_force(self.time + 0.5 * dt);
+        let (multiphase, carried) = (self.phases.len() > 1, self.carried_share(dt));
+        let Simulation {
+            particles,
+            neighbours,
+            neighbour_rebuilds: rebuilds,
+            scratch,
+            ppe,
+            tension,
+            shifting,
+            divergence_error,
+            head_gradient,
+            params,
+            refv,
+            phase_density,
+            domain,
+            steps,
+            solve_stats,
+            ..
+        } = self;
+        let scene = Scene { params, refv, phase_density, domain: *domain };
+        // The list may predate the positions: a failed step or a restored
+        // state put back positions it was not checked against.
+        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
+        if multiphase {
+            timers.time(StepPhase::Density, || update_density(particles, neighbours, &scene, &mut scratch.source));
+        }
+        if let Some(tension) = tension.as_mut() {
+            timers.time(StepPhase::SurfaceTension, || tension.update_acceleration(particles, neighbours, refv.spacing));
+        }
+        let surface = tension.as_ref().map(|t| &t.acceleration[..]);
+        timers.time(StepPhase::ExplicitForces, || predict(particles, neighbours, &scene, scratch, surface, dt, &body));
+        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
+        if params.collision.is_some() {
+            timers.time(StepPhase::Collision, || collide(particles, neighbours, &scene, scratch, dt));
+            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
+        }
+        timers.time(StepPhase::NumberDensity, || detect_free_surface(particles, neighbours, &scene));
+        if let Some(tension) = tension.as_mut().filter(|t| t.capillary.is_some()) {
+            let depth = params.ppe.free_surface_depth * refv.spacing;
+            timers.time(StepPhase::SurfaceTension, || tension.update_capillary_pressure(particles, neighbours, refv.spacing, depth));
+        }
+        timers.time(StepPhase::PpeAssembly, || {
+            let gradient = head_gradient.as_mut().filter(|_| *steps > 0);
+            let filled = gradient.map(|g| surface_head_gradient(particles, neighbours, &scene, g));
+            let lattice = divergence_error.as_mut().filter(|_| carried > 0.0).map(|e| LatticeCarry { share: carried, error: e });
+            fill_source(particles, neighbours, &scene, scratch, lattice, dt, &body);
+            let capillary = tension.as_ref().and_then(|t| t.capillary.as_ref()).map(|c| &c.pressure[..]);
+            let head = match (params.ppe.free_surface_head, filled) {
+                (SurfaceHead::PressureGradient, Some(g)) => Head::Gradient(g),
+                (SurfaceHead::PressureGradient | SurfaceHead::BodyForce, _) => Head::BodyForce,
+                (SurfaceHead::Uniform, _) => Head::Uniform,
             };
+            ppe.assemble(particles, neighbours, &body, refv, &params.ppe, RightHandSide { source: &scratch.source, capillary, head });
         });
-        let projected = &scratch.delta;
-        let in_ppe = |i: usize| p.kind[i] != ParticleKind::DummyWall && p.free_surface[i] == 0;
-        // The source of eq. (9) (with the density relaxation, where on) and the divergence error.
-        let source_and_error = |i: usize| {
-            if !in_ppe(i) {
-                return (0.0, 0.0);
-            }
-            let div = divergence(i, neighbours.of(i), &p.position, projected, refv);
-            let mixed = mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0);
-            match relaxation {
-                Some(tau) => {
-                    let n = smooth_number_density(i, neighbours.of(i), &p.position, refv.re_laplacian);
-                    (
-                        mixed + relaxation_source(tau, p.density[i], dt, n, refv.n0_smooth),
-                        (1.0 - gamma) * div - relaxation_target(tau, n, refv.n0_smooth),
-                    )
-                }
-                None => (mixed, (1.0 - gamma) * div),
-            }
-        };
-        if carried > 0.0 {
-            scratch
-                .source
-                .par_iter_mut()
-                .zip(scratch.divergence_error.par_iter_mut())
-                .enumerate()
-                .for_each(|(i, (s, e))| (*s, *e) = source_and_error(i));
-            // The lattice-scale part of the error is projected by the share 1 - carried only,
-            // where the free surface leaves its average two-sided.
-            let error = &scratch.divergence_error;
-            let on_surface = |j: usize| p.kind[j] == ParticleKind::Fluid && p.free_surface[j] != 0;
-            scratch.source.par_iter_mut().enumerate().filter(|&(i, _)| in_ppe(i)).for_each(|(i, s)| {
-                if let Some(rough) = lattice_scale_part(i, neighbours.of(i), &p.position, error, in_ppe, on_surface, refv.re_laplacian) {
-                    *s -= p.density[i] / dt * carried * rough;
-                }
+        let info = timers.time(StepPhase::PpeSolve, || {
+            let info = ppe
+                .solve(&mut particles.pressure, &particles.kind, &params.ppe)
+                .map_err(|f| Divergence::PressureSolve { iterations: f.iterations, residual: f.residual })?;
+            interpolate_wall_pressure(particles, neighbours, &scene, scratch, &body);
+            solve_stats.record(info.iterations, info.residual);
+            Ok(info)
+        })?;
+        timers.time(StepPhase::Correction, || correct(particles, neighbours, &scene, scratch, dt, &body));
+        // Smoothing moves no particle, so one refresh serves it and the shift.
+        if params.velocity_smoothing.is_some() || shifting.is_some() {
+            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
+        }
+        if let Some(smoothing) = params.velocity_smoothing {
+            let epsilon = smoothing.epsilon(dt);
+            timers.time(StepPhase::Correction, || smooth_velocity(particles, neighbours, &scene, scratch, epsilon, smoothing.scope));
+        }
+        if let Some(shifting) = shifting.as_mut() {
+            let coefficient = shifting.params.coefficient.per_step(dt);
+            timers.time(StepPhase::ParticleShifting, || {
+                shifting.shift_particles(particles, neighbours, refv, coefficient, &mut scratch.delta);
             });
-        } else {
-            scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| *s = source_and_error(i).0);
         }
-        let capillary = (!scratch.capillary.is_empty()).then_some(&scratch.capillary[..]);
-        let head = match params.ppe.free_surface_head {
-            SurfaceHead::PressureGradient if head_gradient => Head::Gradient(&scratch.head_gradient),
-            SurfaceHead::PressureGradient | SurfaceHead::BodyForce => Head::BodyForce,
-            SurfaceHead::Uniform => Head::Uniform,
-        };
-        ppe.assemble(p, neighbours, body, refv, &params.ppe, RightHandSide { source: &scratch.source, capillary, head });
-    }
-
-    /// For [`SurfaceHead::PressureGradient`] after the first step: the
-    /// magnitude of the consistent gradient (the corrected gradient without
-    /// contact repulsion) of the previous step's pressure at each
-    /// free-surface fluid particle's current position, into
-    /// `scratch.head_gradient`; whether it was filled. On the first step the
-    /// liquid starts at rest and its head is the body force's.
-    fn surface_head_gradient(&mut self) -> bool {
-        let Simulation { particles: p, neighbours, refv, params, scratch, steps, .. } = self;
-        if params.ppe.free_surface_head != SurfaceHead::PressureGradient || *steps == 0 {
-            return false;
-        }
-        let consistent = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
-        let weighting = params.ppe.density_weighting;
-        scratch.head_gradient.par_iter_mut().enumerate().for_each(|(i, g)| {
-            *g = if p.kind[i] == ParticleKind::Fluid && p.free_surface[i] != 0 {
-                let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
-                let v = corrected_gradient(i, neighbours.of(i), p, pair, refv, &consistent, [0.0; 2]);
-                v[0].hypot(v[1])
-            } else {
-                0.0
-            };
-        });
-        true
-    }
-
-    /// Phase 5b: the pressure solve, then the interpolated pressure of wall
-    /// particles of the second type.
-    fn solve_pressure(&mut self, body: &BodyForce) -> Result<crate::pressure::PpeInfo, Divergence> {
-        let info = self
-            .ppe
-            .solve(&mut self.particles.pressure, &self.particles.kind, &self.params.ppe)
-            .map_err(|f| Divergence::PressureSolve { iterations: f.iterations, residual: f.residual })?;
-        let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
-        scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
-            *s = if p.kind[i] == ParticleKind::DummyWall {
-                interpolated_wall_pressure(i, neighbours.of(i), p, body, refv)
-            } else {
-                p.pressure[i]
-            };
-        });
-        p.pressure.copy_from_slice(&scratch.source);
-        self.record_solve(info.iterations, info.residual);
-        Ok(info)
-    }
-
-    /// Phase 6a: u = u* - dt grad(p) / rho by the case's gradient model
-    /// (eq. 13 or the corrected gradient) with the density weighting of the
-    /// PPE, and the matching position correction from x*, or x = x^n + dt u
-    /// where the projection read the step's start.
-    fn correct(&mut self, dt: f64, body: &BodyForce) {
-        let Simulation { particles: p, neighbours, refv, params, scratch, .. } = self;
-        scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
-            *du = if p.kind[i] == ParticleKind::Fluid {
-                let g = pressure_gradient_at(i, p, neighbours.of(i), refv, params, body);
-                [-dt * g[0] / p.density[i], -dt * g[1] / p.density[i]]
-            } else {
-                [0.0; 2]
-            };
-        });
-        apply_velocity_change(
-            &mut p.velocity,
-            &mut p.position,
-            &scratch.delta,
-            dt,
-            PositionUpdate::of_correction(params.projection_positions),
-        );
+        check_state(particles, &scene, scratch, 0.0)?;
+        Ok(StepInfo { dt, cg_iterations: info.iterations, cg_residual: info.residual })
     }
 
     /// The largest acceleration of a fluid particle in the present state, m/s^2:
@@ -425,91 +207,321 @@ impl Simulation {
     /// pressure's. The neighbour list and the densities are first brought to
     /// the present positions, as the step's first phases do.
     pub(crate) fn acceleration_for_step(&mut self) -> Result<f64, Divergence> {
-        self.refresh_neighbours()?;
-        if self.phases.len() > 1 {
-            self.update_density();
+        let (body, multiphase) = (self.body_force(self.time), self.phases.len() > 1);
+        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, .. } = self;
+        let scene = Scene { params, refv, phase_density, domain: *domain };
+        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch)?;
+        if multiphase {
+            update_density(particles, neighbours, &scene, &mut scratch.source);
         }
-        let (p, body) = (&self.particles, self.body_force(self.time));
+        let p = &*particles;
         let largest = (0..p.len())
             .into_par_iter()
             .filter(|&i| p.kind[i] == ParticleKind::Fluid)
             .map(|i| {
                 let f = body.at(p.position[i]);
-                let g = pressure_gradient_at(i, p, self.neighbours.of(i), &self.refv, &self.params, &body);
+                let g = pressure_gradient_at(i, p, neighbours.of(i), refv, params, &body);
                 let a = [f[0] - g[0] / p.density[i], f[1] - g[1] / p.density[i]];
                 f[0].hypot(f[1]).max(a[0].hypot(a[1]))
             })
             .reduce(|| 0.0, f64::max);
         Ok(largest)
     }
+}
 
-    /// Phase 6b: the velocity smoothing by `epsilon` over `scope`. Velocities only: the positions of
-    /// the step are final. All changes come from the corrected velocities
-    /// before any is applied, so the result does not depend on particle order.
-    fn smooth_velocity(&mut self, epsilon: f64, scope: SmoothingScope) {
-        let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
-        let (re, n0) = (refv.re_number_density, refv.n0_number_density);
-        let surface_only = scope == SmoothingScope::FreeSurface;
-        scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
-            *du = if p.kind[i] == ParticleKind::Fluid && (!surface_only || p.free_surface[i] != 0) {
-                xsph::velocity_change(i, neighbours.of(i), p, re, n0, epsilon)
-            } else {
-                [0.0; 2]
-            };
-        });
-        p.velocity.par_iter_mut().zip(scratch.delta.par_iter()).for_each(|(u, du)| {
-            u[0] += du[0];
-            u[1] += du[1];
-        });
+/// Phase 1: rebuilds the neighbour list unless it still holds every pair
+/// within the interaction radius at the present positions, counting the
+/// rebuild. A state to be gridded must be finite with its fluid no farther
+/// outside the domain than the list reaches: a particle beyond that has
+/// diverged within the step, and a grid stretched out to it could outgrow
+/// memory.
+fn refresh_neighbours(
+    neighbours: &mut NeighbourList,
+    rebuilds: &mut u64,
+    particles: &Particles,
+    scene: &Scene,
+    scratch: &mut Scratch,
+) -> Result<(), Divergence> {
+    let (params, l0) = (scene.params, scene.refv.spacing);
+    if !neighbours.covers(&particles.position, params.interaction_radius() * l0) {
+        check_state(particles, scene, scratch, params.neighbour_radius() * l0)?;
+        neighbours.build(&particles.position, params.neighbour_radius() * l0);
+        *rebuilds += 1;
     }
+    Ok(())
+}
 
-    /// Phase 7: every fluid particle moves down the concentration gradient
-    /// by the step's `coefficient` A (in l0^2),
-    /// all shifts computed from the positions before any is applied.
-    fn shift_particles(&mut self, coefficient: f64) {
-        let Simulation { particles: p, neighbours, refv, scratch, .. } = self;
-        scratch.concentration.par_iter_mut().enumerate().for_each(|(i, c)| {
-            *c = if p.kind[i] == ParticleKind::Fluid {
-                particle_shifting::concentration(i, neighbours.of(i), p, refv)
-            } else {
-                particle_shifting::Concentration::default()
+/// Phase 1b: fluid densities by eq. (14) where smoothing is on (phase
+/// densities otherwise), and wall densities from the adjacent liquid;
+/// computed into `scratch` (the models read the store), then swapped into
+/// the store.
+fn update_density(particles: &mut Particles, neighbours: &NeighbourList, scene: &Scene, scratch: &mut Vec<f64>) {
+    let (p, re, phase_density) = (&*particles, scene.refv.re_number_density, scene.phase_density);
+    let smoothing = scene.params.density_smoothing;
+    scratch.par_iter_mut().enumerate().for_each(|(i, rho)| {
+        let nbr = neighbours.of(i);
+        let own = phase_density[p.phase[i] as usize];
+        *rho = match p.kind[i] {
+            ParticleKind::Fluid if smoothing => density_smoothing::smoothed_density(i, nbr, p, phase_density, re),
+            ParticleKind::Fluid => own,
+            _ => density_smoothing::wall_density(i, nbr, p, phase_density, re, own),
+        };
+    });
+    std::mem::swap(&mut particles.density, scratch);
+}
+
+/// Phase 2: u* = u + dt (F^V / rho + F^S / rho + f_body + f_Coriolis), F^S /
+/// rho read from `surface` where tension is on, and x* = x + dt u* where the
+/// projection reads the predicted positions.
+fn predict(
+    particles: &mut Particles,
+    neighbours: &NeighbourList,
+    scene: &Scene,
+    scratch: &mut Scratch,
+    surface: Option<&[[f64; 2]]>,
+    dt: f64,
+    body: &BodyForce,
+) {
+    let (p, refv, viscosity_mean) = (&*particles, scene.refv, scene.params.viscosity);
+    scratch.delta.par_iter_mut().enumerate().for_each(|(i, a)| {
+        *a = if p.kind[i] != ParticleKind::Fluid {
+            [0.0; 2]
+        } else {
+            let v = match viscosity_mean {
+                Some(mean) => viscosity::acceleration(i, neighbours.of(i), p, mean, refv),
+                None => [0.0; 2],
             };
-        });
-        let concentration = &scratch.concentration;
-        scratch.delta.par_iter_mut().enumerate().for_each(|(i, s)| {
-            *s = if p.kind[i] == ParticleKind::Fluid {
-                particle_shifting::shift(i, neighbours.of(i), p, concentration, refv, coefficient)
-            } else {
-                [0.0; 2]
-            };
-        });
-        p.position.par_iter_mut().zip(scratch.delta.par_iter()).for_each(|(x, s)| {
-            x[0] += s[0];
-            x[1] += s[1];
-        });
+            let s = surface.map_or([0.0; 2], |s| s[i]);
+            let (f, c) = (body.at(p.position[i]), body.coriolis(p.velocity[i]));
+            [v[0] + s[0] + f[0] + c[0], v[1] + s[1] + f[1] + c[1]]
+        };
+    });
+    particles.velocity.par_iter_mut().zip(scratch.delta.par_iter()).for_each(|(u, a)| {
+        u[0] += dt * a[0];
+        u[1] += dt * a[1];
+    });
+    if scene.params.projection_positions == ProjectionPositions::Predicted {
+        advect(&mut particles.position, &particles.velocity, dt);
     }
+}
 
-    /// Fails on a non-finite state or a fluid particle outside the domain
-    /// widened by `margin`, m.
-    fn check_state(&mut self, margin: f64) -> Result<(), Divergence> {
-        let p = &self.particles;
-        let d = [self.domain[0] - margin, self.domain[1] + margin, self.domain[2] - margin, self.domain[3] + margin];
-        let bad_value =
-            (0..p.len()).find(|&i| !(p.position[i].iter().chain(&p.velocity[i]).all(|v| v.is_finite()) && p.pressure[i].is_finite()));
-        if let Some(i) = bad_value {
-            self.scratch.offender = Some(i);
-            return Err(Divergence::NonFinite);
+/// Phase 3: velocity and position corrections of colliding fluid pairs.
+fn collide(particles: &mut Particles, neighbours: &NeighbourList, scene: &Scene, scratch: &mut Scratch, dt: f64) {
+    let (params, p) = (scene.params, &*particles);
+    let Some(c) = params.collision else { return };
+    let distance = c.distance * scene.refv.spacing;
+    // The pairs the step brings too close: at x* where the particles have
+    // moved to it, else at the end of the move by dt u* still to come.
+    let lead = if params.projection_positions == ProjectionPositions::Start { dt } else { 0.0 };
+    scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
+        *du = if p.kind[i] == ParticleKind::Fluid {
+            collision::velocity_change(i, neighbours.of(i), p, distance, c.epsilon, lead)
+        } else {
+            [0.0; 2]
+        };
+    });
+    apply_velocity_change(particles, &scratch.delta, dt, PositionUpdate::before_correction(params.projection_positions));
+}
+
+/// Phase 4: number density at x* (or x^n) for every particle, and the free-surface
+/// flag for the particles that take part in the PPE: eqs. (10)-(12) for
+/// fluid, the density test alone for wall particles of the first type.
+fn detect_free_surface(particles: &mut Particles, neighbours: &NeighbourList, scene: &Scene) {
+    let Particles { position, kind, number_density: n_all, free_surface, .. } = particles;
+    let (refv, fs_params) = (scene.refv, &scene.params.free_surface);
+    let re = refv.re_number_density;
+    n_all.par_iter_mut().zip(free_surface.par_iter_mut()).enumerate().for_each(|(i, (n, fs))| {
+        let nbr = neighbours.of(i);
+        *n = number_density(i, nbr, position, re);
+        *fs = match kind[i] {
+            ParticleKind::Fluid => is_free_surface(*n, || asymmetry(i, nbr, position, refv), refv, fs_params),
+            // Behind a wall particle the dummies fill the kernel by
+            // construction, so the asymmetry (10) cannot see the water
+            // line; a wall particle is dry when fluid is missing from
+            // its support, the density test of Koshizuka & Oka (1996)
+            // with beta2. Without it the wall particle level with the
+            // surface row keeps a positive pressure and pushes the
+            // surface particles off the wall.
+            ParticleKind::Wall => *n < fs_params.beta2 * refv.n0_number_density,
+            ParticleKind::DummyWall => false,
+        };
+    });
+}
+
+/// Phase 5a, for [`SurfaceHead::PressureGradient`] after the first step
+/// (on the first the liquid starts at rest and its head is the body
+/// force's): the magnitude of the consistent gradient (the corrected
+/// gradient without contact repulsion) of the previous step's pressure at
+/// each free-surface fluid particle's current position, zero elsewhere,
+/// into `gradient`, which it returns.
+fn surface_head_gradient<'g>(particles: &Particles, neighbours: &NeighbourList, scene: &Scene, gradient: &'g mut [f64]) -> &'g [f64] {
+    let p = particles;
+    let consistent = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
+    let weighting = scene.params.ppe.density_weighting;
+    gradient.par_iter_mut().enumerate().for_each(|(i, g)| {
+        *g = if p.kind[i] == ParticleKind::Fluid && p.free_surface[i] {
+            let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
+            let v = corrected_gradient(i, neighbours.of(i), p, pair, scene.refv, &consistent, [0.0; 2]);
+            v[0].hypot(v[1])
+        } else {
+            0.0
+        };
+    });
+    gradient
+}
+
+/// Phase 5a: the source term (9), with the density relaxation where on,
+/// into `scratch.source`; where the divergence relaxation carries part of
+/// the lattice-scale error to the next step (`lattice`), the error of each
+/// particle into its buffer and only the share 1 - carried of its
+/// lattice-scale part projected.
+fn fill_source(
+    particles: &Particles,
+    neighbours: &NeighbourList,
+    scene: &Scene,
+    scratch: &mut Scratch,
+    lattice: Option<LatticeCarry>,
+    dt: f64,
+    body: &BodyForce,
+) {
+    let (p, refv, ppe) = (particles, scene.refv, &scene.params.ppe);
+    let (gamma, relaxation) = (ppe.gamma, ppe.density_relaxation_time);
+    let n0 = refv.n0_number_density;
+    // The divergence sees the walls moving with u_wall + dt f: the body
+    // force's share of u* is carried to the walls by the hydrostatic
+    // Neumann closure of the assembly, so counting the jump of dt g
+    // between fluid and walls here too would load the walls twice (a still
+    // tank then starts at twice rho g h). What is left is the velocity
+    // relative to the wall, the impermeability the walls must enforce.
+    scratch.delta.par_iter_mut().enumerate().for_each(|(i, u)| {
+        let v = p.velocity[i];
+        *u = if p.kind[i] == ParticleKind::Fluid {
+            v
+        } else {
+            let f = body.at(p.position[i]);
+            [v[0] + dt * f[0], v[1] + dt * f[1]]
+        };
+    });
+    let projected = &scratch.delta;
+    let in_ppe = |i: usize| p.kind[i] != ParticleKind::DummyWall && !p.free_surface[i];
+    // The source of eq. (9) (with the density relaxation, where on) and the divergence error.
+    let source_and_error = |i: usize| {
+        if !in_ppe(i) {
+            return (0.0, 0.0);
         }
-        let outside = (0..p.len()).find(|&i| {
-            let x = p.position[i];
-            p.kind[i] == ParticleKind::Fluid && !(x[0] >= d[0] && x[0] <= d[1] && x[1] >= d[2] && x[1] <= d[3])
-        });
-        if let Some(i) = outside {
-            self.scratch.offender = Some(i);
-            return Err(Divergence::LeftDomain);
+        let div = divergence(i, neighbours.of(i), &p.position, projected, refv);
+        let mixed = mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0);
+        match relaxation {
+            Some(tau) => {
+                let n = smooth_number_density(i, neighbours.of(i), &p.position, refv.re_laplacian);
+                (
+                    mixed + relaxation_source(tau, p.density[i], dt, n, refv.n0_smooth),
+                    (1.0 - gamma) * div - relaxation_target(tau, n, refv.n0_smooth),
+                )
+            }
+            None => (mixed, (1.0 - gamma) * div),
         }
-        Ok(())
+    };
+    let Some(LatticeCarry { share: carried, error }) = lattice else {
+        scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| *s = source_and_error(i).0);
+        return;
+    };
+    scratch.source.par_iter_mut().zip(error.par_iter_mut()).enumerate().for_each(|(i, (s, e))| (*s, *e) = source_and_error(i));
+    // The lattice-scale part of the error is projected by the share 1 - carried only,
+    // where the free surface leaves its average two-sided.
+    let error = &*error;
+    let on_surface = |j: usize| p.kind[j] == ParticleKind::Fluid && p.free_surface[j];
+    scratch.source.par_iter_mut().enumerate().filter(|&(i, _)| in_ppe(i)).for_each(|(i, s)| {
+        if let Some(rough) = lattice_scale_part(i, neighbours.of(i), &p.position, error, in_ppe, on_surface, refv.re_laplacian) {
+            *s -= p.density[i] / dt * carried * rough;
+        }
+    });
+}
+
+/// Phase 5b, after the solve: the interpolated pressure of wall particles of
+/// the second type.
+fn interpolate_wall_pressure(
+    particles: &mut Particles,
+    neighbours: &NeighbourList,
+    scene: &Scene,
+    scratch: &mut Scratch,
+    body: &BodyForce,
+) {
+    let p = &*particles;
+    scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
+        *s = if p.kind[i] == ParticleKind::DummyWall {
+            interpolated_wall_pressure(i, neighbours.of(i), p, body, scene.refv)
+        } else {
+            p.pressure[i]
+        };
+    });
+    particles.pressure.copy_from_slice(&scratch.source);
+}
+
+/// Phase 6a: u = u* - dt grad(p) / rho by the case's gradient model
+/// (eq. 13 or the corrected gradient) with the density weighting of the
+/// PPE, and the matching position correction from x*, or x = x^n + dt u
+/// where the projection read the step's start.
+fn correct(particles: &mut Particles, neighbours: &NeighbourList, scene: &Scene, scratch: &mut Scratch, dt: f64, body: &BodyForce) {
+    let p = &*particles;
+    scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
+        *du = if p.kind[i] == ParticleKind::Fluid {
+            let g = pressure_gradient_at(i, p, neighbours.of(i), scene.refv, scene.params, body);
+            [-dt * g[0] / p.density[i], -dt * g[1] / p.density[i]]
+        } else {
+            [0.0; 2]
+        };
+    });
+    apply_velocity_change(particles, &scratch.delta, dt, PositionUpdate::of_correction(scene.params.projection_positions));
+}
+
+/// Phase 6b: the velocity smoothing by `epsilon` over `scope`. Velocities only: the positions of
+/// the step are final. All changes come from the corrected velocities
+/// before any is applied, so the result does not depend on particle order.
+fn smooth_velocity(
+    particles: &mut Particles,
+    neighbours: &NeighbourList,
+    scene: &Scene,
+    scratch: &mut Scratch,
+    epsilon: f64,
+    scope: SmoothingScope,
+) {
+    let p = &*particles;
+    let (re, n0) = (scene.refv.re_number_density, scene.refv.n0_number_density);
+    let surface_only = scope == SmoothingScope::FreeSurface;
+    scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
+        *du = if p.kind[i] == ParticleKind::Fluid && (!surface_only || p.free_surface[i]) {
+            xsph::velocity_change(i, neighbours.of(i), p, re, n0, epsilon)
+        } else {
+            [0.0; 2]
+        };
+    });
+    particles.velocity.par_iter_mut().zip(scratch.delta.par_iter()).for_each(|(u, du)| {
+        u[0] += du[0];
+        u[1] += du[1];
+    });
+}
+
+/// Fails on a non-finite state or a fluid particle outside the domain
+/// widened by `margin`, m, naming the offending particle in `scratch`.
+fn check_state(p: &Particles, scene: &Scene, scratch: &mut Scratch, margin: f64) -> Result<(), Divergence> {
+    let domain = scene.domain;
+    let d = [domain[0] - margin, domain[1] + margin, domain[2] - margin, domain[3] + margin];
+    let bad_value =
+        (0..p.len()).find(|&i| !(p.position[i].iter().chain(&p.velocity[i]).all(|v| v.is_finite()) && p.pressure[i].is_finite()));
+    if let Some(i) = bad_value {
+        scratch.offender = Some(i);
+        return Err(Divergence::NonFinite);
     }
+    let outside = (0..p.len()).find(|&i| {
+        let x = p.position[i];
+        p.kind[i] == ParticleKind::Fluid && !(x[0] >= d[0] && x[0] <= d[1] && x[1] >= d[2] && x[1] <= d[3])
+    });
+    if let Some(i) = outside {
+        scratch.offender = Some(i);
+        return Err(Divergence::LeftDomain);
+    }
+    Ok(())
 }
 
 /// grad(p) at fluid particle `i` by the case's gradient model (eq. 13 or the
@@ -578,8 +590,8 @@ fn advect(position: &mut [[f64; 2]], velocity: &[[f64; 2]], dt: f64) {
 }
 
 /// u += du for every particle, and its position moved as `update` says.
-fn apply_velocity_change(velocity: &mut [[f64; 2]], position: &mut [[f64; 2]], delta: &[[f64; 2]], dt: f64, update: PositionUpdate) {
-    velocity.par_iter_mut().zip(position.par_iter_mut()).zip(delta.par_iter()).for_each(|((u, x), du)| {
+fn apply_velocity_change(particles: &mut Particles, delta: &[[f64; 2]], dt: f64, update: PositionUpdate) {
+    particles.velocity.par_iter_mut().zip(particles.position.par_iter_mut()).zip(delta.par_iter()).for_each(|((u, x), du)| {
         u[0] += du[0];
         u[1] += du[1];
         match update {
