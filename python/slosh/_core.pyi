@@ -141,6 +141,12 @@ class Simulation:
         """Put back a checkpoint of the same scene: (N, 2) positions (m) and velocities (m/s),
         (N,) pressures (Pa, the warm start of the next solve), the time (s) and step count.
         The continued run is bitwise identical to an uninterrupted one on the same threads."""
+    def wall_forces(self) -> npt.NDArray[np.float64]:
+        """(N, 2) the liquid's force on each particle of the tank in the present state, N/m per
+        unit width, in the tank frame; zero for fluid particles. The last solve's pressure on each
+        wall face (the wall particle's pressure carried half a spacing to the face along rho f)
+        plus the reaction of the viscous term of eq. (16); see docs/loads.md. Raises DivergedError
+        if the present state cannot be gridded."""
     def tank_kinematics(self, t_s: float) -> dict[str, float]:
         """The tank's motion at t_s: x_m, y_m (displacement of the roll centre), theta_rad,
         their rates vx_m_s, vy_m_s, omega_rad_s and accelerations ax_m_s2, ay_m_s2, alpha_rad_s2."""

@@ -46,10 +46,28 @@ time: {{end_s: {end}, probe_interval_s: 0.01, snapshot_interval_s: 0.25}}
 probes:
   - {{name: P_left, kind: pressure, x_m: {left}, y_m: 0.01}}
   - {{name: P_right, kind: pressure, x_m: {right}, y_m: 0.01}}
+  - {{name: L, kind: load, about_m: [0.2, 0.0]}}
 """
+LAYERS = [(RHO_BOTTOM, 0.06), (1000.0, 0.06)]  # density kg/m^3 and depth m, bottom up
+LENGTH, HEIGHT = 0.4, 0.25
+MASS = sum(rho * depth * LENGTH for rho, depth in LAYERS)  # kg per m of width
+
+
+RUNS: dict[tuple[str, float], tuple[dict, dict[str, np.ndarray], Path]] = {}
 
 
 def run_tilt(
+    tmp_path: Path, table: str, center: str, ramp: str, epsilon: float
+) -> tuple[dict, dict[str, np.ndarray], Path]:
+    """The tilt run of this table and smoothing, run once per session (the load tests read the
+    runs of the tilt tests)."""
+    key = (table, epsilon)
+    if key not in RUNS:
+        RUNS[key] = _run_tilt(tmp_path, table, center, ramp, epsilon)
+    return RUNS[key]
+
+
+def _run_tilt(
     tmp_path: Path, table: str, center: str, ramp: str, epsilon: float
 ) -> tuple[dict, dict[str, np.ndarray], Path]:
     case = tmp_path / "case.yaml"
@@ -151,3 +169,49 @@ def test_rolled_tank_keeps_its_layers_level(tmp_path, epsilon):
     assert np.all(probes["tank_x_m"] == 0.0)
     assert b"roll about (0.2, 0) m" in pq.read_schema(out / "probes.parquet").metadata[b"motion"]
     check_tilt(record, probes, out, -G * math.sin(THETA), -G * math.cos(THETA))
+
+
+def settled_mean(probes: dict[str, np.ndarray], column: str) -> float:
+    return float(probes[column][probes["t_s"] >= SETTLED_S].mean())
+
+
+def test_accelerated_tank_takes_minus_m_a_from_its_liquid(tmp_path):
+    # Issue 18: after the transient the liquid moves with the tank, so it pushes on it with -M a, within 1%.
+    _, probes, _ = run_tilt(tmp_path, ACCELERATED_TABLE, "", "", epsilon=0.0)
+    fx = settled_mean(probes, "L_fx_n_per_m")
+    assert fx == pytest.approx(-MASS * ACCELERATION, rel=0.01), f"F_x {fx:.2f} N/m vs -M a {-MASS * ACCELERATION:.2f}"
+    fy = settled_mean(probes, "L_fy_n_per_m")
+    assert fy == pytest.approx(-MASS * G, rel=0.005), f"F_y {fy:.2f} N/m vs -M g {-MASS * G:.2f}"
+
+
+def level_layers_moment(theta: float, center: tuple[float, float], cells: int = 800) -> float:
+    """Moment about `center` (N m per m, counter-clockwise positive) of the weight of LAYERS
+    settled level in a tank rolled by `theta`: in the tank frame gravity is g (-sin, -cos), each
+    layer lies between two lines normal to it that hold its area, found by bisection on a grid of
+    `cells` x `cells` * HEIGHT / LENGTH squares; the moment of (r - c) x rho g over it."""
+    dx = LENGTH / cells
+    x, y = np.meshgrid((np.arange(cells) + 0.5) * dx, (np.arange(round(cells * HEIGHT / LENGTH)) + 0.5) * dx)
+    down = np.array([-math.sin(theta), -math.cos(theta)])
+    height = -(x * down[0] + y * down[1])  # distance against gravity
+    rho = np.zeros_like(x)
+    below = 0.0
+    for density, depth in LAYERS:
+        below += depth * LENGTH
+        lo, hi = height.min(), height.max()
+        for _ in range(60):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if np.count_nonzero(height < mid) * dx * dx < below else (lo, mid)
+        rho[(height < hi) & (rho == 0)] = density
+    f = rho * G * dx * dx
+    return float(np.sum((x - center[0]) * f * down[1] - (y - center[1]) * f * down[0]))
+
+
+def test_rolled_tank_takes_the_moment_of_its_levelled_weight(tmp_path):
+    # Issue 18: the moment about the roll centre is that of the weight of the levelled layers, within 2%.
+    _, probes, _ = run_tilt(tmp_path, ROLLED_TABLE, ", center_m: [0.2, 0.0]", f"ramp: {{duration_s: {RAMP_S}}}", 0.2)
+    expected = level_layers_moment(THETA, (0.2, 0.0))
+    mz = settled_mean(probes, "L_mz_nm_per_m")
+    assert mz == pytest.approx(expected, rel=0.02), f"M_z {mz:.3f} N m/m vs the levelled weight's {expected:.3f}"
+    # In the earth frame the liquid at rest weighs straight down.
+    fx, fy = settled_mean(probes, "L_fx_n_per_m_earth"), settled_mean(probes, "L_fy_n_per_m_earth")
+    assert abs(fx) < 0.005 * MASS * G and fy == pytest.approx(-MASS * G, rel=0.005), f"earth force ({fx:.2f}, {fy:.2f})"

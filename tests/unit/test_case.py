@@ -165,6 +165,24 @@ BAD_INPUTS = [
         "motion.0",
         "cannot read motion table",
     ),
+    (
+        "load probe on an unknown part",
+        lambda t: t.replace("x_m: 0.1}\n", "x_m: 0.1}\n  - {name: L, kind: load, parts: [lid]}\n", 1),
+        "probes.2.parts.0",
+        "'left', 'right', 'bottom', 'roof' or 'baffles'",
+    ),
+    (
+        "load probe's centre far outside the tank",
+        lambda t: t.replace("x_m: 0.1}\n", "x_m: 0.1}\n  - {name: L, kind: load, about_m: [5.0, 0.0]}\n", 1),
+        "probes.2.about_m",
+        "outside [-0.2, 0.4] x [-0.2, 0.4] m",
+    ),
+    (
+        "load probe on baffles in a tank without",
+        lambda t: t.replace("x_m: 0.1}\n", "x_m: 0.1}\n  - {name: L, kind: load, parts: [baffles]}\n", 1),
+        "probes.2.parts",
+        "the tank has no baffles",
+    ),
 ]
 
 

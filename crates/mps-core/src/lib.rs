@@ -15,6 +15,7 @@
 
 pub mod error;
 pub mod kernel;
+pub mod loads;
 pub mod models;
 pub mod motion;
 pub mod neighbours;

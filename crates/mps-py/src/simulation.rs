@@ -158,6 +158,12 @@ impl Simulation {
         self.inner.restore_state(&x, &u, &p, time_s, steps).map_err(|e| CoreError(e).into())
     }
 
+    /// The liquid's force on each particle of the tank, (N, 2), N/m, tank frame (see `_core.pyi`).
+    fn wall_forces<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let forces = py.detach(|| self.inner.wall_forces()).map_err(CoreError)?;
+        Ok(PyArray2::from_vec2(py, &forces.iter().map(|f| f.to_vec()).collect::<Vec<_>>())?)
+    }
+
     /// Displacement, angle and their rates at `t_s` (see `_core.pyi`).
     fn tank_kinematics<'py>(&self, py: Python<'py>, t_s: f64) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);

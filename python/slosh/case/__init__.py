@@ -456,7 +456,23 @@ class FrontProbe(_Probe):
     kind: Literal["front"]
 
 
-Probe = Annotated[ElevationProbe | PressureProbe | FrontProbe, Discriminator("kind")]
+LOAD_PARTS = ("left", "right", "bottom", "roof", "baffles")
+"""The parts of the tank a load probe can split its force over; `baffles` is one part per baffle."""
+
+
+class LoadProbe(_Probe):
+    """The liquid's force on the tank per unit width, N/m, and its moment about `about_m`, N m/m.
+
+    `about_m` left out is the roll centre of a rolling motion, else the tank's centre. `parts`
+    adds each named part's share (`baffles`: baffle0, baffle1, ... in case order).
+    """
+
+    kind: Literal["load"]
+    about_m: Point | None = None
+    parts: list[Literal["left", "right", "bottom", "roof", "baffles"]] = []
+
+
+Probe = Annotated[ElevationProbe | PressureProbe | FrontProbe | LoadProbe, Discriminator("kind")]
 
 
 class Case(StrictModel):
@@ -638,6 +654,27 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
             path = f"probes.{i}.interface"
             found = _pair_issues(path, probe.interface, fluids)
             issues.extend(found or _interface_issues(path, probe.interface, case))
+        if isinstance(probe, LoadProbe):
+            issues.extend(_load_issues(f"probes.{i}", probe, case))
+    return issues
+
+
+def _load_issues(path: str, probe: LoadProbe, case: Case) -> list[tuple[str, str]]:
+    """A load probe's centre lies within the tank widened by its own size on every side; its parts
+    are named once, and `baffles` only in a tank that has them."""
+    issues: list[tuple[str, str]] = []
+    length, height = case.tank.length_m, case.tank.height_m
+    if probe.about_m is not None:
+        x, y = probe.about_m
+        if not (-length <= x <= 2 * length and -height <= y <= 2 * height):
+            box = f"[{-length:g}, {2 * length:g}] x [{-height:g}, {2 * height:g}] m"
+            issues.append(
+                (f"{path}.about_m", f"{list(probe.about_m)} lies outside {box}, the tank widened by its size")
+            )
+    if len(set(probe.parts)) < len(probe.parts):
+        issues.append((f"{path}.parts", f"{probe.parts} names a part twice"))
+    if "baffles" in probe.parts and not case.tank.baffles:
+        issues.append((f"{path}.parts", "baffles: the tank has no baffles (tank.baffles)"))
     return issues
 
 

@@ -7,14 +7,15 @@ it can be checked on synthetic fields; `ProbeSet` evaluates the probes of a case
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..case import ElevationProbe, FrontProbe, PressureProbe, Probe
+from ..case import Case, ElevationProbe, FrontProbe, LoadProbe, PressureProbe, Probe
 from ..errors import UsageError
 from ..kinds import FLUID, WALL
+from .loads import LOAD_METHOD, LoadReader, wall_parts
 
 SURFACE_GAP_BINS = 2
 """Empty bins above a filled one that make it a surface: one missing particle is not a surface."""
@@ -223,7 +224,8 @@ class ProbeSet:
     whose layers start with a wave, the particles of the same scene with flat layers.
 
     `phase` holds the particles' phase indices and `phases` the fluid names they index (needed
-    by interface probes only; by default every particle is of phase 0).
+    by interface probes only; by default every particle is of phase 0). Load probes need the
+    `case` (the tank's parts and the motion's centre).
     """
 
     def __init__(
@@ -234,8 +236,14 @@ class ProbeSet:
         kind: np.ndarray,
         phase: np.ndarray | None = None,
         phases: list[str] | None = None,
+        case: Case | None = None,
     ):
         self._probes = list(probes)
+        loads = [p for p in self._probes if isinstance(p, LoadProbe)]
+        if loads and case is None:
+            raise UsageError("load probes need the case: its tank's parts and its motion's centre")
+        parts = wall_parts(position, kind, case) if loads and case is not None else None
+        self._loads = {p.name: LoadReader(p, case, parts) for p in loads if case is not None and parts is not None}
         self._spacing = spacing_m
         phases = phases or []
         self._pairs: list[tuple[int, int] | None] = []
@@ -282,6 +290,11 @@ class ProbeSet:
             elif isinstance(probe, PressureProbe):
                 fields["radius_m"] = self.radius(probe)
                 out.append(ProbeColumn(probe.name, "Pa", fields | {"method": PRESSURE_METHOD}))
+            elif isinstance(probe, LoadProbe):
+                reader = self._loads[probe.name]
+                fields["about_m"] = reader.about.tolist()
+                for name, unit in zip(reader.names, reader.units, strict=True):
+                    out.append(ProbeColumn(name, unit, fields | {"method": LOAD_METHOD}))
             else:
                 out.append(ProbeColumn(probe.name, "m", fields | {"method": FRONT_METHOD}))
         return out
@@ -293,14 +306,28 @@ class ProbeSet:
         pressure: np.ndarray,
         phase: np.ndarray | None = None,
         due: Sequence[bool] | None = None,
+        wall_forces: Callable[[], np.ndarray] | None = None,
+        theta_rad: float = 0.0,
     ) -> list[float | None]:
-        """Every probe's reading for one particle state, in case order; None for a probe whose
-        `due` flag is false (not sampled at this time; by default every probe is due)."""
+        """Every column's reading for one particle state, in the order of `columns`; None for a
+        probe whose `due` flag is false (not sampled at this time; by default every probe is due).
+        Load probes read `wall_forces()` (the core's, tank frame), asked for once, and the tank's
+        angle `theta_rad`."""
         phase = np.zeros(len(kind), dtype=np.uint32) if phase is None else phase
         due = [True] * len(self._probes) if due is None else due
         values: list[float | None] = []
+        forces: np.ndarray | None = None
         for probe, pair, rest, now in zip(self._probes, self._pairs, self._rest, due, strict=True):
-            if not now:
+            if isinstance(probe, LoadProbe):
+                reader = self._loads[probe.name]
+                if not now:
+                    values.extend([None] * len(reader.names))
+                    continue
+                if wall_forces is None:
+                    raise UsageError(f"probe {probe.name}: a load probe needs the wall forces")
+                forces = wall_forces() if forces is None else forces
+                values.extend(reader.read(position, forces, theta_rad))
+            elif not now:
                 values.append(None)
             elif isinstance(probe, ElevationProbe):
                 values.append(self._elevation(probe, pair, position, kind, phase, near_m=rest) - rest)

@@ -100,7 +100,7 @@ def run(
     case_text = yaml.safe_dump(case.resolved(), sort_keys=False)
     # Rest heights are those of the flat layers, so an initial wave reads as its displacement.
     rest = tank if scene.rest_regions == scene.regions else _build_tank(_core, case, scene, scene.rest_regions)
-    probes = ProbeSet(case.probes, spacing, rest["position"], rest["kind"], rest["phase"], scene.phases)
+    probes = ProbeSet(case.probes, spacing, rest["position"], rest["kind"], rest["phase"], scene.phases, case)
     tank_columns = [ProbeColumn(name, unit, {"meaning": meaning}) for name, (unit, meaning) in TANK_COLUMNS.items()]
     motion_text = record["motion"] or "none: the tank is at rest"
     log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=motion_text, sampling=SAMPLING_METHOD)
@@ -131,7 +131,9 @@ def run(
 
     def sample(probes_due: list[bool], diagnostics_due: bool) -> None:
         tank = sim.tank_kinematics(sim.time_s)
-        readings = probes.sample(sim.position, sim.kind, sim.pressure, sim.phase, due=probes_due)
+        readings = probes.sample(
+            sim.position, sim.kind, sim.pressure, sim.phase, probes_due, sim.wall_forces, tank["theta_rad"]
+        )
         log.add(sim.time_s, [*readings, tank["x_m"], tank["y_m"], tank["theta_rad"]])
         if diagnostics_due:
             state = (sim.position, sim.kind, sim.phase, sim.number_density)

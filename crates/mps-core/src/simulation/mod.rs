@@ -6,6 +6,7 @@ use std::sync::Arc;
 use rayon::{ThreadPool, ThreadPoolBuilder};
 
 use crate::error::{Divergence, MpsError};
+use crate::loads::{wall_faces, wall_forces, WallFace};
 use crate::models::particle_shifting::ShiftingField;
 use crate::models::surface_tension::TensionField;
 use crate::motion::frame::BodyForce;
@@ -84,6 +85,9 @@ pub struct Simulation {
     pub(crate) lattice_time: f64,
     /// The caller-owned pool every parallel loop of this simulation runs in.
     pool: Arc<ThreadPool>,
+    /// The faces of the walls, found on the first call of
+    /// [`Simulation::wall_forces`].
+    wall_faces: Option<Vec<WallFace>>,
 }
 
 impl Simulation {
@@ -162,6 +166,7 @@ impl Simulation {
             lattice_time: f64::INFINITY,
             params,
             pool,
+            wall_faces: None,
         };
         sim.initialise_number_density();
         Ok(sim)
@@ -363,6 +368,22 @@ impl Simulation {
             None => BodyForce::still(self.params.gravity),
             Some(m) => BodyForce::of_tank(self.params.gravity, &m.at(t), m.center),
         }
+    }
+
+    /// The liquid's force on each particle of the tank in the present state,
+    /// N/m per unit width, tank frame (zero for fluid particles): the
+    /// pressure of the last solve on the walls' faces and the viscous stress,
+    /// as [`crate::loads`] has them. The neighbour list is first brought to
+    /// the present positions.
+    pub fn wall_forces(&mut self) -> Result<Vec<[f64; 2]>, MpsError> {
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| {
+            self.refresh_neighbour_list().map_err(|reason| self.diverged(reason))?;
+            let (spacing, domain, body) = (self.refv.spacing, self.domain, self.body_force(self.time));
+            let particles = &self.particles;
+            let faces = self.wall_faces.get_or_insert_with(|| wall_faces(particles, spacing, domain));
+            Ok(wall_forces(particles, &self.neighbours, faces, &body, self.params.viscosity, &self.refv))
+        })
     }
 
     /// Pairs in the neighbour list in use (its last build).

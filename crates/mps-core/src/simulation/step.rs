@@ -200,6 +200,14 @@ impl Simulation {
         Ok(StepInfo { dt, cg_iterations: info.iterations, cg_residual: info.residual })
     }
 
+    /// Brings the neighbour list to the present positions, as the step's phase
+    /// 1 does.
+    pub(crate) fn refresh_neighbour_list(&mut self) -> Result<(), Divergence> {
+        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, .. } = self;
+        let scene = Scene { params, refv, phase_density, domain: *domain };
+        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch)
+    }
+
     /// The largest acceleration of a fluid particle in the present state, m/s^2:
     /// of the body force f and of f - grad(p) / rho (the last solve's pressure
     /// at the present positions, by the correction's gradient), whichever is

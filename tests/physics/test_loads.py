@@ -1,0 +1,95 @@
+"""Load probes (issue 18): the liquid's force and moment on the tank against statics and rigid-body motion.
+
+The accelerated and rolled tanks' loads are checked in test_motion.py, on the tilt tests' runs.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+from helpers import run_slosh
+
+pytestmark = pytest.mark.slow
+
+G, RHO = 9.81, 1000.0
+LENGTH, DEPTH = 0.4, 0.3
+STILL_CASE = """\
+name: still tank loads
+tank: {length_m: 0.4, height_m: 0.5}
+layers:
+  - {fluid: water, depth_m: 0.3}
+resolution: {spacing_m: 0.01}
+time: {end_s: 1.0, probe_interval_s: 0.01, snapshot_interval_s: 1.0}
+probes:
+  - {name: L, kind: load, parts: [left, right, bottom, roof]}
+"""
+
+
+def run(tmp_path, text: str) -> dict[str, np.ndarray]:
+    case = tmp_path / "case.yaml"
+    case.write_text(text)
+    result = run_slosh("run", str(case), "--out", str(tmp_path / "out"), cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    return {k: np.array(v) for k, v in pq.read_table(tmp_path / "out" / "probes.parquet").to_pydict().items()}
+
+
+def test_a_still_tank_carries_the_weight_of_its_liquid_and_no_side_force_or_moment(tmp_path):
+    probes = run(tmp_path, STILL_CASE)
+    settled = probes["t_s"] >= 0.5
+    weight = RHO * G * LENGTH * DEPTH
+    mean = {k: float(v[settled].mean()) for k, v in probes.items() if k.startswith("L_")}
+    # The tolerances of the issue: 0.5% of the weight, and of the weight times the length.
+    assert -mean["L_fy_n_per_m"] == pytest.approx(weight, rel=0.005), f"{-mean['L_fy_n_per_m']:.2f} vs {weight:.2f}"
+    assert abs(mean["L_fx_n_per_m"]) < 0.005 * weight
+    assert abs(mean["L_mz_nm_per_m"]) < 0.005 * weight * LENGTH
+    # Each side wall takes rho g h^2 / 2 outwards (1%), the dry roof nothing.
+    side = RHO * G * DEPTH**2 / 2
+    assert -mean["L_left_fx_n_per_m"] == pytest.approx(side, rel=0.01)
+    assert mean["L_right_fx_n_per_m"] == pytest.approx(side, rel=0.01)
+    assert mean["L_roof_fx_n_per_m"] == 0.0 and mean["L_roof_fy_n_per_m"] == 0.0
+    # The parts make up the whole.
+    for c in ("fx_n_per_m", "fy_n_per_m", "mz_nm_per_m"):
+        parts = sum(probes[f"L_{part}_{c}"] for part in ("left", "right", "bottom", "roof"))
+        assert np.allclose(parts, probes[f"L_{c}"], rtol=1e-9, atol=1e-9 * weight)
+
+
+SWAY_DEPTH = 0.1
+K1 = math.pi / LENGTH
+OMEGA_1 = math.sqrt(G * K1 * math.tanh(K1 * SWAY_DEPTH))  # the first sloshing mode, rad/s
+OMEGA = 0.2 * OMEGA_1
+AMPLITUDE = 0.1
+PERIOD = 2 * math.pi / OMEGA
+SWAY_CASE = f"""\
+name: slow sway loads
+tank: {{length_m: {LENGTH}, height_m: 0.3}}
+layers:
+  - {{fluid: water, depth_m: {SWAY_DEPTH}}}
+motion:
+  - {{dof: sway, amplitude_m: {AMPLITUDE}, omega_rad_s: {OMEGA:.6f}}}
+ramp: {{periods: 1}}
+resolution: {{spacing_m: 0.01}}
+time: {{end_s: {4 * PERIOD:.4f}, probe_interval_s: 0.02, snapshot_interval_s: {4 * PERIOD:.4f}}}
+probes:
+  - {{name: L, kind: load}}
+"""
+
+
+def first_harmonic(t: np.ndarray, signal: np.ndarray, omega: float) -> complex:
+    """a + i b of the least-squares fit a sin(omega t) + b cos(omega t) + c."""
+    basis = np.stack([np.sin(omega * t), np.cos(omega * t), np.ones_like(t)], axis=1)
+    (a, b, _), *_ = np.linalg.lstsq(basis, signal, rcond=None)
+    return complex(a, b)
+
+
+def test_sway_far_below_the_first_mode_loads_the_tank_with_the_rigid_body_force(tmp_path):
+    # omega = 0.2 omega_1: the liquid moves with the tank, F = M omega^2 X sin(omega t), within 3%
+    # (linear theory adds the first mode's share, about 1% here).
+    probes = run(tmp_path, SWAY_CASE)
+    window = probes["t_s"] >= 2 * PERIOD
+    harmonic = first_harmonic(probes["t_s"][window], probes["L_fx_n_per_m"][window], OMEGA)
+    rigid = RHO * LENGTH * SWAY_DEPTH * OMEGA**2 * AMPLITUDE
+    assert abs(harmonic) == pytest.approx(rigid, rel=0.03), f"|F| {abs(harmonic):.3f} N/m vs M w^2 X {rigid:.3f}"
+    assert abs(np.angle(harmonic)) < 0.1, f"phase {np.angle(harmonic):.3f} rad against the displacement"
