@@ -24,26 +24,27 @@ fn benches(c: &mut Criterion) {
         let mut list = NeighbourList::default();
         group.bench_with_input(BenchmarkId::new("neighbours", count), &(), |b, _| b.iter(|| list.build(&sim.particles().position, radius)));
         for (name, preconditioner) in [("jacobi", PpePreconditioner::Jacobi), ("multigrid", PpePreconditioner::SmoothedAggregation)] {
-            let p = sim.particles();
+            let particles = sim.particles();
             let refv = *sim.reference_values();
-            let source: Vec<f64> =
-                (0..p.len()).map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density)).collect();
+            let source: Vec<f64> = (0..particles.len())
+                .map(|i| mixed_source(0.01, particles.density[i], 5e-4, 0.0, particles.number_density[i], refv.n0_number_density))
+                .collect();
             let mut system = PressureSystem::default();
             let params = PpeParams { preconditioner, ..Default::default() };
             // Each solve starts from the pressure of the last step, as in a step.
-            let mut pressure = p.pressure.clone();
+            let mut pressure = particles.pressure.clone();
             group.bench_with_input(BenchmarkId::new(format!("ppe_assembly_and_solve_{name}"), count), &(), |b, _| {
                 b.iter(|| {
-                    pressure.copy_from_slice(&p.pressure);
+                    pressure.copy_from_slice(&particles.pressure);
                     system.assemble(
-                        p,
+                        particles,
                         &list,
                         &BodyForce::still([0.0, -9.81]),
                         &refv,
                         &PpeParams::default(),
                         RightHandSide { source: &source, capillary: None, head: Head::BodyForce },
                     );
-                    system.solve(&mut pressure, &p.kind, &params).expect("converges")
+                    system.solve(&mut pressure, &particles.kind, &params).expect("converges")
                 })
             });
             let mut params = SimulationParams::default();

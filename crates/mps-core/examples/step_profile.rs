@@ -64,15 +64,16 @@ fn fastest_ms(mut f: impl FnMut()) -> f64 {
 /// Re-solves the PPE of the simulation's last state from its last pressure
 /// with each preconditioner, and times the multigrid setup alone.
 fn solve_alone(sim: &Simulation) {
-    let p = sim.particles();
+    let particles = sim.particles();
     let refv = sim.reference_values();
     let mut list = mps_core::neighbours::NeighbourList::default();
-    list.build(&p.position, sim.params().neighbour_radius() * refv.spacing);
-    let source: Vec<f64> =
-        (0..p.len()).map(|i| mixed_source(0.01, p.density[i], 5e-4, 0.0, p.number_density[i], refv.n0_number_density)).collect();
+    list.build(&particles.position, sim.params().neighbour_radius() * refv.spacing);
+    let source: Vec<f64> = (0..particles.len())
+        .map(|i| mixed_source(0.01, particles.density[i], 5e-4, 0.0, particles.number_density[i], refv.n0_number_density))
+        .collect();
     let mut system = PressureSystem::default();
     system.assemble(
-        p,
+        particles,
         &list,
         &BodyForce::still([0.0, -9.81]),
         refv,
@@ -81,11 +82,11 @@ fn solve_alone(sim: &Simulation) {
     );
     for preconditioner in [PpePreconditioner::Jacobi, PpePreconditioner::SmoothedAggregation] {
         let params = PpeParams { preconditioner, ..sim.params().ppe };
-        let mut pressure = p.pressure.clone();
+        let mut pressure = particles.pressure.clone();
         let mut iterations = 0;
         let ms = fastest_ms(|| {
-            pressure.copy_from_slice(&p.pressure);
-            iterations = system.solve(&mut pressure, &p.kind, &params).expect("converges").iterations;
+            pressure.copy_from_slice(&particles.pressure);
+            iterations = system.solve(&mut pressure, &particles.kind, &params).expect("converges").iterations;
         });
         println!("  solve alone, {preconditioner:?}: {ms:.2} ms, {iterations} iterations");
     }

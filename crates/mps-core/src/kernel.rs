@@ -29,10 +29,10 @@ pub fn weight_of_squared(r2: f64, re: f64) -> f64 {
     }
 }
 
-/// Kernel weight between the points `p` and `q`: W(|q - p|, r_e), eq. (3).
+/// Kernel weight between the points `xi` and `xj`: W(|xj - xi|, r_e), eq. (3).
 #[inline]
-pub fn weight_between(p: [f64; 2], q: [f64; 2], re: f64) -> f64 {
-    weight_of_squared((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2), re)
+pub fn weight_between(xi: [f64; 2], xj: [f64; 2], re: f64) -> f64 {
+    weight_of_squared((xj[0] - xi[0]).powi(2) + (xj[1] - xi[1]).powi(2), re)
 }
 
 /// The Wendland (1995) C2 function `(1 - q)^4 (1 + 4 q)` of q = r / h for
@@ -52,18 +52,18 @@ pub fn smooth_weight(r: f64, h: f64) -> f64 {
     }
 }
 
-/// The fluid neighbours `j` of the particle at `p` that lie inside `re`,
+/// The fluid neighbours `j` of the particle at `xi` that lie inside `re`,
 /// with their kernel weights W(r_ij, r_e) > 0.
 #[inline]
 pub fn weighted_fluid_neighbours<'a>(
-    p: [f64; 2],
+    xi: [f64; 2],
     nbr: &'a [u32],
     position: &'a [[f64; 2]],
     kind: &'a [ParticleKind],
     re: f64,
 ) -> impl Iterator<Item = (usize, f64)> + 'a {
     nbr.iter().map(|&j| j as usize).filter(move |&j| kind[j] == ParticleKind::Fluid).filter_map(move |j| {
-        let w = weight_between(p, position[j], re);
+        let w = weight_between(xi, position[j], re);
         (w > 0.0).then_some((j, w))
     })
 }

@@ -51,10 +51,10 @@ impl Grid {
     fn covering(position: &[[f64; 2]], cell: f64) -> Self {
         let mut lo = [f64::INFINITY; 2];
         let mut hi = [f64::NEG_INFINITY; 2];
-        for p in position {
+        for x in position {
             for d in 0..2 {
-                lo[d] = lo[d].min(p[d]);
-                hi[d] = hi[d].max(p[d]);
+                lo[d] = lo[d].min(x[d]);
+                hi[d] = hi[d].max(x[d]);
             }
         }
         if position.is_empty() {
@@ -67,9 +67,9 @@ impl Grid {
     }
 
     #[inline]
-    fn coords(&self, p: &[f64; 2]) -> (usize, usize) {
-        let cx = ((p[0] - self.origin[0]) / self.cell) as usize;
-        let cy = ((p[1] - self.origin[1]) / self.cell) as usize;
+    fn coords(&self, x: &[f64; 2]) -> (usize, usize) {
+        let cx = ((x[0] - self.origin[0]) / self.cell) as usize;
+        let cy = ((x[1] - self.origin[1]) / self.cell) as usize;
         (cx.min(self.nx - 1), cy.min(self.ny - 1))
     }
 }
@@ -97,9 +97,9 @@ impl NeighbourList {
         self.sorted
             .par_iter()
             .zip(self.sorted_position.par_iter())
-            .map(|(&i, q)| {
-                let p = position[i as usize];
-                (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)
+            .map(|(&i, built)| {
+                let xi = position[i as usize];
+                (xi[0] - built[0]).powi(2) + (xi[1] - built[1]).powi(2)
             })
             .reduce(|| 0.0, f64::max)
             .sqrt()
@@ -142,8 +142,8 @@ impl NeighbourList {
     fn sort_into_cells(&mut self, position: &[[f64; 2]], grid: &Grid) {
         let ncells = grid.nx * grid.ny;
         self.cell_of.resize(position.len(), 0);
-        self.cell_of.par_iter_mut().zip(position.par_iter()).for_each(|(c, p)| {
-            let (cx, cy) = grid.coords(p);
+        self.cell_of.par_iter_mut().zip(position.par_iter()).for_each(|(c, x)| {
+            let (cx, cy) = grid.coords(x);
             *c = (cy * grid.nx + cx) as u32;
         });
         self.cell_start.clear();
@@ -177,16 +177,16 @@ impl NeighbourList {
             .zip(self.count.par_iter_mut())
             .enumerate()
             .map(|(i, (slots, count))| {
-                let p = position[i];
-                let (cx, cy) = grid.coords(&p);
+                let xi = position[i];
+                let (cx, cy) = grid.coords(&xi);
                 let mut found = 0usize;
                 let reach = CELLS_PER_RADIUS;
                 let (x_lo, x_hi) = (cx.saturating_sub(reach), (cx + reach).min(grid.nx - 1));
                 for ny in cy.saturating_sub(reach)..=(cy + reach).min(grid.ny - 1) {
                     // The cells of a grid row are contiguous in `sorted`.
                     let range = cell_start[ny * grid.nx + x_lo] as usize..cell_start[ny * grid.nx + x_hi + 1] as usize;
-                    for (&j, q) in sorted[range.clone()].iter().zip(&sorted_position[range]) {
-                        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                    for (&j, xj) in sorted[range.clone()].iter().zip(&sorted_position[range]) {
+                        let (dx, dy) = (xj[0] - xi[0], xj[1] - xi[1]);
                         if dx * dx + dy * dy < r2 && j as usize != i {
                             if found < stride {
                                 slots[found] = j;
@@ -211,11 +211,11 @@ mod tests {
     use proptest::prelude::*;
 
     fn brute_force(position: &[[f64; 2]], radius: f64, i: usize) -> Vec<u32> {
-        let p = position[i];
+        let xi = position[i];
         (0..position.len())
             .filter(|&j| {
-                let q = position[j];
-                j != i && (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < radius * radius
+                let xj = position[j];
+                j != i && (xj[0] - xi[0]).powi(2) + (xj[1] - xi[1]).powi(2) < radius * radius
             })
             .map(|j| j as u32)
             .collect()
@@ -254,13 +254,13 @@ mod tests {
             let moved: Vec<[f64; 2]> = points.iter().map(|&(x, y, dx, dy)| [x + step * dx, y + step * dy]).collect();
             let mut list = NeighbourList::default();
             list.build(&position, radius + skin);
-            let largest = position.iter().zip(&moved).map(|(p, q)| (q[0] - p[0]).hypot(q[1] - p[1])).fold(0.0, f64::max);
+            let largest = position.iter().zip(&moved).map(|(from, to)| (to[0] - from[0]).hypot(to[1] - from[1])).fold(0.0, f64::max);
             prop_assert!((list.largest_displacement(&moved) - largest).abs() <= 1e-12);
             if list.covers(&moved, radius) {
                 for i in 0..moved.len() {
                     let near: Vec<u32> = list.of(i).iter().copied().filter(|&j| {
-                        let (p, q) = (moved[i], moved[j as usize]);
-                        (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < radius * radius
+                        let (xi, xj) = (moved[i], moved[j as usize]);
+                        (xj[0] - xi[0]).powi(2) + (xj[1] - xi[1]).powi(2) < radius * radius
                     }).collect();
                     prop_assert_eq!(near, brute_force(&moved, radius, i));
                 }

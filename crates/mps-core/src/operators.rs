@@ -128,11 +128,11 @@ pub fn gradient(
     refv: &ReferenceValues,
 ) -> [f64; 2] {
     let re = refv.re_gradient;
-    let p = position[i];
+    let xi = position[i];
     let mut g = [0.0; 2];
     for &j in nbr {
         let j = j as usize;
-        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let (dx, dy) = (position[j][0] - xi[0], position[j][1] - xi[1]);
         let r2 = dx * dx + dy * dy;
         let w = weight_of_squared(r2, re);
         if w > 0.0 {
@@ -149,11 +149,11 @@ pub fn gradient(
 #[inline]
 pub fn divergence(i: usize, nbr: &[u32], position: &[[f64; 2]], u: &[[f64; 2]], refv: &ReferenceValues) -> f64 {
     let re = refv.re_gradient;
-    let (p, ui) = (position[i], u[i]);
+    let (xi, ui) = (position[i], u[i]);
     let mut div = 0.0;
     for &j in nbr {
         let j = j as usize;
-        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let (dx, dy) = (position[j][0] - xi[0], position[j][1] - xi[1]);
         let r2 = dx * dx + dy * dy;
         let w = weight_of_squared(r2, re);
         if w > 0.0 {
@@ -167,11 +167,11 @@ pub fn divergence(i: usize, nbr: &[u32], position: &[[f64; 2]], u: &[[f64; 2]], 
 #[inline]
 pub fn laplacian(i: usize, nbr: &[u32], position: &[[f64; 2]], phi: &[f64], refv: &ReferenceValues) -> f64 {
     let re = refv.re_laplacian;
-    let p = position[i];
+    let xi = position[i];
     let mut sum = 0.0;
     for &j in nbr {
         let j = j as usize;
-        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let (dx, dy) = (position[j][0] - xi[0], position[j][1] - xi[1]);
         sum += (phi[j] - phi[i]) * weight_of_squared(dx * dx + dy * dy, re);
     }
     sum * refv.laplacian_coefficient()
@@ -182,8 +182,8 @@ pub fn laplacian(i: usize, nbr: &[u32], position: &[[f64; 2]], phi: &[f64], refv
 /// zero, does not depend on which candidates beyond it the list holds.
 #[inline]
 pub fn number_density(i: usize, nbr: &[u32], position: &[[f64; 2]], re: f64) -> f64 {
-    let p = position[i];
-    nbr.iter().map(|&j| weight_between(p, position[j as usize], re)).filter(|&w| w > 0.0).sum()
+    let xi = position[i];
+    nbr.iter().map(|&j| weight_between(xi, position[j as usize], re)).filter(|&w| w > 0.0).sum()
 }
 
 /// The number density of particle `i` by the smooth kernel
@@ -194,11 +194,11 @@ pub fn number_density(i: usize, nbr: &[u32], position: &[[f64; 2]], re: f64) -> 
 /// compression pair by pair, and its pressure then shakes still water the
 /// harder the shorter the step.
 pub fn smooth_number_density(i: usize, nbr: &[u32], position: &[[f64; 2]], h: f64) -> f64 {
-    let p = position[i];
+    let xi = position[i];
     nbr.iter()
         .map(|&j| {
-            let q = position[j as usize];
-            (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)
+            let xj = position[j as usize];
+            (xj[0] - xi[0]).powi(2) + (xj[1] - xi[1]).powi(2)
         })
         .filter(|&r2| r2 < h * h) // the list reaches beyond h: no root for those pairs
         .map(|r2| smooth_weight(r2.sqrt(), h))
@@ -223,12 +223,12 @@ pub fn lattice_scale_part(
     open: impl Fn(usize) -> bool,
     h: f64,
 ) -> Option<f64> {
-    let p = position[i];
+    let xi = position[i];
     let (mut weights, mut sum) = (1.0, phi[i]);
     for &j in nbr {
         let j = j as usize;
-        let q = position[j];
-        let r2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+        let xj = position[j];
+        let r2 = (xj[0] - xi[0]).powi(2) + (xj[1] - xi[1]).powi(2);
         if r2 < h * h {
             if open(j) {
                 return None;
@@ -322,7 +322,7 @@ mod tests {
     #[test]
     fn gradient_of_linear_field_is_exact_inside() {
         let (pos, refv, list) = lattice_with_neighbours(15);
-        let phi: Vec<f64> = pos.iter().map(|p| 3.0 * p[0] - 2.0 * p[1] + 1.0).collect();
+        let phi: Vec<f64> = pos.iter().map(|x| 3.0 * x[0] - 2.0 * x[1] + 1.0).collect();
         for i in 0..pos.len() {
             let (cx, cy) = (i % 15, i / 15);
             if (4..11).contains(&cx) && (4..11).contains(&cy) {
@@ -335,7 +335,7 @@ mod tests {
     #[test]
     fn laplacian_of_r_squared_is_four() {
         let (pos, refv, list) = lattice_with_neighbours(21);
-        let phi: Vec<f64> = pos.iter().map(|p| p[0] * p[0] + p[1] * p[1]).collect();
+        let phi: Vec<f64> = pos.iter().map(|x| x[0] * x[0] + x[1] * x[1]).collect();
         let centre = 10 * 21 + 10;
         let lap = laplacian(centre, list.of(centre), &pos, &phi, &refv);
         assert!((lap - 4.0).abs() < 0.04, "Laplacian of r^2 = {lap}");
@@ -376,7 +376,7 @@ mod tests {
     #[test]
     fn divergence_of_linear_field_is_exact_inside() {
         let (pos, refv, list) = lattice_with_neighbours(15);
-        let u: Vec<[f64; 2]> = pos.iter().map(|p| [2.0 * p[0], -0.5 * p[1] + p[0]]).collect();
+        let u: Vec<[f64; 2]> = pos.iter().map(|x| [2.0 * x[0], -0.5 * x[1] + x[0]]).collect();
         let centre = 7 * 15 + 7;
         let div = divergence(centre, list.of(centre), &pos, &u, &refv);
         assert!((div - 1.5).abs() < 1e-9, "{div}");

@@ -79,8 +79,8 @@ impl Particles {
     /// viscosity come from the phase table, ids are the input order.
     pub fn new(position: Vec<[f64; 2]>, velocity: Vec<[f64; 2]>, kind: Vec<ParticleKind>, phase: Vec<u32>, phases: &[Phase]) -> Self {
         let n = position.len();
-        let density = phase.iter().map(|&p| phases[p as usize].density).collect();
-        let viscosity = phase.iter().map(|&p| phases[p as usize].viscosity).collect();
+        let density = phase.iter().map(|&index| phases[index as usize].density).collect();
+        let viscosity = phase.iter().map(|&index| phases[index as usize].viscosity).collect();
         Self {
             position,
             velocity,
@@ -107,7 +107,7 @@ impl Particles {
     /// of water (1000 kg/m^3, 1e-3 Pa s): for the models' tests, which set
     /// the other columns they read.
     pub(crate) fn at_rest(position: Vec<[f64; 2]>, kind: Vec<ParticleKind>, phase: Vec<u32>) -> Self {
-        let phases = vec![Phase { density: 1000.0, viscosity: 1e-3 }; phase.iter().max().map_or(1, |&p| p as usize + 1)];
+        let phases = vec![Phase { density: 1000.0, viscosity: 1e-3 }; phase.iter().max().map_or(1, |&last| last as usize + 1)];
         let n = position.len();
         Self::new(position, vec![[0.0; 2]; n], kind, phase, &phases)
     }

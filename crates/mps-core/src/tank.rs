@@ -134,10 +134,10 @@ mod tests {
     fn counts_of_a_small_tank() {
         let tank = Tank { length: 0.1, height: 0.1, baffles: vec![] };
         let region = FluidRegion::rectangle([0.0, 0.1], [0.0, 0.05], 0);
-        let p = tank.particles(0.01, 3, &[region]);
-        let fluid = p.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count();
-        let wall = p.kind.iter().filter(|&&k| k == ParticleKind::Wall).count();
-        let dummy = p.kind.iter().filter(|&&k| k == ParticleKind::DummyWall).count();
+        let built = tank.particles(0.01, 3, &[region]);
+        let fluid = built.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count();
+        let wall = built.kind.iter().filter(|&&k| k == ParticleKind::Wall).count();
+        let dummy = built.kind.iter().filter(|&&k| k == ParticleKind::DummyWall).count();
         assert_eq!(fluid, 50);
         // One ring of 10 + 1 + 1 per side around a 10 x 10 interior: 4 * 11 = 44 points.
         assert_eq!(wall, 44);
@@ -148,10 +148,10 @@ mod tests {
     fn baffle_cuts_the_fluid_and_adds_walls() {
         let tank = Tank { length: 0.2, height: 0.1, baffles: vec![Baffle { x: 0.1, height: 0.04, thickness: 0.02 }] };
         let region = FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0);
-        let p = tank.particles(0.01, 3, &[region]);
-        let fluid = p.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count();
+        let built = tank.particles(0.01, 3, &[region]);
+        let fluid = built.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count();
         assert_eq!(fluid, 100 - 8);
-        assert!(p.position.iter().zip(&p.kind).all(|(q, &k)| k != ParticleKind::Fluid || (q[0] - 0.1).abs() > 0.01 || q[1] > 0.04));
+        assert!(built.position.iter().zip(&built.kind).all(|(x, &k)| k != ParticleKind::Fluid || (x[0] - 0.1).abs() > 0.01 || x[1] > 0.04));
     }
 
     #[test]
@@ -162,15 +162,15 @@ mod tests {
         let wave = Wave { amplitude: 0.02, wavenumber: std::f64::consts::PI / 0.2 };
         let lower = FluidRegion { top_wave: wave, ..FluidRegion::rectangle([0.0, 0.2], [0.0, 0.05], 0) };
         let upper = FluidRegion { bottom_wave: wave, ..FluidRegion::rectangle([0.0, 0.2], [0.05, 0.1], 1) };
-        let p = tank.particles(s, 3, &[lower, upper]);
-        let fluid: Vec<usize> = (0..p.kind.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).collect();
+        let built = tank.particles(s, 3, &[lower, upper]);
+        let fluid: Vec<usize> = (0..built.kind.len()).filter(|&i| built.kind[i] == ParticleKind::Fluid).collect();
         assert_eq!(fluid.len(), 200, "the lattice is filled without gaps or overlaps");
         for &i in &fluid {
-            let [x, y] = p.position[i];
+            let [x, y] = built.position[i];
             let expected = if y < 0.05 + wave.at(x) { 0 } else { 1 };
-            assert_eq!(p.phase[i], expected, "particle at ({x}, {y})");
+            assert_eq!(built.phase[i], expected, "particle at ({x}, {y})");
         }
-        let lower_count = fluid.iter().filter(|&&i| p.phase[i] == 0).count();
+        let lower_count = fluid.iter().filter(|&&i| built.phase[i] == 0).count();
         assert_eq!(lower_count, 100, "an odd mode moves as much fluid up as down");
     }
 }

@@ -30,8 +30,9 @@ fn collapsing_column(spacing: f64) -> Simulation {
 /// have another fluid particle within 1.5 spacings (a lone particle ahead is
 /// spray, not the surge; the rule of the Python `front` probe), m.
 fn front(sim: &Simulation, spacing: f64) -> f64 {
-    let p = sim.particles();
-    let fluid: Vec<[f64; 2]> = (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).map(|i| p.position[i]).collect();
+    let particles = sim.particles();
+    let fluid: Vec<[f64; 2]> =
+        (0..particles.len()).filter(|&i| particles.kind[i] == ParticleKind::Fluid).map(|i| particles.position[i]).collect();
     let reach = 1.5 * spacing;
     let in_contact = |q: &[f64; 2]| fluid.iter().filter(|o| (o[0] - q[0]).hypot(o[1] - q[1]) < reach).count() > 1;
     fluid.iter().filter(|q| q[1] < 2.0 * spacing && in_contact(q)).map(|q| q[0]).fold(0.0, f64::max)

@@ -20,11 +20,11 @@ fn still_tank(spacing: f64, depth: f64, params: SimulationParams) -> Simulation 
 
 /// Mean pressure of fluid particles within `radius` of `point`.
 fn probe(sim: &Simulation, point: [f64; 2], radius: f64) -> f64 {
-    let p = sim.particles();
-    let (sum, count) = (0..p.len())
-        .filter(|&i| p.kind[i] == ParticleKind::Fluid)
-        .filter(|&i| (p.position[i][0] - point[0]).hypot(p.position[i][1] - point[1]) < radius)
-        .fold((0.0, 0), |(s, c), i| (s + p.pressure[i], c + 1));
+    let particles = sim.particles();
+    let (sum, count) = (0..particles.len())
+        .filter(|&i| particles.kind[i] == ParticleKind::Fluid)
+        .filter(|&i| (particles.position[i][0] - point[0]).hypot(particles.position[i][1] - point[1]) < radius)
+        .fold((0.0, 0), |(s, c), i| (s + particles.pressure[i], c + 1));
     sum / count as f64
 }
 
@@ -43,9 +43,11 @@ fn bottom_pressure_is_hydrostatic_and_water_stays_still() {
     }
     let mean = samples.iter().sum::<f64>() / samples.len() as f64;
     let rms = (samples.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / samples.len() as f64).sqrt();
-    let p = sim.particles();
-    let speed =
-        (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).map(|i| p.velocity[i][0].hypot(p.velocity[i][1])).fold(0.0, f64::max);
+    let particles = sim.particles();
+    let speed = (0..particles.len())
+        .filter(|&i| particles.kind[i] == ParticleKind::Fluid)
+        .map(|i| particles.velocity[i][0].hypot(particles.velocity[i][1]))
+        .fold(0.0, f64::max);
     eprintln!("mean {mean:.1} Pa, expected {expected:.1} Pa, rms {rms:.1} Pa, max speed {speed:.4} m/s, steps {}", sim.step_count());
     assert!((mean - expected).abs() < 0.02 * expected, "mean {mean} vs {expected}");
     assert!(rms < 0.05 * expected, "rms {rms}");
@@ -64,8 +66,8 @@ fn first_solve_is_hydrostatic_along_the_bottom() {
     for x in [0.005, 0.025, 0.105, 0.205, 0.395] {
         let point = [x, 0.005];
         let expected = RHO * G * (depth - point[1]);
-        let p = probe(&sim, point, 0.5 * spacing);
-        assert!((p - expected).abs() < 0.02 * expected, "p({x}, 0.005) = {p:.1} Pa, hydrostatic {expected:.1} Pa");
+        let pressure = probe(&sim, point, 0.5 * spacing);
+        assert!((pressure - expected).abs() < 0.02 * expected, "p({x}, 0.005) = {pressure:.1} Pa, hydrostatic {expected:.1} Pa");
     }
 }
 
@@ -80,11 +82,11 @@ fn pressure_gradient_head_of_still_water_is_the_hydrostatic_head() {
     params.ppe.free_surface_head = mps_core::pressure::SurfaceHead::PressureGradient;
     let mut sim = still_tank(spacing, depth, params);
     sim.advance(Advance::Steps(20)).expect("stable");
-    let p = sim.particles();
-    let heads: Vec<f64> = (0..p.len())
-        .filter(|&i| p.kind[i] == ParticleKind::Fluid && p.free_surface[i])
-        .filter(|&i| (0.05..0.35).contains(&p.position[i][0]) && p.position[i][1] > depth - spacing)
-        .map(|i| p.pressure[i])
+    let particles = sim.particles();
+    let heads: Vec<f64> = (0..particles.len())
+        .filter(|&i| particles.kind[i] == ParticleKind::Fluid && particles.free_surface[i])
+        .filter(|&i| (0.05..0.35).contains(&particles.position[i][0]) && particles.position[i][1] > depth - spacing)
+        .map(|i| particles.pressure[i])
         .collect();
     let expected = RHO * G * spacing / 2.0;
     assert!(heads.len() >= 25, "{} surface particles in the middle", heads.len());

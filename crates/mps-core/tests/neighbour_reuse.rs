@@ -63,8 +63,8 @@ fn same_states_for_every_skin(scene: fn(f64) -> Simulation, skins: &[f64]) -> Ve
 
 /// Bit patterns of a particle state, for exact comparison.
 fn state_bits(sim: &Simulation) -> Vec<u64> {
-    let p = sim.particles();
-    p.position.iter().chain(&p.velocity).flatten().chain(&p.pressure).map(|x| x.to_bits()).collect()
+    let particles = sim.particles();
+    particles.position.iter().chain(&particles.velocity).flatten().chain(&particles.pressure).map(|x| x.to_bits()).collect()
 }
 
 #[test]
@@ -73,13 +73,13 @@ fn a_run_restored_halfway_goes_on_as_the_run_never_stopped() {
     let half = Advance::Steps(STEPS / 2);
     let mut whole = swayed_layers(0.2);
     whole.advance(half).expect("stable");
-    let p = whole.particles().clone();
+    let halfway = whole.particles().clone();
     let (time, steps) = (whole.time(), whole.step_count());
     whole.advance(half).expect("stable");
     // The restored run's list was built at the start positions, not where
     // the uninterrupted run last built its own.
     let mut restored = swayed_layers(0.2);
-    restored.restore_state(&p.position, &p.velocity, &p.pressure, time, steps).expect("same scene");
+    restored.restore_state(&halfway.position, &halfway.velocity, &halfway.pressure, time, steps).expect("same scene");
     restored.advance(half).expect("stable");
     assert!(state_bits(&restored) == state_bits(&whole), "the restored run differs");
 }

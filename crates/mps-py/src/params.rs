@@ -9,8 +9,8 @@ use pyo3::types::PyDict;
 use crate::errors::{input_error, CoreError};
 
 /// The parameters as a dict of settings, keys with units in their names.
-pub(crate) fn params_to_dict<'py>(py: Python<'py>, p: &SimulationParams) -> PyResult<Bound<'py, PyDict>> {
-    let dict = pythonize::pythonize(py, &Settings::from(p)).map_err(|e| input_error(format!("params: {e}")))?;
+pub(crate) fn params_to_dict<'py>(py: Python<'py>, params: &SimulationParams) -> PyResult<Bound<'py, PyDict>> {
+    let dict = pythonize::pythonize(py, &Settings::from(params)).map_err(|e| input_error(format!("params: {e}")))?;
     Ok(dict.cast_into::<PyDict>()?)
 }
 

@@ -92,7 +92,7 @@ impl Simulation {
             })
             .collect::<PyResult<Vec<_>>>()?;
         let phase = phase.as_array().to_vec();
-        if let Some(i) = phase.iter().position(|&p| p as usize >= phases.len()) {
+        if let Some(i) = phase.iter().position(|&index| index as usize >= phases.len()) {
             return Err(input_error(format!("phase[{i}]: {} is not an index into phases", phase[i])));
         }
         let params = params_from_dict(&params, phases.len())?;
@@ -154,8 +154,8 @@ impl Simulation {
             Ok(a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect())
         };
         let (x, u) = (pairs(&position)?, pairs(&velocity)?);
-        let p = pressure.as_array().to_vec();
-        self.inner.restore_state(&x, &u, &p, time_s, steps).map_err(|e| CoreError(e).into())
+        let pressure = pressure.as_array().to_vec();
+        self.inner.restore_state(&x, &u, &pressure, time_s, steps).map_err(|e| CoreError(e).into())
     }
 
     /// The liquid's force on each particle of the tank, (N, 2), N/m, tank frame (see `_core.pyi`).
@@ -191,56 +191,56 @@ impl Simulation {
     /// (N, 2) positions, m (live read-only view).
     #[getter]
     fn position<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        vector_view(&slf, |p| &p.position)
+        vector_view(&slf, |particles| &particles.position)
     }
 
     /// (N, 2) velocities, m/s (live read-only view).
     #[getter]
     fn velocity<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        vector_view(&slf, |p| &p.velocity)
+        vector_view(&slf, |particles| &particles.velocity)
     }
 
     /// (N,) gauge pressure, Pa (live read-only view).
     #[getter]
     fn pressure<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        column_view(&slf, |p| &p.pressure)
+        column_view(&slf, |particles| &particles.pressure)
     }
 
     /// (N,) particle number density (live read-only view).
     #[getter]
     fn number_density<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        column_view(&slf, |p| &p.number_density)
+        column_view(&slf, |particles| &particles.number_density)
     }
 
     /// (N,) phase index (live read-only view).
     #[getter]
     fn phase<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u32>>> {
-        column_view(&slf, |p| &p.phase)
+        column_view(&slf, |particles| &particles.phase)
     }
 
     /// (N,) stable particle id (live read-only view).
     #[getter]
     fn particle_id<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u64>>> {
-        column_view(&slf, |p| &p.particle_id)
+        column_view(&slf, |particles| &particles.particle_id)
     }
 
     /// (N,) free-surface flag (live read-only view).
     #[getter]
     fn free_surface<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<bool>>> {
-        column_view(&slf, |p| &p.free_surface)
+        column_view(&slf, |particles| &particles.free_surface)
     }
 
     /// (N,) density used by the PPE, kg/m^3 (live read-only view).
     #[getter]
     fn density<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        column_view(&slf, |p| &p.density)
+        column_view(&slf, |particles| &particles.density)
     }
 
     /// (N,) kind codes FLUID / WALL / DUMMY_WALL (live read-only view).
     #[getter]
     fn kind<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u8>>> {
         // SAFETY: ParticleKind is repr(u8), so the column reads as a valid [u8].
-        column_view(&slf, |p| unsafe { std::slice::from_raw_parts(p.kind.as_ptr().cast::<u8>(), p.kind.len()) })
+        column_view(&slf, |particles| unsafe { std::slice::from_raw_parts(particles.kind.as_ptr().cast::<u8>(), particles.kind.len()) })
     }
 
     /// Totals since construction.

@@ -33,13 +33,13 @@ pub fn velocity_change(i: usize, nbr: &[u32], particles: &Particles, distance: f
     let Particles { position, velocity, density, kind, .. } = particles;
     // Pairs are tested where the particles will be `lead` seconds on: x + lead u.
     let ahead = |k: usize| [position[k][0] + lead * velocity[k][0], position[k][1] + lead * velocity[k][1]];
-    let (p, u, rho_i) = (ahead(i), velocity[i], density[i]);
+    let (xi, u, rho_i) = (ahead(i), velocity[i], density[i]);
     let d2 = distance * distance;
     let mut du = [0.0; 2];
     for &j in nbr {
         let j = j as usize;
-        let q = ahead(j);
-        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+        let xj = ahead(j);
+        let (dx, dy) = (xj[0] - xi[0], xj[1] - xi[1]);
         let r2 = dx * dx + dy * dy;
         if r2 >= d2 || r2 == 0.0 {
             continue;

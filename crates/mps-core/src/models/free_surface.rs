@@ -30,11 +30,11 @@ impl Default for FreeSurfaceParams {
 #[inline]
 pub fn asymmetry(i: usize, nbr: &[u32], position: &[[f64; 2]], refv: &ReferenceValues) -> f64 {
     let re = refv.re_number_density;
-    let p = position[i];
+    let xi = position[i];
     let mut f = [0.0; 2];
     for &j in nbr {
-        let q = position[j as usize];
-        let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+        let xj = position[j as usize];
+        let (dx, dy) = (xi[0] - xj[0], xi[1] - xj[1]);
         let r = (dx * dx + dy * dy).sqrt();
         let w = weight(r, re);
         if w > 0.0 {

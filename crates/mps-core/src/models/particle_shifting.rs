@@ -64,12 +64,12 @@ pub struct Concentration {
 pub fn concentration(i: usize, nbr: &[u32], particles: &Particles, refv: &ReferenceValues) -> Concentration {
     let Particles { position, phase, kind, free_surface, .. } = particles;
     let re = refv.re_number_density;
-    let p = position[i];
+    let xi = position[i];
     let (mut g, mut other) = ([0.0; 2], [0.0; 2]);
     let mut near_surface = at_surface(i, kind, free_surface);
     for &j in nbr.iter().filter(|&&j| j as usize != i) {
         let j = j as usize;
-        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let (dx, dy) = (position[j][0] - xi[0], position[j][1] - xi[1]);
         let r2 = dx * dx + dy * dy;
         let w = weight_of_squared(r2, re);
         if w > 0.0 {

@@ -16,13 +16,13 @@ use crate::particles::{ParticleKind, Particles};
 #[inline]
 pub fn modified_gradient(i: usize, nbr: &[u32], particles: &Particles, pair: impl Fn(usize) -> f64, refv: &ReferenceValues) -> [f64; 2] {
     let Particles { position, pressure, .. } = particles;
-    let p = position[i];
+    let xi = position[i];
     let re2 = refv.re_gradient * refv.re_gradient;
     let p_min = nbr
         .iter()
         .filter(|&&j| {
-            let q = position[j as usize];
-            (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < re2
+            let xj = position[j as usize];
+            (xj[0] - xi[0]).powi(2) + (xj[1] - xi[1]).powi(2) < re2
         })
         .map(|&j| pressure[j as usize])
         .fold(pressure[i], f64::min);
@@ -38,18 +38,18 @@ pub fn modified_gradient(i: usize, nbr: &[u32], particles: &Particles, pair: imp
 pub fn interpolated_wall_pressure(i: usize, nbr: &[u32], particles: &Particles, body: &BodyForce, refv: &ReferenceValues) -> f64 {
     let Particles { position, pressure, density, kind, .. } = particles;
     let re = refv.re_number_density;
-    let p = position[i];
+    let xi = position[i];
     let (mut sum, mut wsum) = (0.0, 0.0);
     for &j in nbr {
         let j = j as usize;
         if kind[j] == ParticleKind::DummyWall {
             continue;
         }
-        let q = position[j];
-        let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+        let xj = position[j];
+        let (dx, dy) = (xi[0] - xj[0], xi[1] - xj[1]);
         let w = weight((dx * dx + dy * dy).sqrt(), re);
         if w > 0.0 {
-            let f = body.at(q);
+            let f = body.at(xj);
             let hydrostatic = density[j] * (f[0] * dx + f[1] * dy);
             sum += w * (pressure[j] + hydrostatic);
             wsum += w;
@@ -160,12 +160,12 @@ pub fn corrected_gradient(
     let w_contact = weight(contact.radius * refv.spacing, re);
     // The share 1 - beta of the hydrostatic gradient along which neighbours' pressures are carried.
     let carry = [(1.0 - contact.head) * head[0], (1.0 - contact.head) * head[1]];
-    let (p, p_i) = (position[i], pressure[i]);
+    let (xi, p_i) = (position[i], pressure[i]);
     let mut p_min = p_i;
     let (mut g, mut m, mut repulsion) = ([0.0; 2], [0.0; 3], [0.0; 2]);
     for &j in nbr {
         let j = j as usize;
-        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let (dx, dy) = (position[j][0] - xi[0], position[j][1] - xi[1]);
         let r2 = dx * dx + dy * dy;
         let w = weight_of_squared(r2, re);
         if w > 0.0 {

@@ -113,14 +113,14 @@ pub fn acceleration(i: usize, nbr: &[u32], particles: &Particles, params: &Surfa
     let rs = params.radius * spacing;
     let rs2 = rs * rs;
     let c = 18.0 / rs2;
-    let (p, own, rho_i) = (position[i], phase[i], density[i]);
+    let (xi, own, rho_i) = (position[i], phase[i], density[i]);
     // Sums of G and of C G and their derivatives in x, y, xx, xy, yy.
     let mut s0 = own_gaussian_derivatives(c);
     let mut s1 = [0.0; 6];
     let (mut sigma_sum, mut sigma_weight) = (0.0, 0.0);
     for &j in nbr {
         let j = j as usize;
-        let (dx, dy) = (p[0] - position[j][0], p[1] - position[j][1]);
+        let (dx, dy) = (xi[0] - position[j][0], xi[1] - position[j][1]);
         let r2 = dx * dx + dy * dy;
         if r2 >= rs2 {
             continue;
@@ -166,11 +166,11 @@ pub fn free_surface_normal(i: usize, nbr: &[u32], particles: &Particles, params:
     let Particles { position, kind, .. } = particles;
     let rs2 = (params.radius * spacing).powi(2);
     let c = 18.0 / rs2;
-    let p = position[i];
+    let xi = position[i];
     let mut grad = [0.0; 2];
     for &j in nbr {
         let j = j as usize;
-        let (dx, dy) = (p[0] - position[j][0], p[1] - position[j][1]);
+        let (dx, dy) = (xi[0] - position[j][0], xi[1] - position[j][1]);
         let r2 = dx * dx + dy * dy;
         if r2 < rs2 && kind[j] == ParticleKind::Fluid {
             let g = gaussian(r2, rs2);
@@ -227,11 +227,11 @@ pub fn free_surface_curvature(
 ) -> f64 {
     let Particles { position, kind, free_surface, .. } = particles;
     let rs2 = (params.radius * spacing).powi(2);
-    let (p, n_i) = (position[i], normal[i]);
+    let (xi, n_i) = (position[i], normal[i]);
     let (mut turn, mut spread) = (0.0, 0.0);
     for &j in nbr {
         let j = j as usize;
-        let (dx, dy) = (position[j][0] - p[0], position[j][1] - p[1]);
+        let (dx, dy) = (position[j][0] - xi[0], position[j][1] - xi[1]);
         let r2 = dx * dx + dy * dy;
         if r2 >= rs2 {
             continue;
@@ -361,12 +361,12 @@ mod tests {
         let rs = 3.1 * l0;
         let mut total = [0.0; 2];
         for k in 0..n {
-            let p = pos[k];
-            if p[0] <= 0.0 || p[0].hypot(p[1]) > radius + rs || p[0].hypot(p[1]) < radius - rs {
+            let xk = pos[k];
+            if xk[0] <= 0.0 || xk[0].hypot(xk[1]) > radius + rs || xk[0].hypot(xk[1]) < radius - rs {
                 continue;
             }
             let nbr: Vec<u32> =
-                (0..n as u32).filter(|&j| j as usize != k && (pos[j as usize][0] - p[0]).hypot(pos[j as usize][1] - p[1]) < rs).collect();
+                (0..n as u32).filter(|&j| j as usize != k && (pos[j as usize][0] - xk[0]).hypot(pos[j as usize][1] - xk[1]) < rs).collect();
             let a = acceleration(k, &nbr, &particles, &params, l0);
             total[0] += a[0] * density[k] * l0 * l0;
             total[1] += a[1] * density[k] * l0 * l0;

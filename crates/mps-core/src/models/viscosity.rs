@@ -44,12 +44,12 @@ impl ViscosityMean {
 pub fn acceleration(i: usize, nbr: &[u32], particles: &Particles, mean: ViscosityMean, refv: &ReferenceValues) -> [f64; 2] {
     let Particles { position, velocity, viscosity, density, kind, .. } = particles;
     let re = refv.re_laplacian;
-    let (p, u, mu_i) = (position[i], velocity[i], viscosity[i]);
+    let (xi, u, mu_i) = (position[i], velocity[i], viscosity[i]);
     let mut a = [0.0; 2];
     for &j in nbr {
         let j = j as usize;
-        let q = position[j];
-        let w = weight_between(p, q, re);
+        let xj = position[j];
+        let w = weight_between(xi, xj, re);
         if w > 0.0 {
             let mu = if kind[j] == ParticleKind::Fluid { mean.pair(mu_i, viscosity[j]) } else { mu_i };
             a[0] += mu * (velocity[j][0] - u[0]) * w;

@@ -124,58 +124,58 @@ impl Default for Settings {
 }
 
 impl From<&SimulationParams> for Settings {
-    fn from(p: &SimulationParams) -> Self {
+    fn from(params: &SimulationParams) -> Self {
         let (default_courant, default_viscous_number, _) = TimeStepRule::DEFAULT_ADAPTIVE;
         let split = |s: Option<Strength>| match s {
             Some(Strength::PerStep(v)) => (v, 0.0),
             Some(Strength::PerSecond(v)) => (0.0, v),
             None => (0.0, 0.0),
         };
-        let (epsilon, smoothing_rate) = split(p.velocity_smoothing.map(|v| v.strength));
-        let (shifting, shifting_rate) = split(p.particle_shifting.map(|s| s.coefficient));
-        let scope = p.velocity_smoothing.map_or(p.pressure_gradient.smoothing_scope(), |v| v.scope);
-        let (pressure_gradient, contact) = match p.pressure_gradient {
+        let (epsilon, smoothing_rate) = split(params.velocity_smoothing.map(|v| v.strength));
+        let (shifting, shifting_rate) = split(params.particle_shifting.map(|s| s.coefficient));
+        let scope = params.velocity_smoothing.map_or(params.pressure_gradient.smoothing_scope(), |v| v.scope);
+        let (pressure_gradient, contact) = match params.pressure_gradient {
             PressureGradientModel::Modified => (GradientModel::Modified, ContactRepulsion::default()),
             PressureGradientModel::Corrected(contact) => (GradientModel::Corrected, contact),
         };
-        let collision = p.collision.unwrap_or_default();
-        let tension = p.surface_tension.as_ref();
-        let (dt_s, courant, viscous_number, dt_max_s, acceleration_number) = match p.time_step {
+        let collision = params.collision.unwrap_or_default();
+        let tension = params.surface_tension.as_ref();
+        let (dt_s, courant, viscous_number, dt_max_s, acceleration_number) = match params.time_step {
             TimeStepRule::Fixed(dt) => (dt, default_courant, default_viscous_number, dt, None),
             TimeStepRule::Adaptive { courant, viscous_number, dt_max, acceleration_number } => {
                 (0.0, courant, viscous_number, dt_max, acceleration_number)
             }
         };
         Settings {
-            gravity_m_s2: p.gravity.to_vec(),
-            radius_number_density: p.radii.number_density,
-            radius_gradient: p.radii.gradient,
-            radius_laplacian: p.radii.laplacian,
-            neighbour_skin: p.neighbour_skin,
-            gamma: p.ppe.gamma,
-            density_relaxation_time_s: p.ppe.density_relaxation_time.unwrap_or(0.0),
-            divergence_relaxation_time_s: match p.ppe.divergence_relaxation {
+            gravity_m_s2: params.gravity.to_vec(),
+            radius_number_density: params.radii.number_density,
+            radius_gradient: params.radii.gradient,
+            radius_laplacian: params.radii.laplacian,
+            neighbour_skin: params.neighbour_skin,
+            gamma: params.ppe.gamma,
+            density_relaxation_time_s: params.ppe.density_relaxation_time.unwrap_or(0.0),
+            divergence_relaxation_time_s: match params.ppe.divergence_relaxation {
                 DivergenceRelaxation::Off => TimeOrAuto::Seconds(0.0),
                 DivergenceRelaxation::Time(theta) => TimeOrAuto::Seconds(theta),
                 DivergenceRelaxation::Lattice => TimeOrAuto::Auto(Auto::Auto),
             },
-            free_surface_depth: p.ppe.free_surface_depth,
-            free_surface_head: p.ppe.free_surface_head,
-            ppe_density: p.ppe.density_weighting,
-            surface_alpha: p.free_surface.alpha,
-            surface_beta1: p.free_surface.beta1,
-            surface_beta2: p.free_surface.beta2,
-            viscosity: p.viscosity.is_some(),
-            viscosity_mean: p.viscosity.unwrap_or(ViscosityMean::Harmonic),
-            collision: p.collision.is_some(),
+            free_surface_depth: params.ppe.free_surface_depth,
+            free_surface_head: params.ppe.free_surface_head,
+            ppe_density: params.ppe.density_weighting,
+            surface_alpha: params.free_surface.alpha,
+            surface_beta1: params.free_surface.beta1,
+            surface_beta2: params.free_surface.beta2,
+            viscosity: params.viscosity.is_some(),
+            viscosity_mean: params.viscosity.unwrap_or(ViscosityMean::Harmonic),
+            collision: params.collision.is_some(),
             collision_distance: collision.distance,
             collision_epsilon: collision.epsilon,
-            density_smoothing: p.density_smoothing,
+            density_smoothing: params.density_smoothing,
             velocity_smoothing_epsilon: Some(epsilon),
             velocity_smoothing_rate_per_s: smoothing_rate,
             particle_shifting: shifting,
             particle_shifting_rate_per_s: shifting_rate,
-            velocity_smoothing_scope: if scope == p.pressure_gradient.smoothing_scope() {
+            velocity_smoothing_scope: if scope == params.pressure_gradient.smoothing_scope() {
                 ScopeOrAuto::Auto(Auto::Auto)
             } else {
                 ScopeOrAuto::Scope(scope)
@@ -188,16 +188,16 @@ impl From<&SimulationParams> for Settings {
             surface_tension_radius: tension.map_or(SurfaceTensionParams::DEFAULT_RADIUS, |s| s.radius),
             interfacial_tension_n_m: tension.map_or_else(Vec::new, |s| s.pair_tension.chunks(s.phases).map(<[f64]>::to_vec).collect()),
             free_surface_tension_n_m: tension.and_then(|s| s.free_surface_tension.clone()).unwrap_or_default(),
-            ppe_tolerance: p.ppe.rel_tolerance,
-            ppe_max_iterations: p.ppe.max_iterations,
-            ppe_preconditioner: p.ppe.preconditioner,
-            projection_positions: p.projection_positions,
+            ppe_tolerance: params.ppe.rel_tolerance,
+            ppe_max_iterations: params.ppe.max_iterations,
+            ppe_preconditioner: params.ppe.preconditioner,
+            projection_positions: params.projection_positions,
             dt_s,
             courant,
             viscous_number,
             dt_max_s,
             acceleration_number: acceleration_number.unwrap_or(0.0),
-            threads: p.threads,
+            threads: params.threads,
         }
     }
 }

@@ -444,13 +444,13 @@ impl PressureSystem {
         let depth = if uniform { 0.0 } else { depth };
         self.dirichlet.clear();
         self.dirichlet.resize(n, 0.0);
-        self.dirichlet.par_iter_mut().enumerate().for_each(|(i, p)| {
+        self.dirichlet.par_iter_mut().enumerate().for_each(|(i, pressure)| {
             if kind[i] == ParticleKind::Fluid && free_surface[i] {
                 let head = match head {
                     Head::Gradient(g) => g[i] * depth,
                     Head::BodyForce | Head::Uniform => surface_pressure(density[i], body.at(position[i]), depth),
                 };
-                *p = head + capillary.map_or(0.0, |c| c[i]);
+                *pressure = head + capillary.map_or(0.0, |c| c[i]);
             }
         });
         self.row_of.clear();
@@ -468,8 +468,8 @@ impl PressureSystem {
         // The squared distance of a pair inside the Laplacian radius; both
         // passes below test pairs by it, so that they agree on every pair.
         let within = |i: usize, j: usize| {
-            let (p, q) = (position[i], position[j]);
-            let r2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+            let (xi, xj) = (position[i], position[j]);
+            let r2 = (xj[0] - xi[0]).powi(2) + (xj[1] - xi[1]).powi(2);
             (r2 < re * re).then_some(r2)
         };
         let m = &mut self.matrix;
@@ -716,12 +716,12 @@ pub(crate) mod tests {
     fn reaches_tolerance(preconditioner: PpePreconditioner) {
         let (mut sys, _, kind) = lattice_system(24, -1.0e4);
         let params = PpeParams { rel_tolerance: 1e-10, preconditioner, ..Default::default() };
-        let mut p = vec![0.0; kind.len()];
-        let info = sys.solve(&mut p, &kind, &params).expect("converges");
+        let mut pressure = vec![0.0; kind.len()];
+        let info = sys.solve(&mut pressure, &kind, &params).expect("converges");
         assert!(info.residual <= 1e-10 && info.iterations > 0);
         // Check the true residual |b - A x| / |b| independently.
         let a = sys.matrix();
-        let x: Vec<f64> = sys.particle_of_row.iter().map(|&i| p[i as usize]).collect();
+        let x: Vec<f64> = sys.particle_of_row.iter().map(|&i| pressure[i as usize]).collect();
         let mut r2 = 0.0;
         let mut b2 = 0.0;
         for i in 0..x.len() {
@@ -732,14 +732,14 @@ pub(crate) mod tests {
         }
         assert!((r2 / b2).sqrt() < 1e-9, "{preconditioner:?}: true residual {}", (r2 / b2).sqrt());
         // The Poisson solution with a negative source is a positive bump.
-        assert!(p.iter().all(|&v| v >= 0.0));
+        assert!(pressure.iter().all(|&v| v >= 0.0));
     }
 
     #[test]
     fn iteration_cap_fails_instead_of_returning_garbage() {
         let (mut sys, _, kind) = lattice_system(24, -1.0e4);
         let params = PpeParams { rel_tolerance: 1e-14, max_iterations: 3, ..Default::default() };
-        let mut p = vec![0.0; kind.len()];
-        assert!(sys.solve(&mut p, &kind, &params).is_err());
+        let mut pressure = vec![0.0; kind.len()];
+        assert!(sys.solve(&mut pressure, &kind, &params).is_err());
     }
 }

@@ -134,13 +134,13 @@ impl Simulation {
         let (lo, hi) = fluid_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| (lo.min(y), hi.max(y)));
         let g = (params.gravity[0].powi(2) + params.gravity[1].powi(2)).sqrt();
         let velocity_floor = if hi > lo { (2.0 * g * (hi - lo + spacing)).sqrt() } else { 0.0 };
-        let kinematic_viscosity_max = phases.iter().map(|p| p.viscosity / p.density).fold(0.0, f64::max);
+        let kinematic_viscosity_max = phases.iter().map(|phase| phase.viscosity / phase.density).fold(0.0, f64::max);
         let tension_per_density_max = params.surface_tension.as_ref().map_or(0.0, |st| st.tension_per_density_max(&phases));
         let pool = Arc::new(
             ThreadPoolBuilder::new().num_threads(params.threads).build().map_err(|e| MpsError::InvalidInput(format!("threads: {e}")))?,
         );
         let refv = ReferenceValues::from_lattice(spacing, &params.radii);
-        let phase_density = phases.iter().map(|p| p.density).collect();
+        let phase_density = phases.iter().map(|phase| phase.density).collect();
         let mut sim = Self {
             particles,
             phases,
@@ -202,10 +202,10 @@ impl Simulation {
             } else {
                 0.0
             };
-            let p = &self.particles;
-            let fastest = (0..p.len())
-                .filter(|&i| p.kind[i] == ParticleKind::Fluid)
-                .map(|i| p.velocity[i][0].hypot(p.velocity[i][1]))
+            let particles = &self.particles;
+            let fastest = (0..particles.len())
+                .filter(|&i| particles.kind[i] == ParticleKind::Fluid)
+                .map(|i| particles.velocity[i][0].hypot(particles.velocity[i][1]))
                 .fold(0.0, f64::max);
             let speed = if rule.floors_speed() { fastest.max(self.velocity_floor) } else { fastest };
             if lattice {

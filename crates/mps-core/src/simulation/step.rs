@@ -222,14 +222,14 @@ impl Simulation {
         if multiphase {
             update_density(particles, neighbours, &scene, &mut scratch.source);
         }
-        let p = &*particles;
-        let largest = (0..p.len())
+        let store = &*particles;
+        let largest = (0..store.len())
             .into_par_iter()
-            .filter(|&i| p.kind[i] == ParticleKind::Fluid)
+            .filter(|&i| store.kind[i] == ParticleKind::Fluid)
             .map(|i| {
-                let f = body.at(p.position[i]);
-                let g = pressure_gradient_at(i, p, neighbours.of(i), refv, params, &body);
-                let a = [f[0] - g[0] / p.density[i], f[1] - g[1] / p.density[i]];
+                let f = body.at(store.position[i]);
+                let g = pressure_gradient_at(i, store, neighbours.of(i), refv, params, &body);
+                let a = [f[0] - g[0] / store.density[i], f[1] - g[1] / store.density[i]];
                 f[0].hypot(f[1]).max(a[0].hypot(a[1]))
             })
             .reduce(|| 0.0, f64::max);
@@ -264,15 +264,15 @@ fn refresh_neighbours(
 /// computed into `scratch` (the models read the store), then swapped into
 /// the store.
 fn update_density(particles: &mut Particles, neighbours: &NeighbourList, scene: &Scene, scratch: &mut Vec<f64>) {
-    let (p, re, phase_density) = (&*particles, scene.refv.re_number_density, scene.phase_density);
+    let (store, re, phase_density) = (&*particles, scene.refv.re_number_density, scene.phase_density);
     let smoothing = scene.params.density_smoothing;
     scratch.par_iter_mut().enumerate().for_each(|(i, rho)| {
         let nbr = neighbours.of(i);
-        let own = phase_density[p.phase[i] as usize];
-        *rho = match p.kind[i] {
-            ParticleKind::Fluid if smoothing => density_smoothing::smoothed_density(i, nbr, p, phase_density, re),
+        let own = phase_density[store.phase[i] as usize];
+        *rho = match store.kind[i] {
+            ParticleKind::Fluid if smoothing => density_smoothing::smoothed_density(i, nbr, store, phase_density, re),
             ParticleKind::Fluid => own,
-            _ => density_smoothing::wall_density(i, nbr, p, phase_density, re, own),
+            _ => density_smoothing::wall_density(i, nbr, store, phase_density, re, own),
         };
     });
     std::mem::swap(&mut particles.density, scratch);
@@ -290,17 +290,17 @@ fn predict(
     dt: f64,
     body: &BodyForce,
 ) {
-    let (p, refv, viscosity_mean) = (&*particles, scene.refv, scene.params.viscosity);
+    let (store, refv, viscosity_mean) = (&*particles, scene.refv, scene.params.viscosity);
     scratch.delta.par_iter_mut().enumerate().for_each(|(i, a)| {
-        *a = if p.kind[i] != ParticleKind::Fluid {
+        *a = if store.kind[i] != ParticleKind::Fluid {
             [0.0; 2]
         } else {
             let v = match viscosity_mean {
-                Some(mean) => viscosity::acceleration(i, neighbours.of(i), p, mean, refv),
+                Some(mean) => viscosity::acceleration(i, neighbours.of(i), store, mean, refv),
                 None => [0.0; 2],
             };
             let s = surface.map_or([0.0; 2], |s| s[i]);
-            let (f, c) = (body.at(p.position[i]), body.coriolis(p.velocity[i]));
+            let (f, c) = (body.at(store.position[i]), body.coriolis(store.velocity[i]));
             [v[0] + s[0] + f[0] + c[0], v[1] + s[1] + f[1] + c[1]]
         };
     });
@@ -315,15 +315,15 @@ fn predict(
 
 /// Phase 3: velocity and position corrections of colliding fluid pairs.
 fn collide(particles: &mut Particles, neighbours: &NeighbourList, scene: &Scene, scratch: &mut Scratch, dt: f64) {
-    let (params, p) = (scene.params, &*particles);
+    let (params, store) = (scene.params, &*particles);
     let Some(c) = params.collision else { return };
     let distance = c.distance * scene.refv.spacing;
     // The pairs the step brings too close: at x* where the particles have
     // moved to it, else at the end of the move by dt u* still to come.
     let lead = if params.projection_positions == ProjectionPositions::Start { dt } else { 0.0 };
     scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
-        *du = if p.kind[i] == ParticleKind::Fluid {
-            collision::velocity_change(i, neighbours.of(i), p, distance, c.epsilon, lead)
+        *du = if store.kind[i] == ParticleKind::Fluid {
+            collision::velocity_change(i, neighbours.of(i), store, distance, c.epsilon, lead)
         } else {
             [0.0; 2]
         };
@@ -363,13 +363,12 @@ fn detect_free_surface(particles: &mut Particles, neighbours: &NeighbourList, sc
 /// each free-surface fluid particle's current position, zero elsewhere,
 /// into `gradient`, which it returns.
 fn surface_head_gradient<'g>(particles: &Particles, neighbours: &NeighbourList, scene: &Scene, gradient: &'g mut [f64]) -> &'g [f64] {
-    let p = particles;
     let consistent = ContactRepulsion { stiffness: 0.0, ..ContactRepulsion::default() };
     let weighting = scene.params.ppe.density_weighting;
     gradient.par_iter_mut().enumerate().for_each(|(i, g)| {
-        *g = if p.kind[i] == ParticleKind::Fluid && p.free_surface[i] {
-            let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
-            let v = corrected_gradient(i, neighbours.of(i), p, pair, scene.refv, &consistent, [0.0; 2]);
+        *g = if particles.kind[i] == ParticleKind::Fluid && particles.free_surface[i] {
+            let pair = |j: usize| weighting.relative(particles.density[i], particles.density[j]);
+            let v = corrected_gradient(i, neighbours.of(i), particles, pair, scene.refv, &consistent, [0.0; 2]);
             v[0].hypot(v[1])
         } else {
             0.0
@@ -392,7 +391,7 @@ fn fill_source(
     dt: f64,
     body: &BodyForce,
 ) {
-    let (p, refv, ppe) = (particles, scene.refv, &scene.params.ppe);
+    let (refv, ppe) = (scene.refv, &scene.params.ppe);
     let (gamma, relaxation) = (ppe.gamma, ppe.density_relaxation_time);
     let n0 = refv.n0_number_density;
     // The divergence sees the walls moving with u_wall + dt f: the body
@@ -402,28 +401,28 @@ fn fill_source(
     // tank then starts at twice rho g h). What is left is the velocity
     // relative to the wall, the impermeability the walls must enforce.
     scratch.delta.par_iter_mut().enumerate().for_each(|(i, u)| {
-        let v = p.velocity[i];
-        *u = if p.kind[i] == ParticleKind::Fluid {
+        let v = particles.velocity[i];
+        *u = if particles.kind[i] == ParticleKind::Fluid {
             v
         } else {
-            let f = body.at(p.position[i]);
+            let f = body.at(particles.position[i]);
             [v[0] + dt * f[0], v[1] + dt * f[1]]
         };
     });
     let projected = &scratch.delta;
-    let in_ppe = |i: usize| p.kind[i] != ParticleKind::DummyWall && !p.free_surface[i];
+    let in_ppe = |i: usize| particles.kind[i] != ParticleKind::DummyWall && !particles.free_surface[i];
     // The source of eq. (9) (with the density relaxation, where on) and the divergence error.
     let source_and_error = |i: usize| {
         if !in_ppe(i) {
             return (0.0, 0.0);
         }
-        let div = divergence(i, neighbours.of(i), &p.position, projected, refv);
-        let mixed = mixed_source(gamma, p.density[i], dt, div, p.number_density[i], n0);
+        let div = divergence(i, neighbours.of(i), &particles.position, projected, refv);
+        let mixed = mixed_source(gamma, particles.density[i], dt, div, particles.number_density[i], n0);
         match relaxation {
             Some(tau) => {
-                let n = smooth_number_density(i, neighbours.of(i), &p.position, refv.re_laplacian);
+                let n = smooth_number_density(i, neighbours.of(i), &particles.position, refv.re_laplacian);
                 (
-                    mixed + relaxation_source(tau, p.density[i], dt, n, refv.n0_smooth),
+                    mixed + relaxation_source(tau, particles.density[i], dt, n, refv.n0_smooth),
                     (1.0 - gamma) * div - relaxation_target(tau, n, refv.n0_smooth),
                 )
             }
@@ -438,10 +437,10 @@ fn fill_source(
     // The lattice-scale part of the error is projected by the share 1 - carried only,
     // where the free surface leaves its average two-sided.
     let error = &*error;
-    let on_surface = |j: usize| p.kind[j] == ParticleKind::Fluid && p.free_surface[j];
+    let on_surface = |j: usize| particles.kind[j] == ParticleKind::Fluid && particles.free_surface[j];
     scratch.source.par_iter_mut().enumerate().filter(|&(i, _)| in_ppe(i)).for_each(|(i, s)| {
-        if let Some(rough) = lattice_scale_part(i, neighbours.of(i), &p.position, error, in_ppe, on_surface, refv.re_laplacian) {
-            *s -= p.density[i] / dt * carried * rough;
+        if let Some(rough) = lattice_scale_part(i, neighbours.of(i), &particles.position, error, in_ppe, on_surface, refv.re_laplacian) {
+            *s -= particles.density[i] / dt * carried * rough;
         }
     });
 }
@@ -455,12 +454,12 @@ fn interpolate_wall_pressure(
     scratch: &mut Scratch,
     body: &BodyForce,
 ) {
-    let p = &*particles;
+    let store = &*particles;
     scratch.source.par_iter_mut().enumerate().for_each(|(i, s)| {
-        *s = if p.kind[i] == ParticleKind::DummyWall {
-            interpolated_wall_pressure(i, neighbours.of(i), p, body, scene.refv)
+        *s = if store.kind[i] == ParticleKind::DummyWall {
+            interpolated_wall_pressure(i, neighbours.of(i), store, body, scene.refv)
         } else {
-            p.pressure[i]
+            store.pressure[i]
         };
     });
     particles.pressure.copy_from_slice(&scratch.source);
@@ -471,11 +470,11 @@ fn interpolate_wall_pressure(
 /// PPE, and the matching position correction from x*, or x = x^n + dt u
 /// where the projection read the step's start.
 fn correct(particles: &mut Particles, neighbours: &NeighbourList, scene: &Scene, scratch: &mut Scratch, dt: f64, body: &BodyForce) {
-    let p = &*particles;
+    let store = &*particles;
     scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
-        *du = if p.kind[i] == ParticleKind::Fluid {
-            let g = pressure_gradient_at(i, p, neighbours.of(i), scene.refv, scene.params, body);
-            [-dt * g[0] / p.density[i], -dt * g[1] / p.density[i]]
+        *du = if store.kind[i] == ParticleKind::Fluid {
+            let g = pressure_gradient_at(i, store, neighbours.of(i), scene.refv, scene.params, body);
+            [-dt * g[0] / store.density[i], -dt * g[1] / store.density[i]]
         } else {
             [0.0; 2]
         };
@@ -494,12 +493,12 @@ fn smooth_velocity(
     epsilon: f64,
     scope: SmoothingScope,
 ) {
-    let p = &*particles;
+    let store = &*particles;
     let (re, n0) = (scene.refv.re_number_density, scene.refv.n0_number_density);
     let surface_only = scope == SmoothingScope::FreeSurface;
     scratch.delta.par_iter_mut().enumerate().for_each(|(i, du)| {
-        *du = if p.kind[i] == ParticleKind::Fluid && (!surface_only || p.free_surface[i]) {
-            xsph::velocity_change(i, neighbours.of(i), p, re, n0, epsilon)
+        *du = if store.kind[i] == ParticleKind::Fluid && (!surface_only || store.free_surface[i]) {
+            xsph::velocity_change(i, neighbours.of(i), store, re, n0, epsilon)
         } else {
             [0.0; 2]
         };
@@ -512,18 +511,19 @@ fn smooth_velocity(
 
 /// Fails on a non-finite state or a fluid particle outside the domain
 /// widened by `margin`, m, naming the offending particle in `scratch`.
-fn check_state(p: &Particles, scene: &Scene, scratch: &mut Scratch, margin: f64) -> Result<(), Divergence> {
+fn check_state(particles: &Particles, scene: &Scene, scratch: &mut Scratch, margin: f64) -> Result<(), Divergence> {
     let domain = scene.domain;
     let d = [domain[0] - margin, domain[1] + margin, domain[2] - margin, domain[3] + margin];
-    let bad_value =
-        (0..p.len()).find(|&i| !(p.position[i].iter().chain(&p.velocity[i]).all(|v| v.is_finite()) && p.pressure[i].is_finite()));
+    let bad_value = (0..particles.len()).find(|&i| {
+        !(particles.position[i].iter().chain(&particles.velocity[i]).all(|v| v.is_finite()) && particles.pressure[i].is_finite())
+    });
     if let Some(i) = bad_value {
         scratch.offender = Some(i);
         return Err(Divergence::NonFinite);
     }
-    let outside = (0..p.len()).find(|&i| {
-        let x = p.position[i];
-        p.kind[i] == ParticleKind::Fluid && !(x[0] >= d[0] && x[0] <= d[1] && x[1] >= d[2] && x[1] <= d[3])
+    let outside = (0..particles.len()).find(|&i| {
+        let x = particles.position[i];
+        particles.kind[i] == ParticleKind::Fluid && !(x[0] >= d[0] && x[0] <= d[1] && x[1] >= d[2] && x[1] <= d[3])
     });
     if let Some(i) = outside {
         scratch.offender = Some(i);
@@ -536,25 +536,25 @@ fn check_state(p: &Particles, scene: &Scene, scratch: &mut Scratch, margin: f64)
 /// corrected gradient) with the density weighting of the PPE.
 fn pressure_gradient_at(
     i: usize,
-    p: &Particles,
+    particles: &Particles,
     nbr: &[u32],
     refv: &ReferenceValues,
     params: &SimulationParams,
     body: &BodyForce,
 ) -> [f64; 2] {
     let weighting = params.ppe.density_weighting;
-    let pair = |j: usize| weighting.relative(p.density[i], p.density[j]);
+    let pair = |j: usize| weighting.relative(particles.density[i], particles.density[j]);
     match &params.pressure_gradient {
-        PressureGradientModel::Modified => modified_gradient(i, nbr, p, pair, refv),
+        PressureGradientModel::Modified => modified_gradient(i, nbr, particles, pair, refv),
         PressureGradientModel::Corrected(contact) => {
             // The hydrostatic gradient rho_i f matters only where the repulsion sheds part of the head.
             let head = if contact.head < 1.0 {
-                let f = body.at(p.position[i]);
-                [p.density[i] * f[0], p.density[i] * f[1]]
+                let f = body.at(particles.position[i]);
+                [particles.density[i] * f[0], particles.density[i] * f[1]]
             } else {
                 [0.0; 2]
             };
-            corrected_gradient(i, nbr, p, pair, refv, contact, head)
+            corrected_gradient(i, nbr, particles, pair, refv, contact, head)
         }
     }
 }

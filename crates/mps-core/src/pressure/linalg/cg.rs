@@ -65,8 +65,10 @@ pub enum CgError {
 pub struct CgWork {
     r: Vec<f64>,
     z: Vec<f64>,
-    p: Vec<f64>,
-    ap: Vec<f64>,
+    /// The search direction, p in Saad's Algorithm 9.1.
+    direction: Vec<f64>,
+    /// A times the search direction.
+    a_direction: Vec<f64>,
 }
 
 /// Solves A x = b from the initial guess in `x`.
@@ -79,8 +81,8 @@ pub fn solve(
     work: &mut CgWork,
 ) -> Result<CgInfo, CgError> {
     let n = b.len();
-    let CgWork { r, z, p, ap } = work;
-    for v in [&mut *r, &mut *z, &mut *p, &mut *ap] {
+    let CgWork { r, z, direction, a_direction } = work;
+    for v in [&mut *r, &mut *z, &mut *direction, &mut *a_direction] {
         v.resize(n, 0.0);
     }
     let b_norm = dot(b, b).sqrt();
@@ -95,16 +97,16 @@ pub fn solve(
         return Ok(CgInfo { iterations: 0, rel_residual: r_norm / b_norm });
     }
     precond.apply(r, z);
-    p.copy_from_slice(z);
+    direction.copy_from_slice(z);
     let mut rz = dot(r, z);
     for iteration in 1..=params.max_iterations {
-        a.mul_vec(p, ap);
-        let pap = dot(p, ap);
-        if !(pap > 0.0 && rz > 0.0) {
+        a.mul_vec(direction, a_direction);
+        let curvature = dot(direction, a_direction);
+        if !(curvature > 0.0 && rz > 0.0) {
             return Err(CgError::NotPositiveDefinite { iterations: iteration });
         }
-        let alpha = rz / pap;
-        r_norm = step(alpha, p, ap, x, r).sqrt();
+        let alpha = rz / curvature;
+        r_norm = step(alpha, direction, a_direction, x, r).sqrt();
         if r_norm <= threshold {
             return Ok(CgInfo { iterations: iteration, rel_residual: r_norm / b_norm });
         }
@@ -112,25 +114,26 @@ pub fn solve(
         let rz_next = dot(r, z);
         let beta = rz_next / rz;
         rz = rz_next;
-        p.par_chunks_mut(CHUNK).zip(z.par_chunks(CHUNK)).for_each(|(p, z)| {
-            for (p, z) in p.iter_mut().zip(z) {
-                *p = z + beta * *p;
+        direction.par_chunks_mut(CHUNK).zip(z.par_chunks(CHUNK)).for_each(|(direction, z)| {
+            for (d, z) in direction.iter_mut().zip(z) {
+                *d = z + beta * *d;
             }
         });
     }
     Err(CgError::NoConvergence { rel_residual: r_norm / b_norm })
 }
 
-/// x += alpha p, r -= alpha A p; returns |r|^2 summed over fixed chunks.
-fn step(alpha: f64, p: &[f64], ap: &[f64], x: &mut [f64], r: &mut [f64]) -> f64 {
+/// x += alpha p, r -= alpha A p for the direction p; returns |r|^2 summed
+/// over fixed chunks.
+fn step(alpha: f64, direction: &[f64], a_direction: &[f64], x: &mut [f64], r: &mut [f64]) -> f64 {
     x.par_chunks_mut(CHUNK)
         .zip(r.par_chunks_mut(CHUNK))
-        .zip(p.par_chunks(CHUNK).zip(ap.par_chunks(CHUNK)))
-        .map(|((x, r), (p, ap))| {
+        .zip(direction.par_chunks(CHUNK).zip(a_direction.par_chunks(CHUNK)))
+        .map(|((x, r), (direction, a_direction))| {
             let mut rr = 0.0;
-            for ((x, r), (p, ap)) in x.iter_mut().zip(r.iter_mut()).zip(p.iter().zip(ap)) {
-                *x += alpha * p;
-                *r -= alpha * ap;
+            for ((x, r), (d, ad)) in x.iter_mut().zip(r.iter_mut()).zip(direction.iter().zip(a_direction)) {
+                *x += alpha * d;
+                *r -= alpha * ad;
                 rr += *r * *r;
             }
             rr

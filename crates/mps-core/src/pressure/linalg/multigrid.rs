@@ -129,12 +129,12 @@ impl Hierarchy {
             if aggregates == 0 || aggregates as f64 > MIN_COARSENING * n as f64 {
                 break;
             }
-            let p = smoothed_prolongator(level, &diag, &strength, &aggregate_of, aggregates);
-            let r = p.transpose();
-            let coarse = r.mul(&level.mul(&p));
+            let prolongator = smoothed_prolongator(level, &diag, &strength, &aggregate_of, aggregates);
+            let restrictor = prolongator.transpose();
+            let coarse = restrictor.mul(&level.mul(&prolongator));
             self.smoothers.push(Smoother::new(level, &diag));
-            self.prolongators.push(p);
-            self.restrictors.push(r);
+            self.prolongators.push(prolongator);
+            self.restrictors.push(restrictor);
             self.operators.push(coarse);
             theta *= 0.5;
         }
@@ -166,7 +166,7 @@ impl Hierarchy {
         // surface since the last solve): then P_0 and R_0 stay too.
         if self.fine_rows != built_row {
             let built = &self.built_prolongator;
-            let p = Csr::from_rows(
+            let prolongator = Csr::from_rows(
                 a.nrows(),
                 built.ncols(),
                 || (),
@@ -178,8 +178,8 @@ impl Hierarchy {
                     }
                 },
             );
-            self.restrictors[0] = p.transpose();
-            self.prolongators[0] = p;
+            self.restrictors[0] = prolongator.transpose();
+            self.prolongators[0] = prolongator;
             self.fine_rows.clear();
             self.fine_rows.extend_from_slice(built_row);
         }

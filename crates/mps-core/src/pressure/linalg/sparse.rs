@@ -216,7 +216,7 @@ pub fn row_dot(cols: &[u32], vals: &[f64], x: &[f64], offset: usize) -> f64 {
 pub fn dot(x: &[f64], y: &[f64]) -> f64 {
     x.par_chunks(REDUCTION_CHUNK)
         .zip(y.par_chunks(REDUCTION_CHUNK))
-        .map(|(a, b)| a.iter().zip(b).map(|(p, q)| p * q).sum::<f64>())
+        .map(|(a, b)| a.iter().zip(b).map(|(xk, yk)| xk * yk).sum::<f64>())
         .collect::<Vec<f64>>()
         .iter()
         .sum()
