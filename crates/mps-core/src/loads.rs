@@ -87,9 +87,9 @@ pub fn wall_forces(
         }
         let (x, n) = (particles.position[w], face.normal);
         let f = body.at(x);
-        let p = particles.pressure[w] + particles.density[w] * 0.5 * l0 * (f[0] * n[0] + f[1] * n[1]);
-        force[w][0] -= p * l0 * n[0];
-        force[w][1] -= p * l0 * n[1];
+        let pressure = particles.pressure[w] + particles.density[w] * 0.5 * l0 * (f[0] * n[0] + f[1] * n[1]);
+        force[w][0] -= pressure * l0 * n[0];
+        force[w][1] -= pressure * l0 * n[1];
     }
     force
 }

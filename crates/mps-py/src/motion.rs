@@ -44,7 +44,7 @@ pub(crate) fn tank_motion(
         })
         .collect::<PyResult<Vec<_>>>()?;
     let table = table.map(|t| motion_table(&t)).transpose()?;
-    let motion = (!harmonics.is_empty() || table.is_some()).then(|| TankMotion {
+    let motion = (!harmonics.is_empty() || table.is_some()).then_some(TankMotion {
         harmonics,
         table,
         center: [center_m.0, center_m.1],

@@ -7,6 +7,10 @@ use pyo3::types::PyDict;
 
 use crate::errors::input_error;
 
+/// One fluid region as Python gives it: x0, x1, y0, y1 (m), phase, and the
+/// bottom and top edges' waves as (amplitude m, wavenumber rad/m).
+type RegionTuple = (f64, f64, f64, f64, u32, (f64, f64), (f64, f64));
+
 /// Particles of a closed rectangular tank on a square lattice (see `_core.pyi`).
 #[pyfunction]
 pub(crate) fn build_tank<'py>(
@@ -15,7 +19,7 @@ pub(crate) fn build_tank<'py>(
     height_m: f64,
     spacing_m: f64,
     wall_layers: usize,
-    regions: Vec<(f64, f64, f64, f64, u32, (f64, f64), (f64, f64))>,
+    regions: Vec<RegionTuple>,
     baffles: Vec<(f64, f64, f64)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     if !(length_m > 0.0 && height_m > 0.0 && spacing_m > 0.0) {
