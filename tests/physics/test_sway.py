@@ -6,11 +6,14 @@ amplitude by well under 1%.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 import yaml
 from helpers import run_slosh
 from slosh import load_case
-from slosh.validation import sway
+from slosh.case import Case
+from slosh.validation import loads, sway
 
 pytestmark = pytest.mark.slow
 
@@ -23,13 +26,27 @@ thread against two) moves the 20-per-depth figure by 6%. At 30 per depth the wal
 fitted over 15 s (7.9 periods) -0.3% / +0.8%; at 40 per depth, +5.4% / +7.5%."""
 
 
-def test_off_resonant_sway_amplitude_at_the_walls(tmp_path):
+@pytest.fixture(scope="module")
+def swayed(tmp_path_factory) -> tuple[Path, Case]:
+    """The run of the sway check at SPACING_M: its output directory and case."""
+    tmp_path = tmp_path_factory.mktemp("sway")
     case = tmp_path / "case.yaml"
     case.write_text(yaml.safe_dump(sway.scene(SPACING_M, sway.END_S), sort_keys=False))
     result = run_slosh("run", str(case), "--out", str(tmp_path / "out"), cwd=tmp_path)
     assert result.returncode == 0, result.stderr
-    walls = sway.measure(tmp_path / "out", load_case(case)).detail
+    return tmp_path / "out", load_case(case)
+
+
+def test_off_resonant_sway_amplitude_at_the_walls(swayed):
+    walls = sway.measure(*swayed).detail
     for name, wall in walls.items():
         assert abs(wall["error"]) < 0.10, (
             f"{name}: {wall['measured_m'] * 1e3:.2f} mm vs {wall['theory_m'] * 1e3:.2f} mm"
         )
+
+
+def test_off_resonant_sway_force_on_the_tank(swayed):
+    # Issue 18: amplitude within 10%, phase within 0.1 rad, of the linear force (1.37 M omega^2 X here).
+    m = loads.measure(*swayed)
+    assert abs(m.error) < 0.10, f"{m.measured:.3f} N/m vs {m.theory:.3f} N/m"
+    assert abs(m.detail["phase_error_rad"]) < 0.1, f"phase error {m.detail['phase_error_rad']:.3f} rad"

@@ -5,14 +5,16 @@ from __future__ import annotations
 import json
 from dataclasses import asdict
 
-from ..case import Case
+from ..case import Case, LoadProbe, Roll, Sway
 from ..theory.damping import LAMINAR, laminar_damping_ratio
-from ..theory.modes import DEFAULT_DAMPING, Mode, natural_modes, probe_responses, stack
+from ..theory.modes import DEFAULT_DAMPING, Mode, component_force, natural_modes, probe_responses, stack
 
 
 def modes_report(case: Case, modes: int, damping: float | str | None) -> dict:
     """{"modes": [...], "response": [...]}, every value SI (phase in degrees). `damping` is the forced
-    response's modal damping ratio, or LAMINAR for each mode's own laminar ratio."""
+    response's modal damping ratio, or LAMINAR for each mode's own laminar ratio. Each response row
+    carries the liquid's horizontal force on the tank under its component, `force_x_n_per_m`
+    ({"amplitude", "phase_deg"}, tank frame); a load probe has a row of its own, without elevation."""
     layers = stack(case)
     rows = [
         {
@@ -30,8 +32,21 @@ def modes_report(case: Case, modes: int, damping: float | str | None) -> dict:
     def laminar(mode: Mode) -> float:
         return laminar_damping_ratio(layers, mode)
 
-    responses = probe_responses(case, laminar if zeta == LAMINAR else zeta)
-    return {"modes": rows, "response": [asdict(r) | {"damping": zeta} for r in responses]}
+    modal_damping = laminar if zeta == LAMINAR else zeta
+    components = {c.dof + str(k): c for k, c in enumerate(case.motion) if isinstance(c, (Sway, Roll))}
+    forces = {key: component_force(case, c, modal_damping) for key, c in components.items()}
+    key_of = {(c.dof, c.omega): key for key, c in components.items()}
+    response = [
+        asdict(r) | {"damping": zeta, "force_x_n_per_m": forces[key_of[(r.dof, r.omega_rad_s)]]}
+        for r in probe_responses(case, modal_damping)
+    ]
+    for probe in (p for p in case.probes if isinstance(p, LoadProbe)):
+        response += [
+            {"probe": probe.name, "interface": None, "x_m": None, "dof": c.dof, "omega_rad_s": c.omega,
+             "amplitude_m": None, "phase_deg": None, "damping": zeta, "force_x_n_per_m": forces[key]}
+            for key, c in components.items()
+        ]  # fmt: skip
+    return {"modes": rows, "response": response}
 
 
 def print_modes(case: Case, modes: int, damping: float | str | None, as_json: bool) -> None:
@@ -51,9 +66,17 @@ def print_modes(case: Case, modes: int, damping: float | str | None, as_json: bo
         zeta = report["response"][0]["damping"]
         how = "each mode's zeta_BL" if zeta == LAMINAR else f"{zeta:g}"
         print(f"\nsteady response, damping ratio {how} (a sin(omega t + phase + phi)):")
-        print(f"{'probe':<16} {'dof':<5} {'omega rad/s':>12} {'a mm':>10} {'phi deg':>9}")
+        print(
+            f"{'probe':<16} {'dof':<5} {'omega rad/s':>12} {'a mm':>10} {'phi deg':>9} {'F_x N/m':>10} {'phi deg':>9}"
+        )
         for r in report["response"]:
+            force = r["force_x_n_per_m"]
+            elevation = (
+                f"{'-':>10} {'-':>9}"
+                if r["amplitude_m"] is None
+                else f"{1e3 * r['amplitude_m']:>10.3f} {r['phase_deg']:>9.1f}"
+            )
             print(
-                f"{r['probe']:<16} {r['dof']:<5} {r['omega_rad_s']:>12.4f} {1e3 * r['amplitude_m']:>10.3f} "
-                f"{r['phase_deg']:>9.1f}"
+                f"{r['probe']:<16} {r['dof']:<5} {r['omega_rad_s']:>12.4f} {elevation} "
+                f"{force['amplitude']:>10.4g} {force['phase_deg']:>9.1f}"
             )

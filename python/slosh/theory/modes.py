@@ -155,6 +155,30 @@ def wall_series(n: int, length_m: float) -> float:
     return -4 * length_m / (n * math.pi) ** 2 if n % 2 else 0.0
 
 
+def _dynamic_parts(
+    s: Stack, omega: float, sway_m: float, roll_rad: float, center_z_m: float, damping: Damping
+) -> tuple[np.ndarray, list[tuple[int, np.ndarray]]]:
+    """The interfaces' quasi-static acceleration a_i (m/s^2) of the drive x_T = sway_m sin(omega t),
+    theta = roll_rad sin(omega t) about an axis at height center_z_m, and for each odd n up to
+    SERIES_MODES the complex amplitude of every interface's cos(k_n x) part over e_n (section 2.4)."""
+    rho, z = s.density_kg_m3, s.heights_m
+    delta_rho, g = np.diff(rho, prepend=0.0), s.gravity_m_s2
+    # F_i = e_n [delta_rho_i a_i + b_i]: a_i from the horizontal acceleration and the tilt, b_i the
+    # roll's pumping of the interfaces through 2 theta' (x - x_R).
+    accel = omega**2 * sway_m - roll_rad * (omega**2 * (z - center_z_m) + g)
+    parts = []
+    for n in range(1, SERIES_MODES + 1, 2):
+        k = n * math.pi / s.length_m
+        half = np.tanh(k * s.depth_m / 2) * rho
+        pumping = half + np.concatenate(([0.0], half[:-1]))
+        force = delta_rho * accel + 2 * omega**2 * roll_rad / k * pumping
+        omega2, v = eigen(s, k)
+        zeta = np.array([damping(m) for m in modes_of(s, n, omega2, v)]) if callable(damping) else damping
+        modal = v.T @ force
+        parts.append((n, v @ (modal / (omega2 - omega**2 + 2j * zeta * np.sqrt(omega2) * omega))))
+    return accel, parts
+
+
 def steady_elevation(
     s: Stack,
     x_m: float,
@@ -167,23 +191,56 @@ def steady_elevation(
     """Complex steady amplitude of every interface at x for x_T = sway_m sin(omega t) plus
     theta = roll_rad sin(omega t) about an axis at height center_z_m; zeta = Im(Z e^{i omega t}).
     `damping` is each mode's damping ratio: one number for all, or a function of the mode."""
-    rho, z = s.density_kg_m3, s.heights_m
-    delta_rho, g = np.diff(rho, prepend=0.0), s.gravity_m_s2
-    # F_i = e_n [delta_rho_i a_i + b_i]: a_i from the horizontal acceleration and the tilt, b_i the
-    # roll's pumping of the interfaces through 2 theta' (x - x_R).
-    accel = omega**2 * sway_m - roll_rad * (omega**2 * (z - center_z_m) + g)
+    accel, parts = _dynamic_parts(s, omega, sway_m, roll_rad, center_z_m, damping)
+    g = s.gravity_m_s2
     total = accel / g * (x_m - s.length_m / 2) + 0j  # sum over all n of e_n K^-1 (delta_rho a)
-    for n in range(1, SERIES_MODES + 1, 2):
+    for n, dynamic in parts:
         k = n * math.pi / s.length_m
-        half = np.tanh(k * s.depth_m / 2) * rho
-        pumping = half + np.concatenate(([0.0], half[:-1]))
-        force = delta_rho * accel + 2 * omega**2 * roll_rad / k * pumping
-        omega2, v = eigen(s, k)
-        zeta = np.array([damping(m) for m in modes_of(s, n, omega2, v)]) if callable(damping) else damping
-        modal = v.T @ force
-        dynamic = v @ (modal / (omega2 - omega**2 + 2j * zeta * np.sqrt(omega2) * omega))
         total += wall_series(n, s.length_m) * (dynamic - accel / g) * math.cos(k * x_m)
     return total
+
+
+def liquid_mass(s: Stack) -> tuple[float, float]:
+    """The liquid's mass per unit width, kg/m, and the height of its centre of mass at rest, m."""
+    rho, h = s.density_kg_m3, s.depth_m
+    layer = rho * h * s.length_m
+    return float(layer.sum()), float(layer @ (s.heights_m - h / 2) / layer.sum())
+
+
+def steady_force(
+    s: Stack,
+    omega: float,
+    sway_m: float = 0.0,
+    roll_rad: float = 0.0,
+    center_z_m: float = 0.0,
+    damping: Damping = 0.0,
+) -> complex:
+    """Complex steady amplitude of the liquid's horizontal force on the tank per unit width, N/m,
+    along the tank's x axis, for the drive of `steady_elevation`: F_x = Im(F e^{i omega t}).
+
+    Section 2.10: the tank takes the rate of the liquid's horizontal momentum, the rigid part
+    M (x_T'' - theta'' (z_G - z_R)) and the waves' S'' with S = sum_i delta_rho_i int zeta_i (x - L/2) dx,
+    reversed, plus the weight's component M g theta along the tilted axis:
+    F_x = -M x_T'' + M theta'' (z_G - z_R) - S'' - M g theta. Only the cos(k_n x) parts of the
+    elevations carry S: int cos(k_n x) (x - L/2) dx = e_n L / 2, and their tilt-like parts cancel.
+    """
+    _, parts = _dynamic_parts(s, omega, sway_m, roll_rad, center_z_m, damping)
+    mass, z_g = liquid_mass(s)
+    delta_rho = np.diff(s.density_kg_m3, prepend=0.0)
+    moment = sum(
+        wall_series(n, s.length_m) ** 2 * s.length_m / 2 * complex(delta_rho @ dynamic) for n, dynamic in parts
+    )
+    rigid = (
+        mass * omega**2 * sway_m - mass * omega**2 * roll_rad * (z_g - center_z_m) - mass * s.gravity_m_s2 * roll_rad
+    )
+    return rigid + omega**2 * moment
+
+
+def drive(component: Sway | Roll) -> dict[str, float]:
+    """The keyword arguments of `steady_elevation` and `steady_force` for one harmonic component."""
+    if isinstance(component, Sway):
+        return {"sway_m": component.amplitude_m}
+    return {"roll_rad": component.amplitude_in_rad, "center_z_m": component.center_m[1]}
 
 
 def probe_responses(case: Case, damping: Damping = DEFAULT_DAMPING) -> list[Response]:
@@ -195,15 +252,18 @@ def probe_responses(case: Case, damping: Damping = DEFAULT_DAMPING) -> list[Resp
     for component in case.motion:
         if not isinstance(component, (Sway, Roll)):
             continue  # heave forces no linear wave; tables have no single frequency
-        if isinstance(component, Sway):
-            kwargs = {"sway_m": component.amplitude_m}
-        else:
-            kwargs = {"roll_rad": component.amplitude_in_rad, "center_z_m": component.center_m[1]}
         for probe in case.probes:
             if isinstance(probe, ElevationProbe) and probe.interface in index:
-                z = steady_elevation(s, probe.x_m, component.omega, damping=damping, **kwargs)[index[probe.interface]]
+                zeta = steady_elevation(s, probe.x_m, component.omega, damping=damping, **drive(component))
+                z = zeta[index[probe.interface]]
                 out.append(Response(
                     probe.name, probe.interface, probe.x_m, component.dof, component.omega,
                     float(abs(z)), math.degrees(cmath.phase(z)),
                 ))  # fmt: skip
     return out
+
+
+def component_force(case: Case, component: Sway | Roll, damping: Damping = DEFAULT_DAMPING) -> dict[str, float]:
+    """`steady_force` of one component as {"amplitude" (N/m), "phase_deg"}: F_x = a sin(omega t + phase + phi)."""
+    force = steady_force(stack(case), component.omega, damping=damping, **drive(component))
+    return {"amplitude": abs(force), "phase_deg": math.degrees(cmath.phase(force))}

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import dam_break, density_ratio, free_decay, hydrostatic, laplace, rayleigh_taylor, sway
+from . import dam_break, density_ratio, free_decay, hydrostatic, laplace, loads, rayleigh_taylor, sway
 from .spec import Check
 
 CHECKS: dict[str, Check] = {
@@ -10,6 +10,6 @@ CHECKS: dict[str, Check] = {
     for c in (
         hydrostatic.CHECK, dam_break.CHECK, laplace.CHECK, rayleigh_taylor.CHECK,
         free_decay.FREE_SURFACE, free_decay.INTERNAL, free_decay.INTERNAL_DAMPING, free_decay.INTERNAL_STEP_HALVING,
-        sway.CHECK, density_ratio.CHECK,
+        sway.CHECK, loads.CHECK, density_ratio.CHECK,
     )
 }  # fmt: skip

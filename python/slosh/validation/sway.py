@@ -30,6 +30,8 @@ SETTLE_S = 0.5
 END_S = 7.3
 """Five periods: 2.7 of them fitted."""
 PROBES_X_M = {"FS_left": 0.01, "FS_right": 0.49}
+LOAD_PROBE = "L"
+"""The load probe every run carries: the loads check (`slosh.validation.loads`) reads the same runs."""
 
 
 def scene(spacing_m: float, end_s: float) -> dict:
@@ -41,7 +43,10 @@ def scene(spacing_m: float, end_s: float) -> dict:
         "ramp": {"periods": RAMP_PERIODS},
         "resolution": {"spacing_m": spacing_m},
         "time": {"end_s": end_s, "probe_interval_s": 0.01, "snapshot_interval_s": end_s},
-        "probes": [{"name": name, "kind": "elevation", "x_m": x} for name, x in PROBES_X_M.items()],
+        "probes": [
+            *({"name": name, "kind": "elevation", "x_m": x} for name, x in PROBES_X_M.items()),
+            {"name": LOAD_PROBE, "kind": "load"},
+        ],
     }
 
 
