@@ -50,3 +50,5 @@ def test_off_resonant_sway_force_on_the_tank(swayed):
     m = loads.measure(*swayed)
     assert abs(m.error) < 0.10, f"{m.measured:.3f} N/m vs {m.theory:.3f} N/m"
     assert abs(m.detail["phase_error_rad"]) < 0.1, f"phase error {m.detail['phase_error_rad']:.3f} rad"
+    # The moment about the tank's centre, from the wall pressure of the same theory: within 10% too.
+    assert abs(m.detail["moment_error"]) < 0.10, f"moment error {m.detail['moment_error']:+.3f}"

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 from helpers import CASES, REPO, run_slosh
-from slosh.theory.modes import Stack, natural_modes, steady_elevation
+from slosh.theory.modes import Stack, liquid_mass, natural_modes, steady_elevation, steady_force, wall_loads
 
 G = 9.81
 
@@ -107,3 +107,38 @@ def test_cli_laminar_damping_damps_each_mode_at_its_own_ratio() -> None:
     )
     bad = run_slosh("modes", case, "--damping", "-0.1", cwd=REPO)
     assert bad.returncode == 2 and "--damping" in bad.stderr
+
+
+LOAD_STACKS = [([1000.0], [0.1]), ([1000.0, 2000.0], [0.06, 0.06]), ([800.0, 1000.0, 1300.0], [0.05, 0.08, 0.04])]
+
+
+@pytest.mark.parametrize(("rho", "depth"), LOAD_STACKS)
+@pytest.mark.parametrize("omega", [2.0, 5.0, 9.0])
+def test_the_wall_pressure_gives_the_force_of_the_liquids_momentum(rho, depth, omega):
+    # Two derivations of the force (issue 18): the wall pressure of section 2.5 integrated, and the
+    # rate of the liquid's momentum; they agree to round-off, in sway and in roll about an offset axis.
+    s = Stack(0.4, np.array(rho), np.array(depth), ["free_surface"] + [f"l{i}" for i in range(len(rho) - 1)])
+    for sway_m, roll_rad, center in ((0.01, 0.0, None), (0.0, 0.02, (0.1, 0.05))):
+        force, _ = wall_loads(s, omega, (0.2, 0.0), sway_m, roll_rad, center, damping=0.01)
+        z_r = 0.0 if center is None else center[1]
+        momentum = steady_force(s, omega, sway_m=sway_m, roll_rad=roll_rad, center_z_m=z_r, damping=0.01)
+        assert abs(force - momentum) < 1e-9 * abs(momentum)
+
+
+def test_slow_loads_are_the_rigid_bodys_and_a_static_tilt_gives_the_weights_moment():
+    s = Stack(0.4, np.array([1000.0, 2000.0]), np.array([0.06, 0.06]), ["free_surface", "l0"])
+    mass, z_g = liquid_mass(s)
+    assert mass == pytest.approx(72.0) and z_g == pytest.approx(0.05)
+    # Far below the modes the force is M omega^2 X, in phase with the displacement.
+    force = steady_force(s, 0.05, sway_m=0.01)
+    assert force.real == pytest.approx(mass * 0.05**2 * 0.01, rel=1e-3) and abs(force.imag) < 1e-12
+    # A slow roll theta about the bottom's centre: -M g theta along the axis, and the moment of the
+    # weight, g theta (M z_G + rho_bottom L^3 / 12): the centroid's arm and the tilted layers' shift.
+    theta = 0.01
+    force, moment = wall_loads(s, 1e-6, (0.2, 0.0), roll_rad=theta, center_m=(0.2, 0.0))
+    g = s.gravity_m_s2
+    assert force.real == pytest.approx(-mass * g * theta, rel=1e-9)
+    assert moment.real == pytest.approx(g * theta * (mass * z_g + 2000.0 * 0.4**3 / 12), rel=1e-9)
+    # About a point off the centre line the rest weight adds -M g (L/2 - x).
+    _, off = wall_loads(s, 1e-6, (0.0, 0.0))
+    assert off.real == pytest.approx(-mass * g * 0.2, rel=1e-12)

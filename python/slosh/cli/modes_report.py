@@ -6,15 +6,18 @@ import json
 from dataclasses import asdict
 
 from ..case import Case, LoadProbe, Roll, Sway
+from ..run.loads import about_point
 from ..theory.damping import LAMINAR, laminar_damping_ratio
-from ..theory.modes import DEFAULT_DAMPING, Mode, component_force, natural_modes, probe_responses, stack
+from ..theory.modes import DEFAULT_DAMPING, Mode, component_loads, natural_modes, probe_responses, stack
 
 
 def modes_report(case: Case, modes: int, damping: float | str | None) -> dict:
     """{"modes": [...], "response": [...]}, every value SI (phase in degrees). `damping` is the forced
     response's modal damping ratio, or LAMINAR for each mode's own laminar ratio. Each response row
-    carries the liquid's horizontal force on the tank under its component, `force_x_n_per_m`
-    ({"amplitude", "phase_deg"}, tank frame); a load probe has a row of its own, without elevation."""
+    carries the liquid's horizontal force on the tank under its component, `force_x_n_per_m`, and
+    its moment, `moment_nm_per_m` (each {"amplitude", "phase_deg"}, tank frame), about a load
+    probe's default centre (a rolling motion's centre, else the tank's); a load probe has a row
+    of its own, without elevation, with the moment about its `about_m`."""
     layers = stack(case)
     rows = [
         {
@@ -34,17 +37,19 @@ def modes_report(case: Case, modes: int, damping: float | str | None) -> dict:
 
     modal_damping = laminar if zeta == LAMINAR else zeta
     components = {c.dof + str(k): c for k, c in enumerate(case.motion) if isinstance(c, (Sway, Roll))}
-    forces = {key: component_force(case, c, modal_damping) for key, c in components.items()}
+    default = about_point(LoadProbe(name="default", kind="load"), case)
+    loads = {key: component_loads(case, c, default, modal_damping) for key, c in components.items()}
     key_of = {(c.dof, c.omega): key for key, c in components.items()}
     response = [
-        asdict(r) | {"damping": zeta, "force_x_n_per_m": forces[key_of[(r.dof, r.omega_rad_s)]]}
+        asdict(r) | {"damping": zeta} | loads[key_of[(r.dof, r.omega_rad_s)]]
         for r in probe_responses(case, modal_damping)
     ]
     for probe in (p for p in case.probes if isinstance(p, LoadProbe)):
         response += [
             {"probe": probe.name, "interface": None, "x_m": None, "dof": c.dof, "omega_rad_s": c.omega,
-             "amplitude_m": None, "phase_deg": None, "damping": zeta, "force_x_n_per_m": forces[key]}
-            for key, c in components.items()
+             "amplitude_m": None, "phase_deg": None, "damping": zeta}
+            | component_loads(case, c, about_point(probe, case), modal_damping)
+            for c in components.values()
         ]  # fmt: skip
     return {"modes": rows, "response": response}
 
@@ -70,7 +75,7 @@ def print_modes(case: Case, modes: int, damping: float | str | None, as_json: bo
             f"{'probe':<16} {'dof':<5} {'omega rad/s':>12} {'a mm':>10} {'phi deg':>9} {'F_x N/m':>10} {'phi deg':>9}"
         )
         for r in report["response"]:
-            force = r["force_x_n_per_m"]
+            force, moment = r["force_x_n_per_m"], r["moment_nm_per_m"]
             elevation = (
                 f"{'-':>10} {'-':>9}"
                 if r["amplitude_m"] is None
@@ -78,5 +83,5 @@ def print_modes(case: Case, modes: int, damping: float | str | None, as_json: bo
             )
             print(
                 f"{r['probe']:<16} {r['dof']:<5} {r['omega_rad_s']:>12.4f} {elevation} "
-                f"{force['amplitude']:>10.4g} {force['phase_deg']:>9.1f}"
+                f"{force['amplitude']:>10.4g} {force['phase_deg']:>9.1f} {moment['amplitude']:>10.4g} {moment['phase_deg']:>9.1f}"
             )

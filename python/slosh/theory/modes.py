@@ -236,6 +236,71 @@ def steady_force(
     return rigid + omega**2 * moment
 
 
+QUADRATURE_POINTS = 24
+"""Gauss-Legendre points per layer for the wall integrals of `wall_loads`: the wave potentials are
+sums of cosh over at most a few wavelengths of depth, integrated to round-off."""
+
+
+def wall_loads(
+    s: Stack,
+    omega: float,
+    about_m: tuple[float, float],
+    sway_m: float = 0.0,
+    roll_rad: float = 0.0,
+    center_m: tuple[float, float] | None = None,
+    damping: Damping = 0.0,
+) -> tuple[complex, complex]:
+    """Complex steady amplitudes of the liquid's horizontal force (N/m) and its moment about `about_m`
+    (N m/m, counter-clockwise positive) on the tank, tank frame, for x_T = sway_m sin(omega t) and
+    theta = roll_rad sin(omega t) about `center_m` (default the bottom's centre), by integrating the
+    linear wall pressure of section 2.5 over the side walls and the bottom (section 2.10).
+
+    In layer j the wave potential of mode n is psi(s) cos(k x), s the height above the layer's
+    bottom, with psi' = w_b at s = 0 and w_t at s = h: psi = (w_t cosh(k s) - w_b cosh(k (h - s))) /
+    (k sinh(k h)), w the normal velocity the interface (or the bottom) gives it, i omega e_n (Z_n + 2
+    theta) over an interface of cos(k x) amplitude e_n Z_n, i omega e_n 2 theta at the bottom. A roll
+    axis off the tank's centre line adds the vertical acceleration theta'' (L/2 - x_R) of a heave.
+    The moment includes the rest weight's, -M g (L/2 - x_about). The force must equal `steady_force`'s
+    (the momentum balance), which the tests check.
+    """
+    length, g = s.length_m, s.gravity_m_s2
+    center = (length / 2, 0.0) if center_m is None else center_m
+    _, parts = _dynamic_parts(s, omega, sway_m, roll_rad, center[1], damping)
+    rho, depth, tops = s.density_kg_m3, s.depth_m, s.heights_m
+    mass, _ = liquid_mass(s)
+    nodes, weights = np.polynomial.legendre.leggauss(QUADRATURE_POINTS)
+    cx, cy = about_m
+
+    def tilt(z: np.ndarray) -> np.ndarray:
+        """B(z) = x_T'' - theta'' (z - z_R) + g theta, whose (x - L/2) multiple is the rigid pressure."""
+        return -(omega**2) * sway_m + omega**2 * roll_rad * (z - center[1]) + g * roll_rad
+
+    force, moment = 0j, 0j
+    bottom_potential = 0j  # sum_n psi_n(0) e_n L / 2 of the bottom layer
+    for j in range(rho.size):
+        h, z0 = depth[j], tops[j] - depth[j]
+        z = z0 + h * (nodes + 1) / 2
+        dz = h / 2 * weights
+        psi = np.zeros_like(z, dtype=complex)  # sum over n of psi_n(z), the wall value (cos = 1 at x = 0, -1 at L)
+        for n, dynamic in parts:
+            k, e_n = n * math.pi / length, wall_series(n, length)
+            w_top = 1j * omega * e_n * (dynamic[j] + 2 * roll_rad)
+            w_bottom = 1j * omega * e_n * ((dynamic[j + 1] if j + 1 < rho.size else 0.0) + 2 * roll_rad)
+            sz = z - z0
+            psi += (w_top * np.cosh(k * sz) - w_bottom * np.cosh(k * (h - sz))) / (k * math.sinh(k * h))
+            if j == rho.size - 1:
+                bottom_potential += (w_top - w_bottom * math.cosh(k * h)) / (k * math.sinh(k * h)) * e_n * length / 2
+        # p(0, z) - p(L, z) = -rho_j (2 i omega psi - B L): the left wall pushes -x, the right +x.
+        difference = -rho[j] * (2j * omega * psi - tilt(z) * length)
+        force -= np.sum(difference * dz)
+        moment += np.sum((z - cy) * difference * dz)
+    # The bottom: -int (x - x_about) p(x, 0) dx, p's cos(k x) parts give e_n L / 2, its (x - L/2) part L^3 / 12.
+    moment += rho[-1] * (1j * omega * bottom_potential + tilt(np.array(0.0)) * length**3 / 12)
+    heave = -(omega**2) * roll_rad * (length / 2 - center[0])  # the centre line's vertical acceleration
+    moment += -heave * mass * (length / 2 - cx) - mass * g * (length / 2 - cx)
+    return complex(force), complex(moment)
+
+
 def drive(component: Sway | Roll) -> dict[str, float]:
     """The keyword arguments of `steady_elevation` and `steady_force` for one harmonic component."""
     if isinstance(component, Sway):
@@ -263,7 +328,16 @@ def probe_responses(case: Case, damping: Damping = DEFAULT_DAMPING) -> list[Resp
     return out
 
 
-def component_force(case: Case, component: Sway | Roll, damping: Damping = DEFAULT_DAMPING) -> dict[str, float]:
-    """`steady_force` of one component as {"amplitude" (N/m), "phase_deg"}: F_x = a sin(omega t + phase + phi)."""
-    force = steady_force(stack(case), component.omega, damping=damping, **drive(component))
-    return {"amplitude": abs(force), "phase_deg": math.degrees(cmath.phase(force))}
+def component_loads(
+    case: Case, component: Sway | Roll, about_m: tuple[float, float], damping: Damping = DEFAULT_DAMPING
+) -> dict[str, dict[str, float]]:
+    """`wall_loads` of one component as {"force_x_n_per_m", "moment_nm_per_m"}, each {"amplitude",
+    "phase_deg"}: a sin(omega t + phase + phi), tank frame, the moment about `about_m`."""
+    center = tuple(component.center_m) if isinstance(component, Roll) else None
+    sway_m = component.amplitude_m if isinstance(component, Sway) else 0.0
+    roll_rad = component.amplitude_in_rad if isinstance(component, Roll) else 0.0
+    force, moment = wall_loads(stack(case), component.omega, about_m, sway_m, roll_rad, center, damping)
+    return {
+        name: {"amplitude": abs(value), "phase_deg": math.degrees(cmath.phase(value))}
+        for name, value in (("force_x_n_per_m", force), ("moment_nm_per_m", moment))
+    }

@@ -14,8 +14,9 @@ from dataclasses import replace
 from pathlib import Path
 
 from ..analysis.signals import harmonic_fit
-from ..case import Case, Sway
-from ..theory.modes import stack, steady_force
+from ..case import Case, LoadProbe, Sway
+from ..run.loads import about_point
+from ..theory.modes import stack, steady_force, wall_loads
 from . import sway
 from .spec import Check, Measurement, Run, probe_log
 
@@ -34,13 +35,23 @@ def runs(quick: bool) -> list[Run]:
 
 
 def measure(out_dir: Path, case: Case) -> Measurement:
-    """The force's first-harmonic amplitude against theory, and its phase error (detail)."""
+    """The force's first-harmonic amplitude against theory; its phase error and the moment's
+    amplitude error about the probe's centre (`slosh.theory.modes.wall_loads`) in the detail."""
     log = probe_log(out_dir)
     window = log["t_s"] >= sway.RAMP_PERIODS * 2 * math.pi / sway.OMEGA_RAD_S + sway.SETTLE_S
     fit = harmonic_fit(log["t_s"][window], log[COLUMN][window], sway.OMEGA_RAD_S)
     theory = theory_force(case)
     phase_error = math.remainder(fit.phase_rad - math.atan2(theory.imag, theory.real), 2 * math.pi)
-    detail = {"measured_n_per_m": fit.amplitude, "theory_n_per_m": abs(theory), "phase_error_rad": phase_error}
+    probe = next(p for p in case.probes if isinstance(p, LoadProbe))
+    component = next(c for c in case.motion if isinstance(c, Sway))
+    _, moment = wall_loads(stack(case), component.omega, about_point(probe, case), sway_m=component.amplitude_m)
+    moment_fit = harmonic_fit(log["t_s"][window], log[f"{probe.name}_mz_nm_per_m"][window], sway.OMEGA_RAD_S)
+    detail = {
+        "measured_n_per_m": fit.amplitude,
+        "theory_n_per_m": abs(theory),
+        "phase_error_rad": phase_error,
+        "moment_error": moment_fit.amplitude / abs(moment) - 1,
+    }
     return Measurement(fit.amplitude, abs(theory), fit.amplitude / abs(theory) - 1, detail)
 
 
