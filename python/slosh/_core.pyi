@@ -110,9 +110,14 @@ class Simulation:
         params: dict[str, Any],
         domain_m: tuple[float, float, float, float],
     ) -> Self: ...
-    def advance(self, steps: int | None = None, until_s: float | None = None) -> AdvanceInfo:
-        """Advance by `steps` steps, or until simulated time `until_s` (the last
-        step is shortened to land on it). Releases the GIL. Raises DivergedError."""
+    def advance(
+        self, steps: int | None = None, until_s: float | None = None, one_step: bool = False, fresh: bool = True
+    ) -> AdvanceInfo:
+        """Advance by `steps` steps, or until simulated time `until_s` (the steps are evened out to
+        land on it). With `one_step`, only the next step of that sequence towards `until_s`, so that
+        a caller observing every step takes the same steps; `fresh` rebuilds the preconditioner as
+        the first solve of every advance does, and the later steps towards the same time pass
+        False to keep it, as within one advance. Releases the GIL. Raises DivergedError."""
     def set_motion(
         self,
         harmonics: list[tuple[str, float, float, float]],
@@ -141,6 +146,9 @@ class Simulation:
         """Put back a checkpoint of the same scene: (N, 2) positions (m) and velocities (m/s),
         (N,) pressures (Pa, the warm start of the next solve), the time (s) and step count.
         The continued run is bitwise identical to an uninterrupted one on the same threads."""
+    def wall_faces(self) -> tuple[npt.NDArray[np.uint64], npt.NDArray[np.float64]]:
+        """The walls' faces: the sides of a first-type wall particle's cell that border the inside.
+        The index of each face's particle, (F,), and its unit normal into the liquid, (F, 2)."""
     def wall_forces(self) -> npt.NDArray[np.float64]:
         """(N, 2) the liquid's force on each particle of the tank in the present state, N/m per
         unit width, in the tank frame; zero for fluid particles. The last solve's pressure on each

@@ -6,6 +6,7 @@ The accelerated and rolled tanks' loads are checked in test_motion.py, on the ti
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -93,3 +94,66 @@ def test_sway_far_below_the_first_mode_loads_the_tank_with_the_rigid_body_force(
     rigid = RHO * LENGTH * SWAY_DEPTH * OMEGA**2 * AMPLITUDE
     assert abs(harmonic) == pytest.approx(rigid, rel=0.03), f"|F| {abs(harmonic):.3f} N/m vs M w^2 X {rigid:.3f}"
     assert abs(np.angle(harmonic)) < 0.1, f"phase {np.angle(harmonic):.3f} rad against the displacement"
+
+
+IMPACT_CASE = """\
+name: impact on the far wall
+tank: {length_m: 0.4, height_m: 0.3}
+blocks:
+  - {fluid: water, x_m: [0.0, 0.1], y_m: [0.0, 0.2]}
+resolution: {spacing_m: 0.01}
+time: {end_s: 0.4, probe_interval_s: 0.02, snapshot_interval_s: 0.1}
+probes:
+  - {name: P, kind: pressure, x_m: 0.4, y_m: 0.02}
+  - {name: P_max, kind: pressure, x_m: 0.4, y_m: 0.02, statistic: max}
+  - {name: P_mean, kind: pressure, x_m: 0.4, y_m: 0.02, statistic: mean}
+  - {name: P_fine, kind: pressure, x_m: 0.4, y_m: 0.02, interval_s: 0.0002}
+  - {name: P_fine_max, kind: pressure, x_m: 0.4, y_m: 0.02, interval_s: 0.0002, statistic: max}
+  - {name: S, kind: pressure, x_m: 0.4, y_m: 0.03, size_m: 0.04}
+"""
+"""A dam break striking the right wall. P_fine's interval is shorter than most steps, so it
+reads nearly every step; P_max and P_mean take their statistic over every step at the coarse
+interval, P_fine_max at the fine one; S is a 4 cm sensor on the wall."""
+
+
+@pytest.fixture(scope="module")
+def impact(tmp_path_factory) -> tuple[dict[str, np.ndarray], Path]:
+    """The probes (as floats, NaN where not due) and the output directory of IMPACT_CASE."""
+    tmp_path = tmp_path_factory.mktemp("impact")
+    probes = {name: values.astype(float) for name, values in run(tmp_path, IMPACT_CASE).items()}
+    return probes, tmp_path / "out"
+
+
+def test_peak_pressure_statistics_keep_an_impact_between_samples(impact):
+    probes, _ = impact
+    t = probes["t_s"]
+    coarse, fine = ~np.isnan(probes["P_max"]), ~np.isnan(probes["P_fine"])
+    assert np.count_nonzero(fine) == 2001
+    # Each coarse max is the largest of the fine maxima since the last coarse sample (every step is
+    # in one fine interval), and each coarse mean lies within the fine readings' range there.
+    times, peaks, means = t[coarse], probes["P_max"][coarse], probes["P_mean"][coarse]
+    for previous, now, peak, mean in zip(times[:-1], times[1:], peaks[1:], means[1:], strict=True):
+        window = fine & (t > previous + 1e-9) & (t <= now + 1e-9)
+        assert peak == probes["P_fine_max"][window].max()
+        assert peak >= probes["P_fine"][window].max()
+        assert probes["P_fine"][window].min() - 1e-9 <= mean <= peak + 1e-9
+    # The impact is shorter than the coarse interval: the plain samples miss most of it.
+    assert np.nanmax(probes["P"]) < 0.5 * np.nanmax(probes["P_max"])
+
+
+def test_a_sensor_reads_the_mean_of_the_wall_particles_under_it(impact):
+    probes, out = impact
+    spacing, size, y_m = 0.01, 0.04, 0.03
+    checked = 0
+    for frame in sorted((out / "snapshots").glob("*.parquet")):
+        snap = {k: np.array(v) for k, v in pq.read_table(frame).to_pydict().items()}
+        # Under the sensor: the right wall's first layer (kind 1, half a spacing outside x = L),
+        # whose faces at x = L lie within size / 2 of the point.
+        under = (
+            (snap["kind"] == 1) & np.isclose(snap["x_m"], 0.4 + spacing / 2) & (np.abs(snap["y_m"] - y_m) <= size / 2)
+        )
+        assert np.count_nonzero(under) == 4
+        row = np.flatnonzero(np.isclose(probes["t_s"], snap["t_s"][0]))[0]
+        assert probes["S"][row] == pytest.approx(snap["p_pa"][under].mean(), rel=1e-12, abs=1e-9)
+        checked += 1
+    assert checked == 5

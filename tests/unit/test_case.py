@@ -183,6 +183,24 @@ BAD_INPUTS = [
         "probes.2.parts",
         "the tank has no baffles",
     ),
+    (
+        "pressure statistic unknown",
+        lambda t: t.replace("y_m: 0.02}", "y_m: 0.02, statistic: peak}", 1),
+        "probes.0.statistic",
+        "'sample', 'max' or 'mean'",
+    ),
+    (
+        "sensor of no size",
+        lambda t: t.replace("x_m: 0.1, y_m: 0.02}", "x_m: 0.0, y_m: 0.02, size_m: 0}", 1),
+        "probes.0.size_m",
+        "greater than 0",
+    ),
+    (
+        "sensor off the wall",
+        lambda t: t.replace("y_m: 0.02}", "y_m: 0.02, size_m: 0.02}", 1),
+        "probes.0.size_m",
+        "a sensor lies on a wall",
+    ),
 ]
 
 

@@ -153,3 +153,37 @@ def test_probe_set_reports_elevation_from_rest_and_describes_columns():
     assert [(c.name, c.unit) for c in columns] == [("FS", "m"), ("P", "Pa"), ("front", "m")]
     assert columns[0].description["rest_height_m"] == pytest.approx(0.3)
     assert columns[1].description["radius_m"] == 2 * s
+
+
+def test_max_and_mean_are_taken_over_the_observed_steps_and_start_afresh_at_each_sample():
+    s = 0.01
+    position, kind, pressure = still_tank(40, 30, s)
+    probes = [
+        PressureProbe(name="P_max", kind="pressure", x_m=0.2, y_m=0.02, statistic="max"),
+        PressureProbe(name="P_mean", kind="pressure", x_m=0.2, y_m=0.02, statistic="mean"),
+        PressureProbe(name="P", kind="pressure", x_m=0.2, y_m=0.02),
+    ]
+    probe_set = ProbeSet(probes, s, position, kind)
+    assert probe_set.observes_every_step
+    at_rest = RHO * G * 0.28
+    # Before any step: the state's own reading.
+    assert probe_set.sample(position, kind, pressure) == pytest.approx([at_rest] * 3)
+    for scale in (1.0, 3.0, 2.0):  # three steps, the probe point's pressure 1, 3 and 2 times at rest
+        probe_set.observe(position, kind, scale * pressure, np.zeros(len(kind), dtype=np.uint32))
+    assert probe_set.sample(position, kind, 2.0 * pressure) == pytest.approx([3 * at_rest, 2 * at_rest, 2 * at_rest])
+    probe_set.observe(position, kind, 0.5 * pressure, np.zeros(len(kind), dtype=np.uint32))
+    assert probe_set.sample(position, kind, 0.5 * pressure) == pytest.approx([0.5 * at_rest] * 3)
+
+
+def test_a_sensor_averages_the_wall_particles_whose_faces_it_covers():
+    s = 0.01
+    position, kind, pressure = still_tank(40, 30, s)
+    floor = np.flatnonzero(kind == WALL)  # the floor's first layer: each has a face up, centre y = 0
+    faces = (floor.astype(np.uint64), np.tile([0.0, 1.0], (floor.size, 1)))
+    pressure = pressure + 100.0 * position[:, 0]  # a gradient along the floor
+    sensor = PressureProbe(name="S", kind="pressure", x_m=0.2, y_m=0.0, size_m=0.04)
+    probe_set = ProbeSet([sensor], s, position, kind, faces=faces)
+    under = floor[np.abs(position[floor, 0] - 0.2) <= 0.02]
+    assert under.size == 4  # faces centred at x = 0.185, 0.195, 0.205, 0.215
+    assert probe_set.sample(position, kind, pressure) == [pytest.approx(pressure[under].mean(), rel=1e-12)]
+    assert probe_set.columns[0].description["radius_m"] is None

@@ -102,13 +102,21 @@ impl Simulation {
         Ok(Self { inner })
     }
 
-    /// Advance by `steps` steps or until `until_s`; releases the GIL.
-    #[pyo3(signature = (steps=None, until_s=None))]
-    fn advance<'py>(&mut self, py: Python<'py>, steps: Option<u64>, until_s: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
-        let how = match (steps, until_s) {
-            (Some(n), None) => Advance::Steps(n),
-            (None, Some(t)) if t.is_finite() => Advance::Until(t),
-            _ => return Err(input_error("advance: give exactly one of steps or until_s (finite)")),
+    /// Advance by `steps` steps or until `until_s` (one step towards it with `one_step`); releases the GIL.
+    #[pyo3(signature = (steps=None, until_s=None, one_step=false, fresh=true))]
+    fn advance<'py>(
+        &mut self,
+        py: Python<'py>,
+        steps: Option<u64>,
+        until_s: Option<f64>,
+        one_step: bool,
+        fresh: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let how = match (steps, until_s, one_step) {
+            (Some(n), None, false) => Advance::Steps(n),
+            (None, Some(t), false) if t.is_finite() => Advance::Until(t),
+            (None, Some(t), true) if t.is_finite() => Advance::StepToward { until: t, fresh },
+            _ => return Err(input_error("advance: give exactly one of steps or until_s (finite); one_step goes with until_s")),
         };
         let info = py.detach(|| self.inner.advance(how)).map_err(CoreError)?;
         let d = PyDict::new(py);
@@ -162,6 +170,14 @@ impl Simulation {
     fn wall_forces<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let forces = py.detach(|| self.inner.wall_forces()).map_err(CoreError)?;
         Ok(PyArray2::from_vec2(py, &forces.iter().map(|f| f.to_vec()).collect::<Vec<_>>())?)
+    }
+
+    /// The walls' faces: the particle of each and its unit normal into the liquid (see `_core.pyi`).
+    fn wall_faces<'py>(&mut self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray1<u64>>, Bound<'py, PyArray2<f64>>)> {
+        let faces = self.inner.wall_faces();
+        let particle: Vec<u64> = faces.iter().map(|f| f.particle as u64).collect();
+        let normal: Vec<Vec<f64>> = faces.iter().map(|f| f.normal.to_vec()).collect();
+        Ok((PyArray1::from_vec(py, particle), PyArray2::from_vec2(py, &normal)?))
     }
 
     /// Displacement, angle and their rates at `t_s` (see `_core.pyi`).

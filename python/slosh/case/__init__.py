@@ -442,12 +442,19 @@ class ElevationProbe(_Probe):
 
 
 class PressureProbe(_Probe):
-    """Gauge pressure averaged over a disc of `radius_m` (default 2 spacings) at (x_m, y_m), Pa."""
+    """Gauge pressure at (x_m, y_m), Pa: fitted over a disc of `radius_m` (default 2 spacings), or with
+    `size_m` the mean over the wall particles under a sensor of that length on the wall.
+
+    `statistic`: `sample` reads the state at each sample time; `max` and `mean` are taken over every
+    step since the probe's last sample, so that an impact shorter than the interval is not lost.
+    """
 
     kind: Literal["pressure"]
     x_m: Real
     y_m: Real
     radius_m: Positive | None = None
+    size_m: Positive | None = None
+    statistic: Literal["sample", "max", "mean"] = "sample"
 
 
 class FrontProbe(_Probe):
@@ -650,12 +657,37 @@ def _scene_issues(case: Case) -> list[tuple[str, str]]:
             inside(f"probes.{i}.x_m", probe.x_m, 0.0, length, "the length")
         if isinstance(probe, PressureProbe):
             inside(f"probes.{i}.y_m", probe.y_m, 0.0, height, "the height")
+            if probe.size_m is not None:
+                issues.extend(_sensor_issues(f"probes.{i}", probe, case))
         if isinstance(probe, ElevationProbe) and probe.interface != "free_surface":
             path = f"probes.{i}.interface"
             found = _pair_issues(path, probe.interface, fluids)
             issues.extend(found or _interface_issues(path, probe.interface, case))
         if isinstance(probe, LoadProbe):
             issues.extend(_load_issues(f"probes.{i}", probe, case))
+    return issues
+
+
+ON_WALL_M = 1e-6
+"""A sensor (a pressure probe with size_m) must lie this close to a wall's surface, m."""
+
+
+def _sensor_issues(path: str, probe: PressureProbe, case: Case) -> list[tuple[str, str]]:
+    """A sensor sits on a wall: the tank's sides, bottom or roof, or a baffle's faces; not with radius_m."""
+    issues: list[tuple[str, str]] = []
+    if probe.radius_m is not None:
+        issues.append((f"{path}.size_m", "a sensor averages the wall under it: give size_m or radius_m, not both"))
+    length, height, x, y = case.tank.length_m, case.tank.height_m, probe.x_m, probe.y_m
+    distances = [abs(x), abs(x - length), abs(y), abs(y - height)]
+    for b in case.tank.baffles:
+        left, right = b.x_m - b.thickness_m / 2, b.x_m + b.thickness_m / 2
+        for (x0, y0), (x1, y1) in (((left, 0), (left, b.height_m)), ((right, 0), (right, b.height_m)),
+                                   ((left, b.height_m), (right, b.height_m))):  # fmt: skip
+            distances.append(math.hypot(x - min(max(x, x0), x1), y - min(max(y, y0), y1)))
+    if min(distances) > ON_WALL_M:
+        issues.append(
+            (f"{path}.size_m", f"a sensor lies on a wall, but ({x:g}, {y:g}) m is {min(distances):.3g} m from one")
+        )
     return issues
 
 

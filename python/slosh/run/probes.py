@@ -59,6 +59,16 @@ PRESSURE_METHOD = (
     "span two directions, the weighted mean of every fluid and wall particle within radius_m; NaN "
     "when there is no such particle"
 )
+SENSOR_METHOD = (
+    "gauge pressure of a sensor size_m long on the wall at (x_m, y_m): the mean pressure of the "
+    "first-type wall particles with a face (a side of the particle's cell bordering the inside) "
+    "whose centre lies within size_m / 2 of the point"
+)
+STATISTIC_METHOD = {
+    "sample": "the reading at the sample time",
+    "max": "the largest reading over every step since the probe's last sample (the sample time's included)",
+    "mean": "the mean reading over every step since the probe's last sample (the sample time's included)",
+}
 FIT_SPREAD = 0.05
 """The linear fit is taken when the smaller principal spread (standard deviation) of its
 particles' weighted offsets is at least this fraction of the probe's radius; below it they lie
@@ -225,7 +235,11 @@ class ProbeSet:
 
     `phase` holds the particles' phase indices and `phases` the fluid names they index (needed
     by interface probes only; by default every particle is of phase 0). Load probes need the
-    `case` (the tank's parts and the motion's centre).
+    `case` (the tank's parts and the motion's centre), sensors (pressure probes with size_m) the
+    walls' `faces` (`slosh._core.Simulation.wall_faces`).
+
+    A pressure probe whose statistic is `max` or `mean` is read at every step through `observe`;
+    `sample` then gives the statistic since the probe's last sample and starts the next.
     """
 
     def __init__(
@@ -237,8 +251,17 @@ class ProbeSet:
         phase: np.ndarray | None = None,
         phases: list[str] | None = None,
         case: Case | None = None,
+        faces: tuple[np.ndarray, np.ndarray] | None = None,
     ):
         self._probes = list(probes)
+        self._sensors = {
+            p.name: sensor_particles(p, position, spacing_m, faces)
+            for p in self._probes
+            if isinstance(p, PressureProbe) and p.size_m is not None
+        }
+        self._statistics: dict[str, list[float]] = {
+            p.name: [] for p in self._probes if isinstance(p, PressureProbe) and p.statistic != "sample"
+        }
         loads = [p for p in self._probes if isinstance(p, LoadProbe)]
         if loads and case is None:
             raise UsageError("load probes need the case: its tank's parts and its motion's centre")
@@ -288,8 +311,11 @@ class ProbeSet:
                 method = ELEVATION_METHOD if pair is None else INTERFACE_METHOD
                 out.append(ProbeColumn(probe.name, "m", fields | {"rest_height_m": rest, "method": method}))
             elif isinstance(probe, PressureProbe):
-                fields["radius_m"] = self.radius(probe)
-                out.append(ProbeColumn(probe.name, "Pa", fields | {"method": PRESSURE_METHOD}))
+                if probe.size_m is None:
+                    fields["radius_m"] = self.radius(probe)
+                method = PRESSURE_METHOD if probe.size_m is None else SENSOR_METHOD
+                statistic = STATISTIC_METHOD[probe.statistic]
+                out.append(ProbeColumn(probe.name, "Pa", fields | {"method": method, "statistic_method": statistic}))
             elif isinstance(probe, LoadProbe):
                 reader = self._loads[probe.name]
                 fields["about_m"] = reader.about.tolist()
@@ -331,8 +357,47 @@ class ProbeSet:
                 values.append(None)
             elif isinstance(probe, ElevationProbe):
                 values.append(self._elevation(probe, pair, position, kind, phase, near_m=rest) - rest)
+            elif isinstance(probe, PressureProbe) and probe.statistic != "sample":
+                seen = self._statistics[probe.name] or [self._pressure(probe, position, kind, pressure, phase)]
+                values.append(max(seen) if probe.statistic == "max" else float(np.mean(seen)))
+                self._statistics[probe.name] = []
             elif isinstance(probe, PressureProbe):
-                values.append(probe_pressure(position, kind, pressure, probe.x_m, probe.y_m, self.radius(probe), phase))
+                values.append(self._pressure(probe, position, kind, pressure, phase))
             elif isinstance(probe, FrontProbe):
                 values.append(front_position(position, kind, self._spacing))
         return values
+
+    @property
+    def observes_every_step(self) -> bool:
+        """Whether a probe takes a statistic over the steps (`observe` must see each step)."""
+        return bool(self._statistics)
+
+    def observe(self, position: np.ndarray, kind: np.ndarray, pressure: np.ndarray, phase: np.ndarray) -> None:
+        """Read the probes that take a statistic over the steps, after one step."""
+        for probe in self._probes:
+            if isinstance(probe, PressureProbe) and probe.name in self._statistics:
+                self._statistics[probe.name].append(self._pressure(probe, position, kind, pressure, phase))
+
+    def _pressure(
+        self, probe: PressureProbe, position: np.ndarray, kind: np.ndarray, pressure: np.ndarray, phase: np.ndarray
+    ) -> float:
+        """A pressure probe's reading of one state: its sensor's mean, or the fit at its point."""
+        sensor = self._sensors.get(probe.name)
+        if sensor is not None:
+            return float(pressure[sensor].mean())
+        return probe_pressure(position, kind, pressure, probe.x_m, probe.y_m, self.radius(probe), phase)
+
+
+def sensor_particles(
+    probe: PressureProbe, position: np.ndarray, spacing_m: float, faces: tuple[np.ndarray, np.ndarray] | None
+) -> np.ndarray:
+    """The wall particles under a sensor (see SENSOR_METHOD): each once, however many faces it has there."""
+    if faces is None or probe.size_m is None:
+        raise UsageError(f"probe {probe.name}: a sensor needs the walls' faces")
+    particle, normal = faces
+    centre = position[particle.astype(np.int64)] + 0.5 * spacing_m * normal
+    under = np.hypot(centre[:, 0] - probe.x_m, centre[:, 1] - probe.y_m) <= probe.size_m / 2 * (1 + 1e-9)
+    found = np.unique(particle[under].astype(np.int64))
+    if found.size == 0:
+        raise UsageError(f"probe {probe.name}: no wall face lies under its {probe.size_m:g} m sensor")
+    return found

@@ -100,7 +100,8 @@ def run(
     case_text = yaml.safe_dump(case.resolved(), sort_keys=False)
     # Rest heights are those of the flat layers, so an initial wave reads as its displacement.
     rest = tank if scene.rest_regions == scene.regions else _build_tank(_core, case, scene, scene.rest_regions)
-    probes = ProbeSet(case.probes, spacing, rest["position"], rest["kind"], rest["phase"], scene.phases, case)
+    faces = sim.wall_faces()
+    probes = ProbeSet(case.probes, spacing, rest["position"], rest["kind"], rest["phase"], scene.phases, case, faces)
     tank_columns = [ProbeColumn(name, unit, {"meaning": meaning}) for name, (unit, meaning) in TANK_COLUMNS.items()]
     motion_text = record["motion"] or "none: the tank is at rest"
     log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=motion_text, sampling=SAMPLING_METHOD)
@@ -156,7 +157,12 @@ def run(
         if checkpoint is None:
             snapshot()
             sample([True] * len(case.probes), True)
-        _advance_all(case.time.end_s, sim, intervals, stop, progress)
+        observe = (
+            (lambda: probes.observe(sim.position, sim.kind, sim.pressure, sim.phase))
+            if probes.observes_every_step
+            else None
+        )
+        _advance_all(case.time.end_s, sim, intervals, stop, progress, observe)
         record["status"] = "completed"
     except _core.DivergedError as e:
         record["status"] = "diverged"
@@ -206,16 +212,19 @@ def _advance_all(
     intervals: list[float],
     stop: Callable[[list[bool], dict[str, float]], None],
     progress: bool,
+    observe: Callable[[], None] | None = None,
 ) -> None:
     """Advance to `end_s`, stopping on every multiple of each of `intervals` (counted from 0, not
     accumulated); after each advance `stop(due, info)` gets, per interval, whether one of its
-    times is reached, and the advance's figures (steps, CG iterations)."""
+    times is reached, and the advance's figures (steps, CG iterations). With `observe`, the advance
+    goes step by step through the same steps, and `observe()` is called after each."""
     tolerance = 1e-9 * min(intervals)
     # The next multiple of each interval after the current time (1 from rest; later on a resume).
     count = [math.floor((sim.time_s + tolerance) / dt) + 1 for dt in intervals]
     with Progress(end_s, enabled=progress) as bar:
         while sim.time_s < end_s - tolerance:
-            info = sim.advance(until_s=min(end_s, *(k * dt for k, dt in zip(count, intervals, strict=True))))
+            target = min(end_s, *(k * dt for k, dt in zip(count, intervals, strict=True)))
+            info = sim.advance(until_s=target) if observe is None else _observed_advance(sim, target, observe)
             due = [sim.time_s >= k * dt - tolerance for k, dt in zip(count, intervals, strict=True)]
             count = [
                 math.floor((sim.time_s + tolerance) / dt) + 1 if now else k
@@ -223,6 +232,19 @@ def _advance_all(
             ]
             stop(due, info)
             bar.update(sim.time_s, sim.step_count)
+
+
+def _observed_advance(sim: Any, until_s: float, observe: Callable[[], None]) -> dict[str, float]:
+    """`sim.advance(until_s=until_s)` one step at a time, `observe()` after each; the figures of all."""
+    total: dict[str, float] = {"steps": 0}
+    fresh = True
+    while (info := sim.advance(until_s=until_s, one_step=True, fresh=fresh))["steps"]:
+        fresh = False
+        observe()
+        accumulate_solves(total, info)
+        total["cg_residual_max"] = max(total.get("cg_residual_max", 0.0), info["cg_residual_max"])
+        total |= {"time_s": info["time_s"], "dt_s": info["dt_s"]}
+    return total
 
 
 def _copy_fields(sim: Any) -> dict[str, np.ndarray]:

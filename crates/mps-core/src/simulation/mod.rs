@@ -31,6 +31,12 @@ pub enum Advance {
     Steps(u64),
     /// Until the given simulated time, s; the steps are evened out to land on it.
     Until(f64),
+    /// One step of the sequence [`Advance::Until`] takes towards the given time,
+    /// s: a run that observes every step (a per-step statistic) takes the same
+    /// steps as one that does not. `fresh` rebuilds the preconditioner as the
+    /// first solve of an `Until` advance does; the later steps towards the
+    /// same time keep it, as within one `Until` advance.
+    StepToward { until: f64, fresh: bool },
 }
 
 /// A 2-D multiphase MPS simulation.
@@ -216,6 +222,19 @@ impl Simulation {
         })
     }
 
+    /// The length of the next step towards `t_end`, s, or `None` once there:
+    /// the steps are evened out to land on it, since a sliver of a last step
+    /// would inflate the number-density source term, ~ 1/dt^2.
+    fn step_toward(&mut self, t_end: f64) -> Result<Option<f64>, MpsError> {
+        if t_end - self.time <= 1e-12 * t_end.abs().max(1.0) {
+            return Ok(None);
+        }
+        let remaining = t_end - self.time;
+        let dt = self.next_time_step()?;
+        let count = (remaining / dt).ceil().max(1.0);
+        Ok(Some(remaining / count))
+    }
+
     /// The error of a divergence found at the present step.
     pub(crate) fn diverged(&self, reason: Divergence) -> MpsError {
         let particle_id = self.scratch.offender.map(|i| self.particles.particle_id[i]);
@@ -231,7 +250,9 @@ impl Simulation {
     /// restored from a checkpoint taken between advances goes on exactly as
     /// the run that was never stopped.
     pub fn advance(&mut self, how: Advance) -> Result<AdvanceInfo, MpsError> {
-        self.ppe.invalidate_preconditioner();
+        if !matches!(how, Advance::StepToward { fresh: false, .. }) {
+            self.ppe.invalidate_preconditioner();
+        }
         let pool = Arc::clone(&self.pool);
         pool.install(|| self.advance_in_pool(how))
     }
@@ -253,13 +274,13 @@ impl Simulation {
                 }
             }
             Advance::Until(t_end) => {
-                // Even out the steps to the target: a sliver of a last step
-                // would inflate the number-density source term, ~ 1/dt^2.
-                while t_end - self.time > 1e-12 * t_end.abs().max(1.0) {
-                    let remaining = t_end - self.time;
-                    let dt = self.next_time_step()?;
-                    let count = (remaining / dt).ceil().max(1.0);
-                    take(self, remaining / count)?;
+                while let Some(dt) = self.step_toward(t_end)? {
+                    take(self, dt)?;
+                }
+            }
+            Advance::StepToward { until, .. } => {
+                if let Some(dt) = self.step_toward(until)? {
+                    take(self, dt)?;
                 }
             }
         }
@@ -368,6 +389,12 @@ impl Simulation {
             None => BodyForce::still(self.params.gravity),
             Some(m) => BodyForce::of_tank(self.params.gravity, &m.at(t), m.center),
         }
+    }
+
+    /// The faces of the walls ([`crate::loads::wall_faces`]), found once.
+    pub fn wall_faces(&mut self) -> &[WallFace] {
+        let (particles, spacing, domain) = (&self.particles, self.refv.spacing, self.domain);
+        self.wall_faces.get_or_insert_with(|| wall_faces(particles, spacing, domain))
     }
 
     /// The liquid's force on each particle of the tank in the present state,
