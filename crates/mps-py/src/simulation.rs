@@ -19,6 +19,9 @@ pub(crate) struct Simulation {
 }
 
 /// A read-only NumPy view of Rust-owned memory kept alive by `owner`.
+/// The walls' faces as NumPy arrays: each face's particle index, (F,), and unit normal, (F, 2).
+type FaceArrays<'py> = (Bound<'py, PyArray1<u64>>, Bound<'py, PyArray2<f64>>);
+
 pub(crate) fn frozen<'py, A>(array: Bound<'py, A>) -> PyResult<Bound<'py, A>> {
     let kwargs = PyDict::new(array.py());
     kwargs.set_item("write", false)?;
@@ -173,7 +176,7 @@ impl Simulation {
     }
 
     /// The walls' faces: the particle of each and its unit normal into the liquid (see `_core.pyi`).
-    fn wall_faces<'py>(&mut self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray1<u64>>, Bound<'py, PyArray2<f64>>)> {
+    fn wall_faces<'py>(&mut self, py: Python<'py>) -> PyResult<FaceArrays<'py>> {
         let faces = self.inner.wall_faces();
         let particle: Vec<u64> = faces.iter().map(|f| f.particle as u64).collect();
         let normal: Vec<Vec<f64>> = faces.iter().map(|f| f.normal.to_vec()).collect();
