@@ -18,10 +18,10 @@ pub(crate) struct Simulation {
     inner: mps_core::Simulation,
 }
 
-/// A read-only NumPy view of Rust-owned memory kept alive by `owner`.
 /// The walls' faces as NumPy arrays: each face's particle index, (F,), and unit normal, (F, 2).
 type FaceArrays<'py> = (Bound<'py, PyArray1<u64>>, Bound<'py, PyArray2<f64>>);
 
+/// A read-only NumPy view of Rust-owned memory kept alive by `owner`.
 pub(crate) fn frozen<'py, A>(array: Bound<'py, A>) -> PyResult<Bound<'py, A>> {
     let kwargs = PyDict::new(array.py());
     kwargs.set_item("write", false)?;
