@@ -50,6 +50,7 @@ time: {end_s: 15.0}
 probes:
   - {name: P, kind: pressure, x_m: 0.02, y_m: 0.03}
   - {name: FS, kind: elevation, x_m: 0.02}
+  - {name: L, kind: load}
 motion:
   - {dof: sway, amplitude_m: 0.01, omega_rad_s: 8.0, phase_rad: 0.3}
 ramp: {periods: 2}

@@ -15,12 +15,14 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 from helpers import run_slosh
 from PIL import Image
 from slosh.analysis.analyze import analyze_run
 from slosh.sweep.cluster import available_cores
+from slosh.sweep.dataset import load_theory_columns, probe_columns
 
 OMEGA = "motion.0.omega_rad_s"
 # Three coarse 6 cm layers (764 particles), about 4 s of wall time per point on one core. The
@@ -49,8 +51,15 @@ probes:
   - {name: FS_left, kind: elevation, x_m: 0.01, interface: free_surface}
   - {name: ML_left, kind: elevation, x_m: 0.01, interface: light/middle}
   - {name: P_bottom, kind: pressure, x_m: 0.01, y_m: 0.02}
+  - {name: L, kind: load}
 """
 OMEGAS = ("13.0", "14.0", "15.0")
+
+
+def same_table(a: pa.Table, b: pa.Table) -> bool:
+    """Equal schemas (metadata included) and columns, NaN equal to NaN (a load reads NaN at t = 0)."""
+    columns = all(np.array_equal(a[c].to_numpy(), b[c].to_numpy(), equal_nan=True) for c in a.column_names)
+    return a.schema.equals(b.schema, check_metadata=True) and columns
 
 
 def rows_by_omega(sweep: Path) -> dict[float, dict]:
@@ -86,15 +95,20 @@ def test_local_cluster_points_equal_serial_runs(local_sweep):
         )  # fmt: skip
         assert result.returncode == 0, result.stderr
         point = local_sweep / "points" / row["point_id"]
-        assert pq.read_table(point / "probes.parquet").equals(pq.read_table(serial / "probes.parquet"))
+        assert same_table(pq.read_table(point / "probes.parquet"), pq.read_table(serial / "probes.parquet"))
         expected = analyze_run(serial, steady_tolerance=float(STEADY[1]))
-        assert sorted(expected["probes"]) == ["FS_left", "ML_left", "P_bottom"]
+        loads = [f"L_{c}{frame}" for frame in ("", "_earth") for c in ("fx_n_per_m", "fy_n_per_m", "mz_nm_per_m")]
+        assert sorted(expected["probes"]) == sorted(["FS_left", "ML_left", "P_bottom", *loads])
         for name, probe in expected["probes"].items():
             harmonic = probe["first_harmonic"]
-            assert harmonic is not None and harmonic["amplitude"] > 0
-            unit = "m" if probe["unit"] == "m" else "pa"
-            assert row[f"{name}_amplitude_{unit}"] == pytest.approx(harmonic["amplitude"], rel=1e-12, abs=0)
+            amplitude = probe_columns(name, probe["unit"])["amplitude"]
+            if harmonic is None:  # a load column the sway does not drive at its frequency (fy)
+                assert name.startswith("L_") and row[amplitude] is None
+                continue
+            assert harmonic["amplitude"] > 0
+            assert row[amplitude] == pytest.approx(harmonic["amplitude"], rel=1e-12, abs=0)
             assert row[f"{name}_phase_rad"] == pytest.approx(harmonic["phase_rad"], rel=1e-12, abs=1e-12)
+        assert all(expected["probes"][f"L_{c}"]["first_harmonic"] for c in ("fx_n_per_m", "mz_nm_per_m"))
         assert row["excitation_omega_rad_s"] == float(omega)
 
 
@@ -108,15 +122,23 @@ def test_results_carry_the_linear_theory_of_slosh_modes(local_sweep):
         row = rows[float(omega)]
         for response in report["response"]:
             name = response["probe"]
+            assert row["theory_damping"] == response["damping"] == 0.01
+            if name == "L":  # the load probe's row: its force and moment
+                for load in ("force_x_n_per_m", "moment_nm_per_m"):
+                    amplitude, phase = load_theory_columns(name, load)
+                    assert row[amplitude] == pytest.approx(response[load]["amplitude"], rel=1e-12)
+                    assert row[phase] == pytest.approx(math.radians(response[load]["phase_deg"]), rel=1e-12)
+                continue
             assert row[f"{name}_theory_amplitude_m"] == pytest.approx(response["amplitude_m"], rel=1e-12)
             assert row[f"{name}_theory_phase_rad"] == pytest.approx(math.radians(response["phase_deg"]), rel=1e-12)
-            assert row["theory_damping"] == response["damping"] == 0.01
-        assert {r["probe"] for r in report["response"]} == {"FS_left", "ML_left"}
+        assert {r["probe"] for r in report["response"]} == {"FS_left", "ML_left", "L"}
         for mode in report["modes"]:
             assert row[f"omega_n{mode['n']}_b{mode['branch']}_rad_s"] == pytest.approx(mode["omega_rad_s"], rel=1e-12)
     schema = pq.read_schema(local_sweep / "results.parquet")
     assert schema.field("FS_left_amplitude_m").metadata[b"unit"] == b"m"
     assert schema.field("P_bottom_amplitude_pa").metadata[b"unit"] == b"Pa"
+    assert schema.field("L_mz_nm_per_m_amplitude_nm_per_m").metadata[b"unit"] == b"N m/m"
+    assert schema.field("L_theory_force_x_n_per_m").metadata[b"unit"] == b"N/m"
 
 
 @pytest.mark.slow

@@ -54,7 +54,8 @@ def test_a_still_tank_carries_the_weight_of_its_liquid_and_no_side_force_or_mome
     # The parts make up the whole.
     for c in ("fx_n_per_m", "fy_n_per_m", "mz_nm_per_m"):
         parts = sum(probes[f"L_{part}_{c}"] for part in ("left", "right", "bottom", "roof"))
-        assert np.allclose(parts, probes[f"L_{c}"], rtol=1e-9, atol=1e-9 * weight)
+        assert np.allclose(parts[1:], probes[f"L_{c}"][1:], rtol=1e-9, atol=1e-9 * weight)
+    assert all(np.isnan(probes[c][0]) for c in probes if c.startswith("L_"))  # no pressure solved at t = 0
 
 
 SWAY_DEPTH = 0.1

@@ -3,17 +3,22 @@ signals, the refusals, and one real run through the command."""
 
 from __future__ import annotations
 
+import cmath
 import json
 import math
 from pathlib import Path
 
 import numpy as np
+import pyarrow.parquet as pq
 import pytest
 from helpers import SWAYING_STEADY_TOLERANCE, run_slosh
+from slosh import load_case
 from slosh.analysis.analyze import ANALYSIS_FILE, analyze_run, excitation_of
 from slosh.analysis.signals import STEADY_TOLERANCE
 from slosh.run.output import ProbeLog, write_run_json
 from slosh.run.probes import ProbeColumn
+from slosh.theory.damping import laminar_damping_ratio
+from slosh.theory.modes import stack, steady_force
 
 DT = 0.01  # s, the default probe interval
 RNG = np.random.default_rng(5)
@@ -175,6 +180,25 @@ def test_analyze_a_real_run_through_the_command(swaying_run):
         # period out of phase with the displacement.
         assert abs(probe["first_harmonic"]["phase_rad"]) > 0.8 * math.pi
         assert probe["free_decay"] is None
+
+
+@pytest.mark.slow
+def test_analyze_gives_the_first_harmonic_and_the_peak_of_every_load_column(swaying_run):
+    report = analyze_run(swaying_run, steady_tolerance=SWAYING_STEADY_TOLERANCE)
+    columns = [f"L_{c}" for c in ("fx_n_per_m", "fy_n_per_m", "mz_nm_per_m")]
+    for name in [*columns, *(f"{c}_earth" for c in columns)]:
+        probe = report["probes"][name]
+        assert (probe["quantity"], probe["unit"]) == (("moment", "N m/m") if "_mz_" in name else ("force", "N/m"))
+        log = pq.read_table(swaying_run / "probes.parquet").column(name).to_numpy()
+        assert abs(probe["peak"]["value"]) == np.nanmax(np.abs(log))
+    # The force's first harmonic against linear theory with each mode's laminar damping (issue 18:
+    # 10% and 0.1 rad); measured +3.3% and -0.023 rad, below the first mode and in phase.
+    case = load_case(swaying_run.parent / "case.yaml")
+    layers = stack(case)
+    theory = steady_force(layers, 8.0, sway_m=0.01, damping=lambda m: laminar_damping_ratio(layers, m))
+    first = report["probes"]["L_fx_n_per_m"]["first_harmonic"]
+    assert first["amplitude"] == pytest.approx(abs(theory), rel=0.10)
+    assert abs(math.remainder(first["phase_rad"] - cmath.phase(theory), 2 * math.pi)) < 0.1
 
 
 @pytest.mark.parametrize("zeta", [0.015, 0.05, 0.3])

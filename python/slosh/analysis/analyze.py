@@ -4,11 +4,16 @@
 
     {"excitation": {"dof", "omega_rad_s", "amplitude", "amplitude_unit", "phase_rad", "note"},
      "steady_tolerance": float,
-     "probes": {name: {"quantity": "elevation" | "pressure", "unit": "m" | "Pa",
+     "probes": {name: {"quantity": "elevation" | "pressure" | "force" | "moment",
+                       "unit": "m" | "Pa" | "N/m" | "N m/m",
                        "dominant": [{"omega_rad_s", "amplitude"}, ...],
                        "free_decay": {"omega_rad_s", "damping_ratio", "half_waves"} | None,
                        "steady_from_s": float | None,
-                       "first_harmonic": {"amplitude", "phase_rad"} | None}}}
+                       "first_harmonic": {"amplitude", "phase_rad"} | None,
+                       "peak": {"value", "t_s"} | None}}}
+
+Every column of a load probe is an entry of its own (`L_fx_n_per_m`, ...). `peak` is the reading of
+largest magnitude and its time (None for an empty log).
 
 The excitation is the case's harmonic motion component A sin(omega t + phase) (sway and heave
 A in m, roll A in deg); with several, the one that forces the liquid most (see
@@ -40,7 +45,9 @@ MIN_SAMPLES = 16
 """Fewest probe samples worth analysing: a shorter log resolves no tone."""
 
 HARMONIC_DOFS = {"sway": Sway, "heave": Heave, "roll": Roll}
-ANALYSED_KINDS = {"elevation": "m", "pressure": "Pa"}
+ANALYSED_KINDS = {"elevation": "m", "pressure": "Pa", "load": None}
+"""The probe kinds analysed and their unit (a load probe's columns carry their own: N/m or N m/m)."""
+LOAD_QUANTITIES = {"N/m": "force", "N m/m": "moment"}
 
 
 def analyze_run(run_dir: Path, *, steady_tolerance: float = STEADY_TOLERANCE) -> dict[str, Any]:
@@ -63,11 +70,14 @@ def analyze_run(run_dir: Path, *, steady_tolerance: float = STEADY_TOLERANCE) ->
     case = run.record.get("case") or {}
     excitation = excitation_of(case.get("motion") or [], (case.get("physics") or {}).get("gravity_m_s2"))
     kinds = _probe_kinds(run.probes.schema.metadata or {})
-    probes = {
-        name: analyze_probe(t, run.probes.column(name).to_numpy(), kind, excitation, steady_tolerance)
-        for name, kind in kinds.items()
-        if name in run.probes.column_names
-    }
+    probes = {}
+    for name, kind in kinds.items():
+        if name not in run.probes.column_names:
+            continue
+        unit = ANALYSED_KINDS[kind] or run.probes.schema.field(name).metadata[b"unit"].decode()
+        quantity = LOAD_QUANTITIES[unit] if kind == "load" else kind
+        x = run.probes.column(name).to_numpy(zero_copy_only=False).astype(float)
+        probes[name] = analyze_probe(t, x, quantity, excitation, steady_tolerance, unit)
     report = {"excitation": excitation, "steady_tolerance": steady_tolerance, "probes": probes}
     write_json(run_dir / ANALYSIS_FILE, report)
     return report
@@ -111,7 +121,7 @@ def rao_amplitude(component: Sway | Heave | Roll) -> tuple[float, str]:
 
 
 def analyze_probe(
-    t: np.ndarray, x: np.ndarray, quantity: str, excitation: dict[str, Any], steady_tolerance: float
+    t: np.ndarray, x: np.ndarray, quantity: str, excitation: dict[str, Any], steady_tolerance: float, unit: str
 ) -> dict[str, Any]:
     """One probe's entry of the report (see the module docstring).
 
@@ -127,13 +137,16 @@ def analyze_probe(
     if steady is not None:
         fit = steady_harmonic(t, x, omega, steady)
         first = {"amplitude": fit.amplitude, "phase_rad": _wrapped(fit.phase_rad - excitation["phase_rad"])}
+    read = np.flatnonzero(np.isfinite(x))
+    peak = None if read.size == 0 else int(read[np.argmax(np.abs(x[read]))])
     return {
         "quantity": quantity,
-        "unit": ANALYSED_KINDS[quantity],
+        "unit": unit,
         "dominant": [{"omega_rad_s": p.omega_rad_s, "amplitude": p.amplitude} for p in dominant_frequencies(t, x)],
         "free_decay": None if decay is None else asdict(decay),
         "steady_from_s": steady,
         "first_harmonic": first,
+        "peak": None if peak is None else {"value": float(x[peak]), "t_s": float(t[peak])},
     }
 
 
@@ -144,7 +157,7 @@ def _forcing_m_s2(component: Sway | Heave | Roll, g: float) -> float:
 
 
 def _probe_kinds(metadata: dict[bytes, bytes]) -> dict[str, str]:
-    """Name -> kind of the elevation and pressure probes, from the probe log's metadata."""
+    """Column name -> kind of the analysed probes' columns, from the probe log's metadata."""
     described = json.loads(metadata.get(b"probes", b"{}"))
     return {name: d["kind"] for name, d in described.items() if d.get("kind") in ANALYSED_KINDS}
 

@@ -12,22 +12,25 @@ def print_analysis(report: dict[str, Any], as_json: bool) -> None:
         print(json.dumps(report, indent=2))
         return
     print(_excitation_line(report["excitation"]))
+    width = max([16, *(len(name) for name in report["probes"])])
     print(
-        f"{'probe':<16} {'quantity':<9} {'unit':<4} {'dominant omega rad/s (amplitude)':<48} "
-        f"{'decay omega':>11} {'zeta':>7} {'steady s':>9} {'1st harm.':>10} {'phase rad':>9}"
+        f"{'probe':<{width}} {'quantity':<9} {'unit':<5} {'dominant omega rad/s (amplitude)':<48} "
+        f"{'decay omega':>11} {'zeta':>7} {'steady s':>9} {'1st harm.':>10} {'phase rad':>9} {'peak':>10} {'at s':>7}"
     )
     for name, p in report["probes"].items():
         dominant = ", ".join(f"{d['omega_rad_s']:.4g} ({d['amplitude']:.3g})" for d in p["dominant"]) or "-"
         decay = p["free_decay"] or {}
-        first = p["first_harmonic"] or {}
+        first, peak = p["first_harmonic"] or {}, p.get("peak") or {}
         cells = [
             _number(decay.get("omega_rad_s"), ".4f", 11),
             _number(decay.get("damping_ratio"), ".4f", 7),
             _number(p["steady_from_s"], ".3f", 9),
             _number(first.get("amplitude"), ".4g", 10),
             _number(first.get("phase_rad"), "+.3f", 9),
+            _number(peak.get("value"), ".4g", 10),
+            _number(peak.get("t_s"), ".3f", 7),
         ]
-        print(f"{name:<16} {p['quantity']:<9} {p['unit']:<4} {dominant:<48} {' '.join(cells)}")
+        print(f"{name:<{width}} {p['quantity']:<9} {p['unit']:<5} {dominant:<48} {' '.join(cells)}")
 
 
 def _excitation_line(e: dict[str, Any]) -> str:

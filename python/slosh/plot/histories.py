@@ -28,14 +28,22 @@ MOTION_PANELS: list[Panel] = [
 
 
 def plot_histories(probes: pa.Table, title: str, out_dir: Path) -> list[Path]:
-    """Write `<figure name>.png` for each kind of probe in the log, and `motion.png` unless the tank is
-    at rest (a displacement panel and a roll panel, each only if it moves); returns the files."""
+    """Write `<figure name>.png` for each kind of probe in the log (`loads.png`: the load probes'
+    force and moment on the tank), and `motion.png` unless the tank is at rest (a displacement panel
+    and a roll panel, each only if it moves); returns the files."""
     described = json.loads(probes.schema.metadata[b"probes"])
     figures: dict[str, list[Panel]] = {}
     for kind, (name, factor, ylabel) in GROUPS.items():
         lines = [(c, factor, _label(c, d)) for c, d in described.items() if d.get("kind") == kind]
         if lines:
             figures[name] = [(ylabel, lines)]
+    loads = [d["name"] for c, d in described.items() if d.get("kind") == "load" and c == f"{d['name']}_fx_n_per_m"]
+    if loads:
+        figures["loads"] = [
+            ("force on the tank, tank frame (N/m)",
+             [(f"{n}_{axis}_n_per_m", 1.0, f"{n} {axis[1]}") for n in loads for axis in ("fx", "fy")]),
+            ("moment on the tank (N m/m)", [(f"{n}_mz_nm_per_m", 1.0, _moment_label(n, described)) for n in loads]),
+        ]  # fmt: skip
     moving = [(ylabel, lines) for ylabel, lines in MOTION_PANELS if _moves(probes, lines)]
     if moving:
         figures["motion"] = moving
@@ -47,6 +55,12 @@ def _label(name: str, description: dict[str, object]) -> str:
     details = [str(description["interface"])] if "interface" in description else []
     details += [f"{axis[0]} = {description[axis]:g} m" for axis in ("x_m", "y_m") if axis in description]
     return f"{name} ({', '.join(details)})" if details else name
+
+
+def _moment_label(name: str, described: dict[str, dict[str, object]]) -> str:
+    """A load probe's moment line, e.g. `L (about 0.2, 0.1 m)`."""
+    about = described[f"{name}_mz_nm_per_m"].get("about_m") or []
+    return f"{name} (about {', '.join(f'{v:g}' for v in about)} m)" if about else name
 
 
 def _moves(probes: pa.Table, lines: list[Line]) -> bool:

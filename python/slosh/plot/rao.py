@@ -1,6 +1,7 @@
 """`slosh plot SWEEP_DIR`: the RAO curves of a sweep, amplitude per unit excitation against omega.
 
-One panel per probe; in each, one family per combination of the varied keys other than the
+One panel per elevation or pressure probe, two per load probe (the force along the tank's x axis
+and the moment); in each, one family per combination of the varied keys other than the
 excitation frequency (for example one per excitation amplitude, the response being nonlinear):
 the simulated points over the linear-theory line of `slosh.theory.modes`, the natural frequencies of
 the odd modes (the ones sway and roll excite) marked where they fall in the plotted range.
@@ -9,6 +10,7 @@ the odd modes (the ones sway and roll excite) marked where they fall in the plot
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -16,8 +18,9 @@ import numpy as np
 import pyarrow as pa
 
 from ..analysis.analyze import ANALYSED_KINDS, rao_amplitude
-from ..case import Case, ElevationProbe, PressureProbe
+from ..case import Case, ElevationProbe, LoadProbe, PressureProbe
 from ..errors import OutputError
+from ..run.loads import about_point
 from ..sweep.dataset import natural_column, probe_columns
 from ..sweep.store import point_case
 from ..sweep.theory import THEORY_MODES, excitation, rao_curves
@@ -31,14 +34,47 @@ MARGIN = 0.1
 """The plotted frequency range extends this fraction of its width beyond the simulated points."""
 
 
+@dataclass(frozen=True)
+class RaoPanel:
+    """One panel: its title, the unit of its response, the results column of the simulated amplitude
+    and the key of its linear-theory curve (`slosh.sweep.theory.rao_curves`)."""
+
+    title: str
+    unit: str
+    column: str
+    curve: str
+
+
+def rao_panels(case: Case) -> list[RaoPanel]:
+    """The panels of a sweep's case, in probe order."""
+    panels = []
+    for probe in case.probes:
+        if isinstance(probe, (ElevationProbe, PressureProbe)):
+            unit = ANALYSED_KINDS[probe.kind]
+            where = f"{probe.interface}, " if isinstance(probe, ElevationProbe) else ""
+            title = f"{probe.name} ({where}x = {probe.x_m:g} m)"
+            panels.append(RaoPanel(title, unit, probe_columns(probe.name, unit)["amplitude"], probe.name))
+        elif isinstance(probe, LoadProbe):
+            about = ", ".join(f"{v:g}" for v in about_point(probe, case))
+            for what, column, unit, curve in (
+                ("force along x", "fx_n_per_m", "N/m", "force_x_n_per_m"),
+                (f"moment about ({about}) m", "mz_nm_per_m", "N m/m", "moment_nm_per_m"),
+            ):
+                amplitude = probe_columns(f"{probe.name}_{column}", unit)["amplitude"]
+                panels.append(RaoPanel(f"{probe.name} {what}", unit, amplitude, f"{probe.name}_{curve}"))
+    return panels
+
+
 def plot_rao(results: pa.Table, record: dict[str, Any], title: str, out_dir: Path) -> list[Path]:
     """Write `rao.png` into `out_dir` from a sweep's results table and sweep.json; returns the file."""
     rows = results.to_pylist()
     cases = [point_case(record, {a["key"]: row[a["key"]] for a in record["vary"]}) for row in rows]
-    probes = [p for p in cases[0].probes if isinstance(p, (ElevationProbe, PressureProbe))]
+    probes = rao_panels(cases[0])
     component = excitation(cases[0])
     if component is None or not probes:
-        raise OutputError("the sweep's case has no sway or roll excitation, or no elevation or pressure probe: no RAO")
+        raise OutputError(
+            "the sweep's case has no sway or roll excitation, or no elevation, pressure or load probe: no RAO"
+        )
     families = _families(record, rows, cases)
     columns = 2 if len(probes) > 1 else 1
     panel_rows = math.ceil(len(probes) / columns)
@@ -50,11 +86,10 @@ def plot_rao(results: pa.Table, record: dict[str, Any], title: str, out_dir: Pat
         for k_family, (label, members) in enumerate(families.items()):
             colour = f"C{k_family % 10}"  # matplotlib's colour cycle
             _draw_family(axes, probe, label, members, theories[label], colour)
-        where = f"{probe.interface}, " if isinstance(probe, ElevationProbe) else ""
         axes.set(
             xlabel="omega (rad/s)",
-            ylabel=f"amplitude per unit excitation ({ANALYSED_KINDS[probe.kind]}/{excitation_unit})",
-            title=f"{probe.name} ({where}x = {probe.x_m:g} m)",
+            ylabel=f"amplitude per unit excitation ({probe.unit}/{excitation_unit})",
+            title=probe.title,
             yscale="log",
         )
         axes.grid(True, alpha=0.3, which="both")
@@ -91,7 +126,7 @@ def _family_theory(members: list[Member]) -> FamilyTheory:
 
 def _draw_family(
     axes: Any,
-    probe: ElevationProbe | PressureProbe,
+    probe: RaoPanel,
     label: str,
     members: list[Member],
     theory: FamilyTheory,
@@ -100,10 +135,10 @@ def _draw_family(
     """The family's simulated points, its linear-theory line and its natural frequencies in range."""
     grid, curves = theory
     low, high = grid[0], grid[-1]
-    curve = curves.get(probe.name)
+    curve = curves.get(probe.curve)
     if curve is not None:
         axes.plot(grid, curve, color=colour, label=f"linear theory ({label})")
-    column = probe_columns(probe.name, ANALYSED_KINDS[probe.kind])["amplitude"]
+    column = probe.column
     components = [(row, excitation(c)) for row, c in members]
     simulated = [
         (component.omega, row[column] / rao_amplitude(component)[0])

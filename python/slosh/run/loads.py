@@ -16,7 +16,8 @@ LOAD_METHOD = (
     "carried half a spacing to the face along the hydrostatic gradient rho f, times the spacing (dry "
     "wall particles carry none), plus the reaction of each wall neighbour's term of the viscous "
     "acceleration, eq. (16); fx, fy in the tank frame, and with _earth rotated by the tank's angle into "
-    "the earth frame; mz about about_m (counter-clockwise positive; the same in both frames)"
+    "the earth frame; mz about about_m (counter-clockwise positive; the same in both frames); NaN at "
+    "t = 0, before the first pressure solve"
 )
 
 FIXED_PARTS = ("left", "right", "bottom", "roof")
@@ -55,11 +56,23 @@ def wall_parts(position: np.ndarray, kind: np.ndarray, case: Case) -> np.ndarray
     return np.where(kind == FLUID, -1, part)
 
 
+def load_columns(probe: LoadProbe, case: Case) -> list[tuple[str, str]]:
+    """The probe's columns and their units, in the order `LoadReader.read` gives them: fx, fy, mz in
+    the tank frame, the same with _earth, then each part's fx, fy, mz."""
+    n = probe.name
+    totals = [f"{n}_fx_n_per_m", f"{n}_fy_n_per_m", f"{n}_mz_nm_per_m"]
+    quantities = ("fx_n_per_m", "fy_n_per_m", "mz_nm_per_m")
+    shares = [f"{n}_{part}_{c}" for part in part_names(probe, case) for c in quantities]
+    names = totals + [f"{c}_earth" for c in totals] + shares
+    return [(name, "N m/m" if "_mz_" in name else "N/m") for name in names]
+
+
 class LoadReader:
     """The columns of one load probe from the wall forces of a state."""
 
     def __init__(self, probe: LoadProbe, case: Case, parts: np.ndarray):
         self.probe = probe
+        self._columns = load_columns(probe, case)
         self.about = np.array(about_point(probe, case))
         self.parts = part_names(probe, case)
         names = [*FIXED_PARTS, *(f"baffle{k}" for k in range(len(case.tank.baffles)))]
@@ -68,15 +81,12 @@ class LoadReader:
     @property
     def names(self) -> list[str]:
         """Column names, in the order `read` gives them."""
-        n = self.probe.name
-        totals = [f"{n}_fx_n_per_m", f"{n}_fy_n_per_m", f"{n}_mz_nm_per_m"]
-        shares = [f"{n}_{part}_{c}" for part in self.parts for c in ("fx_n_per_m", "fy_n_per_m", "mz_nm_per_m")]
-        return totals + [f"{c}_earth" for c in totals] + shares
+        return [name for name, _ in self._columns]
 
     @property
     def units(self) -> list[str]:
         """Each column's unit: N/m for a force, N m/m for a moment."""
-        return ["N m/m" if "_mz_" in name else "N/m" for name in self.names]
+        return [unit for _, unit in self._columns]
 
     def read(self, position: np.ndarray, force: np.ndarray, theta_rad: float) -> list[float]:
         """The probe's readings from the particles' `position` and `force` (tank frame)."""

@@ -332,17 +332,18 @@ class ProbeSet:
         pressure: np.ndarray,
         phase: np.ndarray | None = None,
         due: Sequence[bool] | None = None,
-        wall_forces: Callable[[], np.ndarray] | None = None,
+        wall_forces: Callable[[], np.ndarray | None] | None = None,
         theta_rad: float = 0.0,
     ) -> list[float | None]:
         """Every column's reading for one particle state, in the order of `columns`; None for a
         probe whose `due` flag is false (not sampled at this time; by default every probe is due).
-        Load probes read `wall_forces()` (the core's, tank frame), asked for once, and the tank's
-        angle `theta_rad`."""
+        Load probes read `wall_forces()` (the core's, tank frame; None before any pressure solve,
+        which reads NaN), asked for once, and the tank's angle `theta_rad`."""
         phase = np.zeros(len(kind), dtype=np.uint32) if phase is None else phase
         due = [True] * len(self._probes) if due is None else due
         values: list[float | None] = []
         forces: np.ndarray | None = None
+        asked = False
         for probe, pair, rest, now in zip(self._probes, self._pairs, self._rest, due, strict=True):
             if isinstance(probe, LoadProbe):
                 reader = self._loads[probe.name]
@@ -351,8 +352,11 @@ class ProbeSet:
                     continue
                 if wall_forces is None:
                     raise UsageError(f"probe {probe.name}: a load probe needs the wall forces")
-                forces = wall_forces() if forces is None else forces
-                values.extend(reader.read(position, forces, theta_rad))
+                if not asked:
+                    forces, asked = wall_forces(), True
+                values.extend(
+                    [math.nan] * len(reader.names) if forces is None else reader.read(position, forces, theta_rad)
+                )
             elif not now:
                 values.append(None)
             elif isinstance(probe, ElevationProbe):

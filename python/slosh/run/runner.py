@@ -130,10 +130,14 @@ def run(
         health_log.flush()
         write_checkpoint(out_dir, sim, frames, earlier_wall_s + time.monotonic() - started)
 
+    def wall_forces() -> np.ndarray | None:
+        # Before the first step no pressure has been solved for: the load is not known yet.
+        return sim.wall_forces() if sim.step_count > 0 else None
+
     def sample(probes_due: list[bool], diagnostics_due: bool) -> None:
         tank = sim.tank_kinematics(sim.time_s)
         readings = probes.sample(
-            sim.position, sim.kind, sim.pressure, sim.phase, probes_due, sim.wall_forces, tank["theta_rad"]
+            sim.position, sim.kind, sim.pressure, sim.phase, probes_due, wall_forces, tank["theta_rad"]
         )
         log.add(sim.time_s, [*readings, tank["x_m"], tank["y_m"], tank["theta_rad"]])
         if diagnostics_due:

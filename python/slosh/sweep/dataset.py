@@ -7,7 +7,11 @@ Columns, in order (a field's `unit` metadata gives its unit; the file's `units` 
     excitation_dof, excitation_omega_rad_s, excitation_amplitude, excitation_amplitude_unit,
     excitation_phase_rad,
     per elevation or pressure probe P: P_amplitude_m (P_amplitude_pa), P_phase_rad, P_steady_from_s,
+    per load probe L, the same of each of its columns C (L_fx_n_per_m, ...): C_amplitude_n_per_m
+    (C_amplitude_nm_per_m for a moment), C_phase_rad, C_steady_from_s,
     per layer-interface elevation probe P: P_theory_amplitude_m, P_theory_phase_rad,
+    per load probe L: L_theory_force_x_n_per_m, L_theory_force_x_phase_rad, L_theory_moment_nm_per_m,
+    L_theory_moment_phase_rad (`slosh.theory.modes.wall_loads`, tank frame),
     theory_damping, and omega_n<n>_b<branch>_rad_s for n = 1..5 and every branch.
 Values a point lacks (not finished, no steady state, no theory) are null.
 """
@@ -22,8 +26,9 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ..analysis.analyze import ANALYSED_KINDS
-from ..case import Case, ElevationProbe, PressureProbe
+from ..case import Case, ElevationProbe, LoadProbe, PressureProbe
 from ..errors import OutputError
+from ..run.loads import load_columns
 from .plan import Point
 from .store import RESULTS_FILE, point_dir, read_finished
 from .theory import Theory, linear_theory
@@ -32,10 +37,14 @@ Column = tuple[str, pa.DataType | None, str | None]
 """A results column: its name, type (None: inferred from the values) and unit."""
 
 
+UNIT_NAMES = {"N/m": "n_per_m", "N m/m": "nm_per_m"}
+"""A unit as it ends a column's name, where it is not its lower case (m, pa)."""
+
+
 def probe_columns(name: str, unit: str) -> dict[str, str]:
-    """The first-harmonic columns of a probe: what each holds -> its column name."""
+    """The first-harmonic columns of a probe's column: what each holds -> its column name."""
     return {
-        "amplitude": f"{name}_amplitude_{unit.lower()}",
+        "amplitude": f"{name}_amplitude_{UNIT_NAMES.get(unit, unit.lower())}",
         "phase_rad": f"{name}_phase_rad",
         "steady_from_s": f"{name}_steady_from_s",
     }
@@ -44,6 +53,15 @@ def probe_columns(name: str, unit: str) -> dict[str, str]:
 def theory_columns(name: str) -> tuple[str, str]:
     """The linear-theory columns of an interface probe: amplitude (m), phase (rad)."""
     return f"{name}_theory_amplitude_m", f"{name}_theory_phase_rad"
+
+
+LOAD_THEORY = {"force_x_n_per_m": "N/m", "moment_nm_per_m": "N m/m"}
+"""The linear-theory loads of a load probe, by the key of `slosh modes`' response rows, and their units."""
+
+
+def load_theory_columns(name: str, load: str) -> tuple[str, str]:
+    """The linear-theory columns of one load of a load probe: amplitude, phase (rad)."""
+    return f"{name}_theory_{load}", f"{name}_theory_{load.removesuffix('_n_per_m').removesuffix('_nm_per_m')}_phase_rad"
 
 
 def natural_column(n: int, branch: int) -> str:
@@ -77,14 +95,23 @@ def _columns(base: Case, keys: list[str], theory: Theory | None) -> list[Column]
     ]  # fmt: skip
     for probe in base.probes:
         if isinstance(probe, (ElevationProbe, PressureProbe)):
-            unit = ANALYSED_KINDS[probe.kind]
-            names = probe_columns(probe.name, unit)
+            measured = [(probe.name, ANALYSED_KINDS[probe.kind])]
+        elif isinstance(probe, LoadProbe):
+            measured = load_columns(probe, base)
+        else:
+            continue
+        for column, unit in measured:
+            names = probe_columns(column, unit)
             columns += [(names["amplitude"], real, unit), (names["phase_rad"], real, "rad")]
             columns.append((names["steady_from_s"], real, "s"))
     if theory is not None:
         for probe in theory.response:
             amplitude, phase = theory_columns(probe)
             columns += [(amplitude, real, "m"), (phase, real, "rad")]
+        for probe in theory.loads:
+            for load, unit in LOAD_THEORY.items():
+                amplitude, phase = load_theory_columns(probe, load)
+                columns += [(amplitude, real, unit), (phase, real, "rad")]
         columns.append(("theory_damping", real, None))
         columns += [(natural_column(n, b), real, "rad/s") for n, b in theory.natural_rad_s]
     return columns
@@ -96,6 +123,9 @@ def _row(point: Point, finished: dict[str, Any] | None, error: str | None) -> di
     if theory is not None:
         for probe, values in theory.response.items():
             row.update(zip(theory_columns(probe), values, strict=True))
+        for probe, loads in theory.loads.items():
+            for load, values in loads.items():
+                row.update(zip(load_theory_columns(probe, load), values, strict=True))
         row["theory_damping"] = theory.damping
         row.update({natural_column(n, b): omega for (n, b), omega in theory.natural_rad_s.items()})
     if finished is None:

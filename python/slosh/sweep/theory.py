@@ -9,14 +9,15 @@ sway's in metres), and phases are the lead over the excitation's own phase in bo
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..analysis.analyze import excitation_of, rao_amplitude
-from ..case import Case, Roll, Sway
+from ..case import Case, LoadProbe, Roll, Sway
 from ..errors import CaseError
-from ..theory.modes import DEFAULT_DAMPING, natural_modes, probe_responses, stack
+from ..run.loads import about_point
+from ..theory.modes import DEFAULT_DAMPING, component_loads, natural_modes, probe_responses, stack
 
 THEORY_MODES = 5
 """Wave numbers n = 1..5 of the natural frequencies in the results, as `slosh modes` prints by default."""
@@ -30,6 +31,8 @@ class Theory:
     natural_rad_s: dict[tuple[int, int], float]
     response: dict[str, tuple[float, float]]
     damping: float
+    loads: dict[str, dict[str, tuple[float, float]]] = field(default_factory=dict)
+    """Per load probe, its force and moment (`slosh.theory.modes.component_loads`): amplitude, phase (rad)."""
 
 
 def excitation(case: Case) -> Sway | Roll | None:
@@ -46,7 +49,22 @@ def linear_theory(case: Case, damping: float = DEFAULT_DAMPING) -> Theory | None
         modes = natural_modes(stack(case), THEORY_MODES)
     except CaseError:
         return None
-    return Theory({(m.n, m.branch): m.omega_rad_s for m in modes}, _response(case, damping), damping)
+    natural = {(m.n, m.branch): m.omega_rad_s for m in modes}
+    return Theory(natural, _response(case, damping), damping, _loads(case, damping))
+
+
+def _loads(case: Case, damping: float) -> dict[str, dict[str, tuple[float, float]]]:
+    component = excitation(case)
+    if component is None:
+        return {}
+    return {
+        probe.name: {
+            load: (value["amplitude"], math.radians(value["phase_deg"]))
+            for load, value in component_loads(case, component, about_point(probe, case), damping).items()
+        }
+        for probe in case.probes
+        if isinstance(probe, LoadProbe)
+    }
 
 
 def _response(case: Case, damping: float) -> dict[str, tuple[float, float]]:
@@ -62,14 +80,18 @@ def _response(case: Case, damping: float) -> dict[str, tuple[float, float]]:
 
 def rao_curves(case: Case, omegas_rad_s: np.ndarray, damping: float = DEFAULT_DAMPING) -> dict[str, np.ndarray]:
     """Amplitude per unit excitation of each probe's linear response at each excitation frequency
-    (the case with only the excitation's frequency changed); empty without an excitation or theory."""
+    (the case with only the excitation's frequency changed), a load probe's under `<name>_force_x_n_per_m`
+    and `<name>_moment_nm_per_m`; empty without an excitation or theory."""
     component = excitation(case)
     if component is None or linear_theory(case, damping) is None:
         return {}
     curves: dict[str, list[float]] = {}
     for omega in omegas_rad_s:
         moved = component.model_copy(update={"omega_rad_s": float(omega), "frequency_hz": None})
-        motion = [moved if c is component else c for c in case.motion]
-        for probe, (amplitude_m, _) in _response(case.model_copy(update={"motion": motion}), damping).items():
+        moved_case = case.model_copy(update={"motion": [moved if c is component else c for c in case.motion]})
+        for probe, (amplitude_m, _) in _response(moved_case, damping).items():
             curves.setdefault(probe, []).append(amplitude_m / rao_amplitude(component)[0])
+        for probe, loads in _loads(moved_case, damping).items():
+            for load, (amplitude, _) in loads.items():
+                curves.setdefault(f"{probe}_{load}", []).append(amplitude / rao_amplitude(component)[0])
     return {probe: np.array(values) for probe, values in curves.items()}
