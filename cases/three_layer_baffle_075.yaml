@@ -28,3 +28,7 @@ probes:
   - {name: CW_right, kind: elevation, x_m: 0.99, interface: cyclohexane/water}
   - {name: WD_right, kind: elevation, x_m: 0.99, interface: water/dichloromethane}
   - {name: P_bottom_left, kind: pressure, x_m: 0.01, y_m: 0.01}
+  # The load on the tank about the roll centre, with the baffle's share; the peak pressure on
+  # a 2 cm sensor at the foot of the left wall, over every step.
+  - {name: L, kind: load, parts: [left, right, bottom, baffles]}
+  - {name: P_wall_peak, kind: pressure, x_m: 0.0, y_m: 0.02, size_m: 0.02, statistic: max}

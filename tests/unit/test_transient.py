@@ -41,6 +41,22 @@ def test_damped_transient_settles_on_the_steady_response(name):
         assert abs(fitted - expected[i]) < 0.005 * abs(expected[i]), f"{interface}: {fitted} vs {expected[i]}"
 
 
+@pytest.mark.parametrize("name", ["three_layer_roll", "three_layer_sway", "two_layer_xue"])
+def test_damped_transient_force_settles_on_the_steady_force(name):
+    # Issue 18: the time-domain force of docs/theory.md 2.10 against its steady form, which the
+    # wall-pressure integral checks in test_modes.py; the same 0.5% as the elevations.
+    case = load_case(CASES / f"{name}.yaml")
+    c = case.motion[0]
+    omega = c.omega
+    t = np.linspace(0.0, 80.0, 16001)
+    history = transient.transient_force(case, t, damping=0.05)
+    late = t > 80.0 - 3 * 2 * math.pi / omega
+    expected = modes.steady_force(modes.stack(case), omega, damping=0.05, **modes.drive(c))
+    z = np.exp(1j * (omega * t[late]))
+    fitted = 2 * np.mean((history[late] - history[late].mean()) * z.conj()) * 1j
+    assert abs(fitted - expected) < 0.005 * abs(expected), f"{fitted} vs {expected}"
+
+
 def test_undamped_roll_beats_at_the_detuning():
     # Roll 1 deg at 1.83 rad/s against the in-phase internal mode at 1.8685 rad/s: from rest the
     # CW interface beats, its envelope first peaking half a beat period pi / (omega_n - omega) after

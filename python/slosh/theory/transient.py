@@ -23,13 +23,14 @@ integrated by classical Runge-Kutta with 40 steps per period of the fastest mode
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..case import Case, Heave, Table
 from ..errors import CaseError
 from ..scene.motion import motion_plan
-from .modes import Stack, eigen, stack, wall_series
+from .modes import Stack, eigen, liquid_mass, stack, wall_series
 
 TRANSIENT_MODES = 31
 """Highest odd mode integrated: at the walls the series of the dynamic part converges like n^-3, so
@@ -66,6 +67,60 @@ def transient_elevation(case: Case, x_m: float, t_s: np.ndarray, damping: float)
     """Elevation history (m) of every interface at x (tank frame) at the times `t_s` (from 0,
     increasing), keyed by interface name as in `modes.stack`, for the case's motion from rest,
     every mode with the damping ratio `damping`."""
+    history = _modal_history(case, float(t_s[-1]), damping)
+    s, grid, accel, q = history.stack, history.grid, history.accel, history.q
+    static = accel / s.gravity_m_s2
+    zeta = static * (x_m - s.length_m / 2)
+    start = 0
+    for n, (w, v, _) in zip(history.wave_numbers, history.modal, strict=True):
+        k = n * math.pi / s.length_m
+        dynamic = q[:, start : start + w.size] @ v.T
+        zeta += wall_series(n, s.length_m) * math.cos(k * x_m) * (dynamic - static)
+        start += w.size
+    return {name: np.interp(t_s, grid, zeta[:, i]) for i, name in enumerate(s.names)}
+
+
+def transient_force(case: Case, t_s: np.ndarray, damping: float) -> np.ndarray:
+    """History of the liquid's horizontal force on the tank per unit width (N/m, along the tank's x
+    axis) at the times `t_s`, for the case's motion from rest: docs/theory.md 2.10 in the time domain,
+    F_x = -M x_T'' + M theta'' (z_G - z_R) - S'' - M g theta, S'' = sum_n e_n^2 L/2 delta_rho . v q''
+    with q'' from the modal equations."""
+    history = _modal_history(case, float(t_s[-1]), damping)
+    s, at = history.stack, history.forcing_at
+    mass, z_g = liquid_mass(s)
+    delta_rho = np.diff(s.density_kg_m3, prepend=0.0)
+    omega = np.concatenate([w for w, _, _ in history.modal])
+    q_acc = history.load - 2 * damping * omega * history.u - omega**2 * history.q
+    weights = np.concatenate(
+        [
+            wall_series(n, s.length_m) ** 2 * s.length_m / 2 * (v.T @ delta_rho)
+            for n, (_, v, _) in zip(history.wave_numbers, history.modal, strict=True)
+        ]
+    )
+    rigid = (
+        -mass * at["sway_acc"] + mass * at["roll_acc"] * (z_g - history.center_z_m) - mass * s.gravity_m_s2 * at["roll"]
+    )
+    return np.interp(t_s, history.grid, rigid - q_acc @ weights)
+
+
+@dataclass(frozen=True)
+class _History:
+    """The modal coordinates from rest on the steps' ends, with what they were driven by."""
+
+    stack: Stack
+    wave_numbers: range
+    modal: list[tuple[np.ndarray, np.ndarray, np.ndarray]]
+    center_z_m: float
+    grid: np.ndarray  # the steps' ends, s
+    forcing_at: dict[str, np.ndarray]  # the drive on the grid
+    accel: np.ndarray  # a_i(t) on the grid, (times, interfaces)
+    load: np.ndarray  # each oscillator's load on the grid
+    q: np.ndarray
+    u: np.ndarray  # q'
+
+
+def _modal_history(case: Case, end_s: float, damping: float) -> _History:
+    """The modal equations integrated from rest to `end_s` for the case's motion."""
     s = stack(case)
     forcing = Forcing(case)
     wave_numbers = range(1, TRANSIENT_MODES + 1, 2)
@@ -75,22 +130,14 @@ def transient_elevation(case: Case, x_m: float, t_s: np.ndarray, damping: float)
     delta_rho = np.diff(s.density_kg_m3, prepend=0.0)
     b_accel = np.vstack([v.T * delta_rho for _, v, _ in modal])
     b_roll = np.concatenate([v.T @ p for _, v, p in modal])
-    steps = max(1, math.ceil(float(t_s[-1]) * omega.max() * STEPS_PER_PERIOD / (2 * math.pi)))
-    half_grid = np.linspace(0.0, float(t_s[-1]), 2 * steps + 1)  # the steps' ends and midpoints
+    steps = max(1, math.ceil(end_s * omega.max() * STEPS_PER_PERIOD / (2 * math.pi)))
+    half_grid = np.linspace(0.0, end_s, 2 * steps + 1)  # the steps' ends and midpoints
     at = forcing(half_grid)
     accel = _interface_acceleration(s, at, forcing.center_z_m)
     load = accel @ b_accel.T + at["roll_acc"][:, None] * b_roll
-    q = _runge_kutta(omega, damping, load, half_grid[2] - half_grid[0])
-    grid, accel = half_grid[::2], accel[::2]
-    static = accel / s.gravity_m_s2
-    zeta = static * (x_m - s.length_m / 2)
-    start = 0
-    for n, (w, v, _) in zip(wave_numbers, modal, strict=True):
-        k = n * math.pi / s.length_m
-        dynamic = q[:, start : start + w.size] @ v.T
-        zeta += wall_series(n, s.length_m) * math.cos(k * x_m) * (dynamic - static)
-        start += w.size
-    return {name: np.interp(t_s, grid, zeta[:, i]) for i, name in enumerate(s.names)}
+    q, u = _runge_kutta(omega, damping, load, half_grid[2] - half_grid[0])
+    on_grid = {name: values[::2] for name, values in at.items()}
+    return _History(s, wave_numbers, modal, forcing.center_z_m, half_grid[::2], on_grid, accel[::2], load[::2], q, u)
 
 
 def _interface_acceleration(s: Stack, at: dict[str, np.ndarray], center_z_m: float) -> np.ndarray:
@@ -109,11 +156,12 @@ def _modal(s: Stack, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.sqrt(omega2), v, -2 / k * pumping
 
 
-def _runge_kutta(omega: np.ndarray, damping: float, load: np.ndarray, dt: float) -> np.ndarray:
-    """q on the steps' ends for q'' + 2 zeta omega q' + omega^2 q = load, from rest; `load` is
-    sampled on the steps' ends and midpoints, shape (2 steps + 1, oscillators)."""
+def _runge_kutta(omega: np.ndarray, damping: float, load: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """q and q' on the steps' ends for q'' + 2 zeta omega q' + omega^2 q = load, from rest; `load`
+    is sampled on the steps' ends and midpoints, shape (2 steps + 1, oscillators)."""
     steps = (load.shape[0] - 1) // 2
     q = np.zeros((steps + 1, omega.size))
+    rate_q = np.zeros((steps + 1, omega.size))
     x, u = np.zeros(omega.size), np.zeros(omega.size)
     c, k = 2 * damping * omega, omega**2
 
@@ -128,5 +176,5 @@ def _runge_kutta(omega: np.ndarray, damping: float, load: np.ndarray, dt: float)
         k4 = rate(x + dt * k3[0], u + dt * k3[1], f1)
         x = x + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
         u = u + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        q[i + 1] = x
-    return q
+        q[i + 1], rate_q[i + 1] = x, u
+    return q, rate_q
