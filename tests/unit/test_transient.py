@@ -42,19 +42,27 @@ def test_damped_transient_settles_on_the_steady_response(name):
 
 
 @pytest.mark.parametrize("name", ["three_layer_roll", "three_layer_sway", "two_layer_xue"])
-def test_damped_transient_force_settles_on_the_steady_force(name):
-    # Issue 18: the time-domain force of docs/theory.md 2.10 against its steady form, which the
-    # wall-pressure integral checks in test_modes.py; the same 0.5% as the elevations.
+def test_damped_transient_loads_settle_on_the_steady_loads(name):
+    # Issue 18: the time-domain force and moment of docs/theory.md 2.10 against their steady forms
+    # (the force the momentum balance's, which the wall pressure equals); the same 0.5% as the
+    # elevations. About the bottom's centre, whose rest weight has no moment.
     case = load_case(CASES / f"{name}.yaml")
     c = case.motion[0]
-    omega = c.omega
+    omega, about = c.omega, (case.tank.length_m / 2, 0.0)
     t = np.linspace(0.0, 80.0, 16001)
-    history = transient.transient_force(case, t, damping=0.05)
+    history = transient.transient_loads(case, t, 0.05, about)
     late = t > 80.0 - 3 * 2 * math.pi / omega
-    expected = modes.steady_force(modes.stack(case), omega, damping=0.05, **modes.drive(c))
+    center = tuple(c.center_m) if c.dof == "roll" else None
+    sway_m, roll_rad = (c.amplitude_m, 0.0) if c.dof == "sway" else (0.0, c.amplitude_in_rad)
+    steady_f, steady_m = modes.wall_loads(modes.stack(case), omega, about, sway_m, roll_rad, center, 0.05)
+    assert abs(steady_f - modes.steady_force(modes.stack(case), omega, damping=0.05, **modes.drive(c))) < 1e-9 * abs(
+        steady_f
+    )
     z = np.exp(1j * (omega * t[late]))
-    fitted = 2 * np.mean((history[late] - history[late].mean()) * z.conj()) * 1j
-    assert abs(fitted - expected) < 0.005 * abs(expected), f"{fitted} vs {expected}"
+    for name_, expected in (("force_x_n_per_m", steady_f), ("moment_nm_per_m", steady_m)):
+        series = history[name_][late]
+        fitted = 2 * np.mean((series - series.mean()) * z.conj()) * 1j
+        assert abs(fitted - expected) < 0.005 * abs(expected), f"{name_}: {fitted} vs {expected}"
 
 
 def test_undamped_roll_beats_at_the_detuning():

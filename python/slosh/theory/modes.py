@@ -253,52 +253,80 @@ def wall_loads(
     """Complex steady amplitudes of the liquid's horizontal force (N/m) and its moment about `about_m`
     (N m/m, counter-clockwise positive) on the tank, tank frame, for x_T = sway_m sin(omega t) and
     theta = roll_rad sin(omega t) about `center_m` (default the bottom's centre), by integrating the
-    linear wall pressure of section 2.5 over the side walls and the bottom (section 2.10).
+    linear wall pressure of section 2.5 over the side walls and the bottom (section 2.10; see
+    `loads_of_accelerations`). The force must equal `steady_force`'s (the momentum balance), which
+    the tests check."""
+    center = (s.length_m / 2, 0.0) if center_m is None else center_m
+    _, parts = _dynamic_parts(s, omega, sway_m, roll_rad, center[1], damping)
+    w2 = -(omega**2)  # d^2/dt^2 of e^{i omega t}
+    waves = [(n, w2 * dynamic) for n, dynamic in parts]
+    force, moment = loads_of_accelerations(
+        s, about_m, center, waves, np.array(w2 * sway_m + 0j), np.array(roll_rad + 0j), np.array(w2 * roll_rad + 0j)
+    )
+    return complex(force), complex(moment)
 
-    In layer j the wave potential of mode n is psi(s) cos(k x), s the height above the layer's
-    bottom, with psi' = w_b at s = 0 and w_t at s = h: psi = (w_t cosh(k s) - w_b cosh(k (h - s))) /
-    (k sinh(k h)), w the normal velocity the interface (or the bottom) gives it, i omega e_n (Z_n + 2
-    theta) over an interface of cos(k x) amplitude e_n Z_n, i omega e_n 2 theta at the bottom. A roll
-    axis off the tank's centre line adds the vertical acceleration theta'' (L/2 - x_R) of a heave.
-    The moment includes the rest weight's, -M g (L/2 - x_about). The force must equal `steady_force`'s
-    (the momentum balance), which the tests check.
+
+def loads_of_accelerations(
+    s: Stack,
+    about_m: tuple[float, float],
+    center_m: tuple[float, float],
+    waves: list[tuple[int, np.ndarray]],
+    sway_acc: np.ndarray,
+    roll: np.ndarray,
+    roll_acc: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The liquid's horizontal force (N/m) and moment about `about_m` (N m/m) on the tank from the
+    wall pressure of section 2.5, for any state of the drive and the waves: `waves` holds, per odd
+    n, the second time derivative of each interface's cos(k_n x) amplitude over e_n (shape (...,
+    interfaces)), `sway_acc` x_T'', `roll` theta and `roll_acc` theta'' (shape (...)), about the roll
+    axis `center_m`; the results have the drive's shape. Complex amplitudes of a steady drive, or
+    histories.
+
+    In layer j, of depth h, the acceleration potential of mode n is psi_t(s) cos(k x), s the height
+    above the layer's bottom: psi_t = (a_t cosh(k s) - a_b cosh(k (h - s))) / (k sinh(k h)), a the
+    rate of the normal velocity of the layer's top or bottom, e_n (Z_n'' + 2 theta'') at an interface,
+    e_n 2 theta'' at the tank's bottom (section 2.4). A roll axis off the centre line, x_R != L/2,
+    also heaves the centre line by theta (L/2 - x_R). The rest weight's moment, -M g (L/2 - x_about),
+    is included.
     """
     length, g = s.length_m, s.gravity_m_s2
-    center = (length / 2, 0.0) if center_m is None else center_m
-    _, parts = _dynamic_parts(s, omega, sway_m, roll_rad, center[1], damping)
     rho, depth, tops = s.density_kg_m3, s.depth_m, s.heights_m
     mass, _ = liquid_mass(s)
     nodes, weights = np.polynomial.legendre.leggauss(QUADRATURE_POINTS)
     cx, cy = about_m
+    shape = np.shape(sway_acc)
 
     def tilt(z: np.ndarray) -> np.ndarray:
         """B(z) = x_T'' - theta'' (z - z_R) + g theta, whose (x - L/2) multiple is the rigid pressure."""
-        return -(omega**2) * sway_m + omega**2 * roll_rad * (z - center[1]) + g * roll_rad
+        return sway_acc[..., None] - roll_acc[..., None] * (z - center_m[1]) + g * roll[..., None]
 
-    force, moment = 0j, 0j
-    bottom_potential = 0j  # sum_n psi_n(0) e_n L / 2 of the bottom layer
+    force = np.zeros(shape, dtype=np.result_type(sway_acc, float))
+    moment = np.zeros_like(force)
+    bottom = np.zeros_like(force)  # sum_n psi_t,n(0) e_n L / 2 of the bottom layer
     for j in range(rho.size):
         h, z0 = depth[j], tops[j] - depth[j]
         z = z0 + h * (nodes + 1) / 2
         dz = h / 2 * weights
-        psi = np.zeros_like(z, dtype=complex)  # sum over n of psi_n(z), the wall value (cos = 1 at x = 0, -1 at L)
-        for n, dynamic in parts:
+        psi = np.zeros((*shape, z.size), dtype=force.dtype)  # sum over n of psi_t,n(z): the left wall's value
+        for n, acc in waves:
             k, e_n = n * math.pi / length, wall_series(n, length)
-            w_top = 1j * omega * e_n * (dynamic[j] + 2 * roll_rad)
-            w_bottom = 1j * omega * e_n * ((dynamic[j + 1] if j + 1 < rho.size else 0.0) + 2 * roll_rad)
-            sz = z - z0
-            psi += (w_top * np.cosh(k * sz) - w_bottom * np.cosh(k * (h - sz))) / (k * math.sinh(k * h))
+            a_top = e_n * (acc[..., j] + 2 * roll_acc)
+            a_bottom = e_n * ((acc[..., j + 1] if j + 1 < rho.size else 0.0) + 2 * roll_acc)
+            scale = k * math.sinh(k * h)
+            psi += (
+                np.multiply.outer(a_top, np.cosh(k * (z - z0))) - np.multiply.outer(a_bottom, np.cosh(k * (h - z + z0)))
+            ) / scale
             if j == rho.size - 1:
-                bottom_potential += (w_top - w_bottom * math.cosh(k * h)) / (k * math.sinh(k * h)) * e_n * length / 2
-        # p(0, z) - p(L, z) = -rho_j (2 i omega psi - B L): the left wall pushes -x, the right +x.
-        difference = -rho[j] * (2j * omega * psi - tilt(z) * length)
-        force -= np.sum(difference * dz)
-        moment += np.sum((z - cy) * difference * dz)
+                bottom += (a_top - a_bottom * math.cosh(k * h)) / scale * e_n * length / 2
+        # p(0, z) - p(L, z) = -rho_j (2 psi_t - B L): the left wall pushes -x, the right +x.
+        difference = -rho[j] * (2 * psi - tilt(z) * length)
+        force -= difference @ dz
+        moment += difference @ ((z - cy) * dz)
     # The bottom: -int (x - x_about) p(x, 0) dx, p's cos(k x) parts give e_n L / 2, its (x - L/2) part L^3 / 12.
-    moment += rho[-1] * (1j * omega * bottom_potential + tilt(np.array(0.0)) * length**3 / 12)
-    heave = -(omega**2) * roll_rad * (length / 2 - center[0])  # the centre line's vertical acceleration
+    moment += rho[-1] * (bottom + tilt(np.zeros(1))[..., 0] * length**3 / 12)
+    heave = roll_acc * (length / 2 - center_m[0])  # the centre line's vertical acceleration
     moment += -heave * mass * (length / 2 - cx) - mass * g * (length / 2 - cx)
-    return complex(force), complex(moment)
+    return force, moment
 
 
 def drive(component: Sway | Roll) -> dict[str, float]:

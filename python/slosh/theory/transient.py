@@ -30,7 +30,7 @@ import numpy as np
 from ..case import Case, Heave, Table
 from ..errors import CaseError
 from ..scene.motion import motion_plan
-from .modes import Stack, eigen, liquid_mass, stack, wall_series
+from .modes import Stack, eigen, loads_of_accelerations, stack, wall_series
 
 TRANSIENT_MODES = 31
 """Highest odd mode integrated: at the walls the series of the dynamic part converges like n^-3, so
@@ -80,27 +80,26 @@ def transient_elevation(case: Case, x_m: float, t_s: np.ndarray, damping: float)
     return {name: np.interp(t_s, grid, zeta[:, i]) for i, name in enumerate(s.names)}
 
 
-def transient_force(case: Case, t_s: np.ndarray, damping: float) -> np.ndarray:
-    """History of the liquid's horizontal force on the tank per unit width (N/m, along the tank's x
-    axis) at the times `t_s`, for the case's motion from rest: docs/theory.md 2.10 in the time domain,
-    F_x = -M x_T'' + M theta'' (z_G - z_R) - S'' - M g theta, S'' = sum_n e_n^2 L/2 delta_rho . v q''
-    with q'' from the modal equations."""
+def transient_loads(case: Case, t_s: np.ndarray, damping: float, about_m: tuple[float, float]) -> dict[str, np.ndarray]:
+    """Histories at the times `t_s` of the liquid's horizontal force on the tank per unit width
+    (`force_x_n_per_m`, along the tank's x axis) and its moment about `about_m` (`moment_nm_per_m`,
+    counter-clockwise positive), for the case's motion from rest: the wall pressure of docs/theory.md
+    2.10 (`modes.loads_of_accelerations`) with the waves' accelerations v q'' from the modal
+    equations, q'' = load - 2 zeta omega q' - omega^2 q."""
     history = _modal_history(case, float(t_s[-1]), damping)
     s, at = history.stack, history.forcing_at
-    mass, z_g = liquid_mass(s)
-    delta_rho = np.diff(s.density_kg_m3, prepend=0.0)
     omega = np.concatenate([w for w, _, _ in history.modal])
     q_acc = history.load - 2 * damping * omega * history.u - omega**2 * history.q
-    weights = np.concatenate(
-        [
-            wall_series(n, s.length_m) ** 2 * s.length_m / 2 * (v.T @ delta_rho)
-            for n, (_, v, _) in zip(history.wave_numbers, history.modal, strict=True)
-        ]
-    )
-    rigid = (
-        -mass * at["sway_acc"] + mass * at["roll_acc"] * (z_g - history.center_z_m) - mass * s.gravity_m_s2 * at["roll"]
-    )
-    return np.interp(t_s, history.grid, rigid - q_acc @ weights)
+    waves, start = [], 0
+    for n, (w, v, _) in zip(history.wave_numbers, history.modal, strict=True):
+        waves.append((n, q_acc[:, start : start + w.size] @ v.T))
+        start += w.size
+    center = history.center_m
+    force, moment = loads_of_accelerations(s, about_m, center, waves, at["sway_acc"], at["roll"], at["roll_acc"])
+    return {
+        "force_x_n_per_m": np.interp(t_s, history.grid, force),
+        "moment_nm_per_m": np.interp(t_s, history.grid, moment),
+    }
 
 
 @dataclass(frozen=True)
@@ -110,7 +109,7 @@ class _History:
     stack: Stack
     wave_numbers: range
     modal: list[tuple[np.ndarray, np.ndarray, np.ndarray]]
-    center_z_m: float
+    center_m: tuple[float, float]  # the roll axis
     grid: np.ndarray  # the steps' ends, s
     forcing_at: dict[str, np.ndarray]  # the drive on the grid
     accel: np.ndarray  # a_i(t) on the grid, (times, interfaces)
@@ -137,7 +136,8 @@ def _modal_history(case: Case, end_s: float, damping: float) -> _History:
     load = accel @ b_accel.T + at["roll_acc"][:, None] * b_roll
     q, u = _runge_kutta(omega, damping, load, half_grid[2] - half_grid[0])
     on_grid = {name: values[::2] for name, values in at.items()}
-    return _History(s, wave_numbers, modal, forcing.center_z_m, half_grid[::2], on_grid, accel[::2], load[::2], q, u)
+    center = forcing.plan.center_m if forcing.plan is not None else (s.length_m / 2, 0.0)
+    return _History(s, wave_numbers, modal, center, half_grid[::2], on_grid, accel[::2], load[::2], q, u)
 
 
 def _interface_acceleration(s: Stack, at: dict[str, np.ndarray], center_z_m: float) -> np.ndarray:
