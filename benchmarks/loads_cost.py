@@ -1,55 +1,79 @@
-"""The cost of load probes and per-step pressure statistics (issue 18): `slosh run` on the
-benchmark tank of run_tank.py (24,919 particles) without them, with a load probe with every part,
-and with a `max` pressure sensor read at every step, alternated back to back so that the machine's
-drift falls on all three alike. Prints the run's wall seconds per step (run.json's wall_s over its
-steps: the probes' time included) and each variant's ratio to the plain run of the same round.
+"""The cost of load probes and per-step pressure statistics (issue 18), in one process on the
+benchmark tank of run_tank.py (24,919 particles): the mean wall time of a step, of one load-probe
+reading (the core's wall forces and the sums over the parts) and of one step's reading of a `max`
+sensor, each repeated and interleaved so that the machine's drift falls on all alike. A load probe
+is read once per sample, so its cost per step is its reading over the steps per sample; a `max`
+sensor is read every step.
 
-    python benchmarks/loads_cost.py [--end-time S] [--rounds N] [--threads N]
+    python benchmarks/loads_cost.py [--rounds N] [--threads N]
 """
 
 import argparse
-import json
 import statistics
-import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
+import numpy as np
 from run_tank import CASE
+from slosh import _core, load_case
+from slosh.run.probes import ProbeSet
+from slosh.run.runner import _build_tank
+from slosh.scene import build_scene
 
-VARIANTS = {
-    "plain": "",
-    "load probe": "  - {name: L, kind: load, parts: [left, right, bottom, roof]}\n",
-    "max sensor": "  - {name: P_peak, kind: pressure, x_m: 0.0, y_m: 0.01, size_m: 0.01, statistic: max}\n",
-}
+PROBES = """\
+  - {name: L, kind: load, parts: [left, right, bottom, roof]}
+  - {name: P_peak, kind: pressure, x_m: 0.0, y_m: 0.01, size_m: 0.01, statistic: max}
+"""
 
 
-def wall_per_step(case_text: str, threads: int) -> float:
-    with tempfile.TemporaryDirectory() as tmp:
-        case = Path(tmp) / "tank.yaml"
-        case.write_text(case_text)
-        out = Path(tmp) / "out"
-        command = ["slosh", "run", str(case), "--out", str(out), "--threads", str(threads)]
-        subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
-        record = json.loads((out / "run.json").read_text())
-    return record["wall_s"] / record["steps"]
+def timed(action, repeats: int) -> float:
+    """Mean wall seconds of `action()` over `repeats` calls."""
+    start = time.perf_counter()
+    for _ in range(repeats):
+        action()
+    return (time.perf_counter() - start) / repeats
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--end-time", type=float, default=0.05, help="simulated seconds per run (default 0.05)")
-    parser.add_argument("--rounds", type=int, default=3, help="alternations of the three variants (default 3)")
+    parser.add_argument("--rounds", type=int, default=5, help="interleaved rounds (default 5)")
     parser.add_argument("--threads", type=int, default=0, help="worker threads (0: all cores)")
     args = parser.parse_args()
-    base = CASE % {"end": args.end_time}
-    ratios: dict[str, list[float]] = {name: [] for name in VARIANTS}
-    for k in range(args.rounds):
-        walls = {name: wall_per_step(base + extra, args.threads) for name, extra in VARIANTS.items()}
-        for name, wall in walls.items():
-            ratios[name].append(wall / walls["plain"])
-        print(f"round {k + 1}: " + ", ".join(f"{name} {1e3 * wall:.1f} ms/step" for name, wall in walls.items()))
-    for name, values in ratios.items():
-        print(f"{name:12s} median ratio to plain {statistics.median(values):.4f} (rounds {', '.join(f'{v:.4f}' for v in values)})")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "tank.yaml"
+        path.write_text(CASE % {"end": 1.0} + PROBES)
+        case = load_case(path, [f"solver.threads={args.threads}"])
+    scene = build_scene(case, _core.default_params())
+    tank = _build_tank(_core, case, scene, scene.regions)
+    n = tank["kind"].shape[0]
+    sim = _core.Simulation(
+        tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"],
+        scene.phase_table, case.resolution.spacing_m, scene.params, scene.domain_m,
+    )  # fmt: skip
+    probes = ProbeSet(
+        case.probes, case.resolution.spacing_m, tank["position"], tank["kind"], tank["phase"], scene.phases, case,
+        sim.wall_faces(),
+    )  # fmt: skip
+    sim.advance(steps=5)  # past the first solves
+    due = [True, False, False]  # the load probe only
+    rows = []
+    for _ in range(args.rounds):
+        step = timed(lambda: sim.advance(steps=1), 5)
+        load = timed(lambda: probes.sample(sim.position, sim.kind, sim.pressure, sim.phase, due, sim.wall_forces), 10)
+        sensor = timed(lambda: probes.observe(sim.position, sim.kind, sim.pressure, sim.phase), 50)
+        rows.append((step, load, sensor))
+    step, load, sensor = (statistics.median(column) for column in zip(*rows, strict=True))
+    dt = sim.advance(steps=1)["dt_s"]
+    per_sample = max(1.0, case.time.probe_interval_s / dt)
+    print(f"particles {n}; medians over {args.rounds} rounds")
+    print(
+        f"step {1e3 * step:.2f} ms (dt {1e3 * dt:.2f} ms: {per_sample:.1f} steps per {case.time.probe_interval_s} s sample)"
+    )
+    print(f"load probe reading {1e3 * load:.3f} ms: {100 * load / per_sample / step:.2f}% per step at that interval, "
+          f"{100 * load / step:.2f}% if read every step")  # fmt: skip
+    print(f"max sensor reading {1e3 * sensor:.3f} ms: {100 * sensor / step:.2f}% per step")
 
 
 if __name__ == "__main__":
