@@ -27,7 +27,10 @@ def test_case_takes_its_first_steps(tmp_path, case):
     assert all(count == 0 for count in (record["wrong_side"] or {}).values()), record["wrong_side"]
     table = pq.read_table(tmp_path / "out" / "probes.parquet").to_pydict()
     last = {name: values[-1] for name, values in table.items()}
-    assert all(np.isfinite(v) for v in last.values()), last
+    # A load probe reads NaN before the first pressure solve (docs/loads.md): at t = 0, the only
+    # row of a smoke run shorter than the probe interval.
+    loads = {c for c in last if last["t_s"] == 0.0 and c.startswith("L_")}
+    assert all(np.isfinite(v) for c, v in last.items() if c not in loads), last
 
 
 PAPER_CASES = [

@@ -6,14 +6,14 @@ import json
 
 import numpy as np
 import pyarrow.parquet as pq
-from slosh.run.output import ProbeLog, prepare_output, write_run_json, write_snapshot
+from slosh.run.output import ProbeLog, write_run_json, write_snapshot
+from slosh.run.owned import claim_output
 from slosh.run.probes import ProbeColumn
 
 COLUMNS = [ProbeColumn("FS", "m", {"kind": "elevation"}), ProbeColumn("P", "Pa", {"kind": "pressure"})]
 
 
 def test_parts_are_complete_files_and_merge_into_one(tmp_path):
-    prepare_output(tmp_path)
     log = ProbeLog(tmp_path, COLUMNS, "name: x\n", flush_every_s=0.0)  # a part per sample
     for k in range(3):
         log.add(0.1 * k, [0.001 * k, 100.0 * k])
@@ -35,13 +35,12 @@ def test_parts_are_complete_files_and_merge_into_one(tmp_path):
 
 
 def test_merge_without_samples_writes_an_empty_table(tmp_path):
-    prepare_output(tmp_path)
     table = pq.read_table(ProbeLog(tmp_path, COLUMNS, "").merge())
     assert table.num_rows == 0 and table.column_names == ["t_s", "FS", "P"]
 
 
 def test_snapshot_columns_and_types(tmp_path):
-    prepare_output(tmp_path)
+    (tmp_path / "snapshots").mkdir()
     n = 5
     fields = {
         "particle_id": np.arange(n, dtype=np.uint64), "position": np.random.rand(n, 2),
@@ -66,12 +65,15 @@ def test_run_json_is_strict_json(tmp_path):
     assert json.loads((tmp_path / "run.json").read_text()) == {"status": "running", "x": None, "nested": [None, 1.0]}
 
 
-def test_prepare_output_replaces_only_earlier_outputs(tmp_path):
+def test_replacing_a_run_removes_only_the_files_slosh_wrote(tmp_path):
+    write_run_json(tmp_path, {"version": "0.1.0", "status": "completed", "case": {}})
     (tmp_path / "snapshots").mkdir()
     (tmp_path / "snapshots" / "000099.parquet").write_text("old")
-    for derived in ("vtk", "plots"):
+    for derived, old in (("vtk", "000001.vtu"), ("plots", "pressures.png")):
         (tmp_path / derived).mkdir()
+        (tmp_path / derived / old).write_text("old")
+    (tmp_path / "plots" / "mine.txt").write_text("mine")
     (tmp_path / "notes.txt").write_text("mine")
-    prepare_output(tmp_path)
-    assert list((tmp_path / "snapshots").iterdir()) == [] and (tmp_path / "notes.txt").exists()
-    assert not (tmp_path / "vtk").exists() and not (tmp_path / "plots").exists()
+    assert claim_output(tmp_path, overwrite=True)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt", "plots"]
+    assert [p.name for p in (tmp_path / "plots").iterdir()] == ["mine.txt"]

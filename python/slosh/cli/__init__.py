@@ -51,7 +51,13 @@ def _parser() -> argparse.ArgumentParser:
         "--out",
         type=Path,
         metavar="DIR",
-        help="output directory (default runs/<case name>); an earlier run's outputs there are replaced",
+        help="output directory (default runs/<case name>): absent, empty, or holding an earlier run, which is "
+        "replaced only with --overwrite",
+    )
+    run.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace the earlier run in --out (only the files slosh wrote there; anything else is kept)",
     )
     run.add_argument(
         "--resume",
@@ -258,8 +264,9 @@ def _run(args: argparse.Namespace, case: Case) -> int:
     out_dir = args.resume if resume else args.out if args.out is not None else Path("runs") / _slug(case.name)
     try:
         result = run(
-            case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr), resume=resume, vtk=args.vtk
-        )
+            case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr), resume=resume, vtk=args.vtk,
+            overwrite=args.overwrite,
+        )  # fmt: skip
     except _core.InputError as e:
         print(f"error: {case.source}: {e}", file=sys.stderr)
         return EXIT_INPUT

@@ -7,10 +7,10 @@ matplotlib is imported here, not at `slosh` import time: running a case does not
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 from ..run.output import PLOTS_DIR
+from ..run.owned import PLOT_FILES, remove_owned
 from ..run.rundir import RunDir
 from ..sweep.dataset import read_results
 from ..sweep.store import read_sweep
@@ -37,7 +37,8 @@ def plot_sweep(sweep_dir: Path) -> list[Path]:
 
 
 def _empty(out_dir: Path) -> Path:
-    """`out_dir`, emptied of earlier figures."""
-    shutil.rmtree(out_dir, ignore_errors=True)
-    out_dir.mkdir()
+    """`out_dir`, emptied of the figures slosh drew there before (a user's own files are kept)."""
+    if out_dir.is_dir():
+        remove_owned(out_dir, PLOT_FILES)
+    out_dir.mkdir(exist_ok=True)
     return out_dir

@@ -17,7 +17,6 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .checkpoint import CHECKPOINT_FILE
 from .probes import ProbeColumn
 
 PROBES_FILE = "probes.parquet"
@@ -36,16 +35,6 @@ def read_parquet(path: Path) -> pa.Table:
     `pq.read_table`, whose dataset machinery a run would otherwise load for its merge: 14 MB more
     peak memory on every run (measured on a 604-particle tank)."""
     return pq.ParquetFile(path).read()
-
-
-def prepare_output(out_dir: Path) -> None:
-    """Create `out_dir`, removing only the outputs of an earlier run there (its VTK files and plots too)."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    for name in (PARTS_DIR, f"{DIAGNOSTICS_STEM}.parts", SNAPSHOTS_DIR, VTK_DIR, PLOTS_DIR):
-        shutil.rmtree(out_dir / name, ignore_errors=True)
-    for name in (PROBES_FILE, f"{DIAGNOSTICS_STEM}.parquet", RUN_FILE, CHECKPOINT_FILE):
-        (out_dir / name).unlink(missing_ok=True)
-    (out_dir / SNAPSHOTS_DIR).mkdir()
 
 
 def drop_snapshots_from(out_dir: Path, frame: int) -> None:

@@ -9,7 +9,6 @@ a run killed while writing keeps a series ParaView can open.
 from __future__ import annotations
 
 import os
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +17,7 @@ from pyevtk.hl import pointsToVTK
 from pyevtk.vtk import VtkGroup
 
 from .output import VTK_DIR
+from .owned import VTK_FILES, remove_owned
 from .rundir import RunDir
 
 SERIES_FILE = "particles.pvd"
@@ -34,12 +34,14 @@ older snapshot lacks (free_surface) is left out."""
 
 
 class ParticleSeries:
-    """The ParaView series in `vtk_dir`, started as an empty `.pvd` (an earlier series there is removed)."""
+    """The ParaView series in `vtk_dir`, started as an empty `.pvd` (the files of an earlier series
+    there are removed, a user's own files kept)."""
 
     def __init__(self, vtk_dir: Path):
         self._dir = vtk_dir
-        shutil.rmtree(vtk_dir, ignore_errors=True)
-        vtk_dir.mkdir(parents=True)
+        if vtk_dir.is_dir():
+            remove_owned(vtk_dir, VTK_FILES)
+        vtk_dir.mkdir(parents=True, exist_ok=True)
         self._frames: list[tuple[Path, float]] = []
         self._write_series()
 

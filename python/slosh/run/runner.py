@@ -27,13 +27,14 @@ from .diagnostics import HEALTH_MEANING, HEALTH_UNITS, accumulate_solves, health
 from .output import (
     DIAGNOSTICS_STEM,
     FRAME,
+    SNAPSHOTS_DIR,
     VTK_DIR,
     ProbeLog,
     drop_snapshots_from,
-    prepare_output,
     write_run_json,
     write_snapshot,
 )
+from .owned import claim_output
 from .paraview import ParticleSeries
 from .probes import SAMPLING_METHOD, ProbeColumn, ProbeSet
 from .progress import Progress
@@ -59,10 +60,13 @@ def run(
     echo: Callable[[str], None] | None = None,
     resume: bool = False,
     vtk: bool = False,
+    overwrite: bool = False,
 ) -> RunResult:
     """Run `case` from rest to `case.time.end_s`, writing into `out_dir`; with `resume`,
     continue the run in `out_dir` from its last checkpoint instead. With `vtk`, ParaView
-    files of each snapshot go into `out_dir/vtk` too, as they are written.
+    files of each snapshot go into `out_dir/vtk` too, as they are written. `out_dir` must be
+    absent, empty, or hold an earlier run, which is replaced only with `overwrite` (its files
+    only: see `slosh.run.owned`); anything else raises OutputError.
 
     Raises CaseError for a model the installed core lacks or a run with nothing to resume,
     and `slosh._core.InputError` for input the core refuses; divergence and Ctrl-C end the
@@ -71,6 +75,8 @@ def run(
     from .. import _core
 
     out_dir = Path(out_dir)
+    if not resume and claim_output(out_dir, overwrite) and echo:
+        echo(f"replacing the earlier run in {out_dir} (--overwrite)")
     scene = build_scene(case, _core.default_params())
     spacing = case.resolution.spacing_m
     tank = _build_tank(_core, case, scene, scene.regions)
@@ -86,7 +92,7 @@ def run(
     n_rest = float(np.mean(np.asarray(sim.number_density)[tank["kind"] == FLUID]))
     checkpoint = _resume_point(out_dir) if resume else None
     if checkpoint is None:
-        prepare_output(out_dir)
+        (out_dir / SNAPSHOTS_DIR).mkdir(exist_ok=True)
     else:
         checkpoint.apply(sim)
         drop_snapshots_from(out_dir, checkpoint.frames)

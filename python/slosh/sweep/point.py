@@ -43,7 +43,7 @@ def run_point(
     if finished is not None:
         return finished
     solver = case.solver.model_copy(update={"threads": settings.threads})
-    result = run(case.model_copy(update={"solver": solver}), run_dir, progress=False)
+    result = run(case.model_copy(update={"solver": solver}), run_dir, progress=False, overwrite=True)
     if result.status not in FINAL_STATUSES:
         raise SloshError(f"the run ended {result.status}")
     summary = {

@@ -32,7 +32,7 @@ def execute(check: Check, run: Run, work_dir: Path) -> dict[str, Any]:
     out_dir = work_dir / re.sub(r"[^A-Za-z0-9.=_-]+", "_", run.label)
     try:
         case = check.case(run)
-        result = run_case(case, out_dir, progress=False)
+        result = run_case(case, out_dir, progress=False, overwrite=True)
     except (CaseError, _core.InputError) as e:
         return row | {"status": "failed", "diagnostic": str(e)}
     record = result.record
