@@ -14,7 +14,6 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 from helpers import MINIMAL_CASE, run_slosh
-from slosh.run.checkpoint import read_checkpoint
 
 # FS_slow samples at its own interval: its column is null between its times, and must resume so.
 LONG_CASE = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 4.0, snapshot_interval_s: 0.2}") + (
@@ -62,7 +61,8 @@ def test_killed_run_keeps_its_probe_log_and_resumes_bitwise(write_case, tmp_path
     times = np.concatenate([part["t_s"] for part in logged])
     assert times.size > 0 and np.all(np.diff(times) > 0)
     assert not (killed / "probes.parquet").exists()
-    assert times[-1] >= read_checkpoint(killed).time_s
+    with np.load(killed / "checkpoint.npz") as checkpoint:
+        assert times[-1] >= float(checkpoint["time_s"])
 
     result = run_slosh("run", "--resume", str(killed), cwd=tmp_path)
     assert result.returncode == 0, result.stderr

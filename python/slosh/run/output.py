@@ -165,11 +165,24 @@ def write_run_json(out_dir: Path, record: dict[str, Any]) -> None:
     write_json(out_dir / RUN_FILE, record)
 
 
+def sync_replace(partial: Path, path: Path) -> None:
+    """Rename the written and flushed `partial` over `path`, durably: the file's data is on disk
+    before the rename, and the rename is on disk when this returns."""
+    with partial.open("rb+") as f:
+        os.fsync(f.fileno())
+    os.replace(partial, path)
+    folder = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(folder)
+    finally:
+        os.close(folder)
+
+
 def write_json(path: Path, data: dict[str, Any]) -> None:
     """Write `data` as JSON atomically (a reader never sees half a file); non-finite numbers become null."""
     tmp = path.with_suffix(".json.partial")
     tmp.write_text(json.dumps(_strict_json(data), indent=2, allow_nan=False) + "\n")
-    os.replace(tmp, path)
+    sync_replace(tmp, path)
 
 
 def _strict_json(value: Any) -> Any:

@@ -12,7 +12,7 @@ import json
 from pathlib import Path
 
 from ..errors import OutputError
-from .checkpoint import CHECKPOINT_FILE
+from .checkpoint import CHECKPOINT_FILE, PREVIOUS_FILE
 from .output import DIAGNOSTICS_STEM, PARTS_DIR, PLOTS_DIR, PROBES_FILE, RUN_FILE, SNAPSHOTS_DIR, VTK_DIR
 
 PLOT_FILES = ("*.png", "snapshots/[0-9]*.png", "snapshots.gif", "snapshots.mp4")
@@ -22,7 +22,7 @@ VTK_FILES = ("[0-9]*.vtu", "particles.pvd", "*.partial")
 """What the ParaView export writes under vtk/."""
 OWNED = (
     RUN_FILE, f"{RUN_FILE}.partial", PROBES_FILE, f"{PROBES_FILE}.partial", f"{DIAGNOSTICS_STEM}.parquet",
-    f"{DIAGNOSTICS_STEM}.partial", CHECKPOINT_FILE, f"{CHECKPOINT_FILE}.partial", "analysis.json",
+    f"{DIAGNOSTICS_STEM}.partial", CHECKPOINT_FILE, f"{CHECKPOINT_FILE}.partial", PREVIOUS_FILE, "analysis.json",
     "analysis.json.partial", f"{PARTS_DIR}/part-*", f"{DIAGNOSTICS_STEM}.parts/part-*",
     f"{SNAPSHOTS_DIR}/[0-9]*.parquet", f"{SNAPSHOTS_DIR}/[0-9]*.partial",
     *(f"{VTK_DIR}/{p}" for p in VTK_FILES), *(f"{PLOTS_DIR}/{p}" for p in PLOT_FILES),

@@ -90,7 +90,7 @@ def run(
         motion.apply(sim)
     # The fluid's mean number density at rest: the reference of the volume drift.
     n_rest = float(np.mean(np.asarray(sim.number_density)[tank["kind"] == FLUID]))
-    checkpoint = _resume_point(out_dir) if resume else None
+    checkpoint = _resume_point(out_dir, tank, spacing) if resume else None
     if checkpoint is None:
         (out_dir / SNAPSHOTS_DIR).mkdir(exist_ok=True)
     else:
@@ -192,8 +192,8 @@ def run(
     return RunResult(record["status"], out_dir, record)
 
 
-def _resume_point(out_dir: Path) -> Checkpoint:
-    checkpoint = read_checkpoint(out_dir)
+def _resume_point(out_dir: Path, tank: dict[str, np.ndarray], spacing_m: float) -> Checkpoint:
+    checkpoint = read_checkpoint(out_dir, tank["position"], tank["kind"], spacing_m)
     if checkpoint is None:
         raise CaseError(
             str(out_dir), [("--resume", f"no {CHECKPOINT_FILE} here: the run wrote no snapshot to resume from")]
