@@ -536,9 +536,12 @@ def load_case(path: str | Path, overrides: Sequence[str] = ()) -> Case:
     """Read, override (`dotted.key=value` strings) and validate a case file; raises CaseError."""
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as e:
         raise CaseError(str(path), [("file", e.strerror or str(e))]) from None
+    except UnicodeDecodeError as e:
+        reason = f"not UTF-8 text: byte 0x{e.object[e.start]:02x} at offset {e.start} (save the file as UTF-8)"
+        raise CaseError(str(path), [("file", reason)]) from None
     return parse_case(text, str(path), path.parent, overrides)
 
 

@@ -18,10 +18,12 @@ MOTION_COLUMNS = ("x_m", "y_m", "theta_rad")
 def read_motion_table(path: Path) -> dict[str, np.ndarray]:
     """Columns of the table at `path` as float64 arrays; ValueError with the reason if invalid."""
     try:
-        with path.open(newline="") as f:
+        with path.open(newline="", encoding="utf-8") as f:
             rows = [row for row in csv.reader(f) if row and any(cell.strip() for cell in row)]
     except OSError as e:
         raise ValueError(f"cannot read motion table {str(path)!r}: {e.strerror}") from None
+    except (csv.Error, UnicodeDecodeError) as e:
+        raise ValueError(f"motion table {str(path)!r} is not a CSV table of numbers ({e})") from None
     if not rows:
         raise ValueError(f"motion table {str(path)!r} is empty")
     header = [cell.strip() for cell in rows[0]]

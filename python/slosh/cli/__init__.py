@@ -7,7 +7,6 @@ diverged (outputs kept), or a sweep's point diverged or failed; 130 interrupted 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import re
 import sys
@@ -236,10 +235,12 @@ def _load_resumed(args: argparse.Namespace) -> Case:
     ) if value]  # fmt: skip
     if clashing:
         raise CaseError(str(run_dir), [("--resume", f"continues the run's own case: drop {', '.join(clashing)}")])
+    from ..run.rundir import read_record
+
     try:
-        record = json.loads((run_dir / "run.json").read_text())
+        record = read_record(run_dir)
         resolved, case_file = record["case"], record["case_file"]
-    except (OSError, ValueError, KeyError) as e:
+    except (OutputError, KeyError) as e:
         raise CaseError(
             str(run_dir), [("--resume", f"not a slosh run directory with a readable run.json ({e})")]
         ) from None

@@ -37,15 +37,32 @@ class RunDir:
         return name if status == "completed" else f"{name} ({status})"
 
 
-def open_run(path: Path) -> RunDir:
-    """Read the run in `path`; raises OutputError if it is not one."""
+RECORD_TYPES = {"case": dict, "case_file": str, "status": str}
+"""The fields of run.json that the commands read, and their JSON types (object, string)."""
+
+
+def read_record(path: Path) -> dict[str, Any]:
+    """run.json of the run in `path`, checked to be a JSON object whose `case`, `case_file` and
+    `status` (where present) have their types; raises OutputError naming the file and the field."""
     run_file = path / RUN_FILE
     if not run_file.is_file():
         raise OutputError(f"{path} is not a slosh run directory: it has no {RUN_FILE}")
     try:
-        record = json.loads(run_file.read_text())
+        record = json.loads(run_file.read_text(encoding="utf-8"))
     except (OSError, ValueError) as e:
-        raise OutputError(f"{run_file}: cannot be read ({e})") from e
+        raise OutputError(f"{run_file}: cannot be read ({e})") from None
+    if not isinstance(record, dict):
+        raise OutputError(f"{run_file}: not a slosh run record: a JSON object is expected, not {type(record).__name__}")
+    for key, kind in RECORD_TYPES.items():
+        if key in record and not isinstance(record[key], kind):
+            expected = "an object" if kind is dict else "a string"
+            raise OutputError(f"{run_file}: {key}: must be {expected}, got {type(record[key]).__name__}")
+    return record
+
+
+def open_run(path: Path) -> RunDir:
+    """Read the run in `path`; raises OutputError if it is not one."""
+    record = read_record(path)
     snapshots = sorted((path / SNAPSHOTS_DIR).glob("[0-9]*.parquet"))
     return RunDir(path, record, _read_probes(path), snapshots)
 

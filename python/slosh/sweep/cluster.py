@@ -32,6 +32,10 @@ def available_cores() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
+SCHEMES = ("tcp", "tls")
+"""The scheduler transports slosh connects through (distributed's others need extra packages)."""
+
+
 @contextmanager
 def connect(scheduler: str | None, workers: int | None, points: int) -> Iterator[Any]:
     """A Dask client: of a new local cluster of `workers` single-task processes (default: one per
@@ -48,9 +52,15 @@ def connect(scheduler: str | None, workers: int | None, points: int) -> Iterator
         with cluster, Client(cluster) as client:
             yield client
         return
+    scheme = scheduler.split("://", 1)[0] if "://" in scheduler else "tcp"
+    if scheme not in SCHEMES:
+        raise ClusterError(
+            f"--scheduler {scheduler}: the {scheme}:// transport is not supported; give "
+            + " or ".join(f"{s}://host:port" for s in SCHEMES)
+        )
     try:
         client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
-    except (OSError, TimeoutError, ValueError) as e:
+    except (OSError, TimeoutError, ValueError, TypeError) as e:
         raise ClusterError(f"cannot reach the Dask scheduler at {scheduler} ({e})") from None
     with client:
         try:

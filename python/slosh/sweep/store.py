@@ -82,11 +82,18 @@ def point_dir(out_dir: Path, point_id: str) -> Path:
 
 
 def read_finished(run_dir: Path) -> dict[str, Any] | None:
-    """The point.json of a finished point, None if the point has not finished."""
+    """The point.json of a finished point, None if the point has not finished; OutputError for one
+    that cannot be read or is not a JSON object."""
+    path = run_dir / FINISHED_FILE
     try:
-        return json.loads((run_dir / FINISHED_FILE).read_text())
+        summary = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         return None
+    except (OSError, ValueError) as e:
+        raise OutputError(f"{path}: cannot be read ({e}); remove it to run the point again") from None
+    if not isinstance(summary, dict):
+        raise OutputError(f"{path}: not a point's summary (a JSON object); remove it to run the point again")
+    return summary
 
 
 def mark_finished(run_dir: Path, summary: dict[str, Any]) -> None:
