@@ -4,8 +4,10 @@ The curated API: `load_case` reads and validates a case file, `run` runs it into
 output directory, `Simulation` is the compiled solver (imported on first use, so case
 handling works without it), `__version__` the package version. Errors: `SloshError` is the
 base of every error slosh raises; `CaseError` (a case file), `OutputError` (a folder the output
-commands cannot use), and the core's `InputError` (a value the core refuses) and
-`DivergedError` (a run stopped on a physical failure) derive from it.
+commands cannot use), and the core's `InputError` (a value the core refuses), `DivergedError`
+(a run stopped on a physical failure), `BusyError` (a simulation read while another thread
+advances it) and `InternalError` (a failure inside the core that must not happen: a bug; no
+panic of the core reaches Python otherwise) derive from it.
 """
 
 from typing import Any
@@ -16,10 +18,10 @@ from .errors import CaseError, OutputError, SloshError
 from .run.runner import RunResult, run
 
 __all__ = [
-    "Case", "CaseError", "DivergedError", "InputError", "OutputError", "RunResult", "Simulation", "SloshError",
-    "__version__", "load_case", "run",
+    "BusyError", "Case", "CaseError", "DivergedError", "InputError", "InternalError", "OutputError", "RunResult",
+    "Simulation", "SloshError", "__version__", "load_case", "run",
 ]  # fmt: skip
-_FROM_CORE = ("Simulation", "InputError", "DivergedError")
+_FROM_CORE = ("Simulation", "InputError", "DivergedError", "InternalError", "BusyError")
 
 
 def __getattr__(name: str) -> Any:

@@ -15,8 +15,10 @@ __all__ = [
     "DUMMY_WALL",
     "FLUID",
     "WALL",
+    "BusyError",
     "DivergedError",
     "InputError",
+    "InternalError",
     "Simulation",
     "SloshError",
     "__version__",
@@ -36,6 +38,14 @@ DUMMY_WALL: int
 
 class InputError(SloshError):
     """A parameter or an array handed to the core is invalid; the message names it."""
+
+class InternalError(SloshError):
+    """The core failed in a way it must not (a panic: a bug, to be reported with the case). No panic
+    crosses into Python; the simulation it happened in refuses every later call."""
+
+class BusyError(SloshError):
+    """A simulation's arrays were read while another thread advances it; read them once `advance`
+    returns."""
 
 class DivergedError(SloshError):
     """The simulation stopped on a physical failure.
@@ -97,6 +107,10 @@ class Simulation:
     spacing_m : initial particle spacing l0
     params : dict of model parameters; every key optional (see `default_params()`)
     domain_m : (x_min, x_max, y_min, y_max); a fluid particle outside it stops the run
+
+    The array properties (`position`, `velocity`, `pressure`, ...) are live, read-only views of the
+    core's memory, without a copy: the next `advance` changes them under the reader. `snapshot()`
+    gives copies. Reading them while another thread advances the simulation raises BusyError.
     """
 
     def __new__(
@@ -146,6 +160,11 @@ class Simulation:
         """Put back a checkpoint of the same scene: (N, 2) positions (m) and velocities (m/s),
         (N,) pressures (Pa, the warm start of the next solve), the time (s) and step count.
         The continued run is bitwise identical to an uninterrupted one on the same threads."""
+    def snapshot(self) -> dict[str, Any]:
+        """Copies of every particle array (`position`, `velocity`, `pressure`, `number_density`,
+        `density`, `phase`, `particle_id`, `free_surface`, `kind`), with `time_s` and `step_count`:
+        a stable state, where the properties are live read-only views that the next `advance`
+        changes under the reader."""
     def wall_faces(self) -> tuple[npt.NDArray[np.uint64], npt.NDArray[np.float64]]:
         """The walls' faces: the sides of a first-type wall particle's cell that border the inside.
         The index of each face's particle, (F,), and its unit normal into the liquid, (F, 2)."""

@@ -10,6 +10,28 @@ use pyo3::{create_exception, import_exception};
 import_exception!(slosh.errors, SloshError);
 create_exception!(slosh._core, InputError, SloshError, "A parameter or an array handed to the core is invalid.");
 create_exception!(slosh._core, DivergedError, SloshError, "The simulation stopped on a physical failure.");
+create_exception!(
+    slosh._core,
+    InternalError,
+    SloshError,
+    "The core failed in a way it must not (a bug, to be reported); the simulation cannot go on."
+);
+create_exception!(slosh._core, BusyError, SloshError, "The simulation is advancing in another thread.");
+
+/// The InternalError of a panic's `payload`: no panic crosses into Python.
+pub(crate) fn panic_error(payload: Box<dyn std::any::Any + Send>) -> PyErr {
+    let what = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic".into());
+    InternalError::new_err(format!("the core failed ({what}); this is a bug: please report it with the case"))
+}
+
+/// Runs `f` with the GIL released, a panic in it turned into InternalError.
+pub(crate) fn guarded<T: Send>(py: Python<'_>, f: impl FnOnce() -> PyResult<T> + Send) -> PyResult<T> {
+    py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))).unwrap_or_else(|payload| Err(panic_error(payload)))
+}
 
 /// The binding's view of a core error (the orphan rule forbids `From<MpsError> for PyErr` here).
 pub(crate) struct CoreError(pub(crate) MpsError);

@@ -10,7 +10,7 @@ mod tank;
 use mps_core::ParticleKind;
 use pyo3::prelude::*;
 
-use errors::{DivergedError, InputError, SloshError};
+use errors::{BusyError, DivergedError, InputError, InternalError, SloshError};
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -22,6 +22,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SloshError", py.get_type::<SloshError>())?;
     m.add("InputError", py.get_type::<InputError>())?;
     m.add("DivergedError", py.get_type::<DivergedError>())?;
+    m.add("InternalError", py.get_type::<InternalError>())?;
+    m.add("BusyError", py.get_type::<BusyError>())?;
     m.add_class::<simulation::Simulation>()?;
     m.add_function(wrap_pyfunction!(tank::build_tank, m)?)?;
     m.add_function(wrap_pyfunction!(params::default_params, m)?)?;

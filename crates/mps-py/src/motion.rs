@@ -5,7 +5,7 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{input_error, CoreError};
+use crate::errors::{guarded, input_error, CoreError};
 
 /// A motion table from a dict of 1-D arrays: `t_s` and any of `x_m`, `y_m`, `theta_rad`.
 pub(crate) fn motion_table(d: &Bound<'_, PyDict>) -> PyResult<MotionTable> {
@@ -80,8 +80,10 @@ pub(crate) fn tank_kinematics_history<'py>(
     if let Some(m) = &motion {
         m.validate().map_err(CoreError)?;
     }
-    let rows: Vec<[f64; 9]> =
-        t_s.as_array().iter().map(|&t| kinematics_values(&motion.as_ref().map_or_else(Kinematics::default, |m| m.at(t)))).collect();
+    let times = t_s.as_array().to_vec();
+    let rows: Vec<[f64; 9]> = guarded(py, || {
+        Ok(times.iter().map(|&t| kinematics_values(&motion.as_ref().map_or_else(Kinematics::default, |m| m.at(t)))).collect())
+    })?;
     let d = PyDict::new(py);
     for (c, name) in KINEMATICS_NAMES.iter().enumerate() {
         d.set_item(*name, PyArray1::from_iter(py, rows.iter().map(|row| row[c])))?;

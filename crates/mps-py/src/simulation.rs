@@ -4,11 +4,11 @@
 use mps_core::simulation::StepPhase;
 use mps_core::{Advance, ParticleKind, Particles, Phase};
 use numpy::ndarray::{ArrayView1, ArrayView2};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{input_error, CoreError};
+use crate::errors::{input_error, panic_error, BusyError, CoreError, InternalError};
 use crate::motion::{kinematics_values, tank_motion, KINEMATICS_NAMES};
 use crate::params::{params_from_dict, params_to_dict};
 
@@ -16,6 +16,36 @@ use crate::params::{params_from_dict, params_to_dict};
 #[pyclass(module = "slosh._core")]
 pub(crate) struct Simulation {
     inner: mps_core::Simulation,
+    /// Set when a call panicked inside the core: its state is then unknown, and every later
+    /// call that would step or read it refuses with InternalError.
+    broken: bool,
+}
+
+impl Simulation {
+    /// `f` on the core with the GIL released: a core error becomes its Python exception, a panic
+    /// an InternalError that leaves this simulation broken.
+    fn call<T: Send>(
+        &mut self,
+        py: Python<'_>,
+        f: impl FnOnce(&mut mps_core::Simulation) -> Result<T, mps_core::MpsError> + Send,
+    ) -> PyResult<T> {
+        if self.broken {
+            return Err(InternalError::new_err("an earlier call failed inside the core: build a new Simulation"));
+        }
+        let inner = &mut self.inner;
+        match py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(inner)))) {
+            Ok(result) => result.map_err(|e| CoreError(e).into()),
+            Err(payload) => {
+                self.broken = true;
+                Err(panic_error(payload))
+            }
+        }
+    }
+}
+
+/// The simulation behind `slf` for reading, or BusyError while another thread advances it.
+fn reading<'py>(slf: &Bound<'py, Simulation>) -> PyResult<PyRef<'py, Simulation>> {
+    slf.try_borrow().map_err(|_| BusyError::new_err("the simulation is advancing in another thread: read its arrays once advance returns"))
 }
 
 /// The walls' faces as NumPy arrays: each face's particle index, (F,), and unit normal, (F, 2).
@@ -34,7 +64,7 @@ pub(crate) fn column_view<'py, T: numpy::Element>(
     slf: &Bound<'py, Simulation>,
     pick: impl Fn(&Particles) -> &[T],
 ) -> PyResult<Bound<'py, PyArray1<T>>> {
-    let this = slf.borrow();
+    let this = reading(slf)?;
     let column = pick(this.inner.particles());
     // SAFETY: the store's columns are allocated once and never reallocated,
     // and `slf` becomes the array's base object, so the memory outlives the view.
@@ -47,7 +77,7 @@ pub(crate) fn vector_view<'py>(
     slf: &Bound<'py, Simulation>,
     pick: impl Fn(&Particles) -> &[[f64; 2]],
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let this = slf.borrow();
+    let this = reading(slf)?;
     let column = pick(this.inner.particles()).as_flattened();
     let view = ArrayView2::from_shape((column.len() / 2, 2), column).expect("(N, 2) layout");
     // SAFETY: as for `column_view`.
@@ -101,8 +131,9 @@ impl Simulation {
         let params = params_from_dict(&params, phases.len())?;
         let particles = Particles::new(pairs(&position), pairs(&velocity), kinds, phase, &phases);
         let domain = [domain_m.0, domain_m.1, domain_m.2, domain_m.3];
-        let inner = py.detach(|| mps_core::Simulation::new(particles, phases, spacing_m, params, domain)).map_err(CoreError)?;
-        Ok(Self { inner })
+        let built = py.detach(|| std::panic::catch_unwind(|| mps_core::Simulation::new(particles, phases, spacing_m, params, domain)));
+        let inner = built.map_err(panic_error)?.map_err(CoreError)?;
+        Ok(Self { inner, broken: false })
     }
 
     /// Advance by `steps` steps or until `until_s` (one step towards it with `one_step`); releases the GIL.
@@ -121,7 +152,7 @@ impl Simulation {
             (None, Some(t), true) if t.is_finite() => Advance::StepToward { until: t, fresh },
             _ => return Err(input_error("advance: give exactly one of steps or until_s (finite); one_step goes with until_s")),
         };
-        let info = py.detach(|| self.inner.advance(how)).map_err(CoreError)?;
+        let info = self.call(py, |sim| sim.advance(how))?;
         let d = PyDict::new(py);
         d.set_item("steps", info.steps)?;
         d.set_item("time_s", self.inner.time())?;
@@ -140,18 +171,20 @@ impl Simulation {
     )]
     fn set_motion(
         &mut self,
+        py: Python<'_>,
         harmonics: Vec<(String, f64, f64, f64)>,
         center_m: (f64, f64),
         ramp_s: f64,
         table: Option<Bound<'_, PyDict>>,
     ) -> PyResult<()> {
         let motion = tank_motion(harmonics, center_m, ramp_s, table)?;
-        self.inner.set_motion(motion).map_err(|e| CoreError(e).into())
+        self.call(py, |sim| sim.set_motion(motion))
     }
 
     /// Put back a checkpointed state of the same scene (see `_core.pyi`).
     fn restore_state(
         &mut self,
+        py: Python<'_>,
         position: PyReadonlyArray2<'_, f64>,
         velocity: PyReadonlyArray2<'_, f64>,
         pressure: PyReadonlyArray1<'_, f64>,
@@ -166,21 +199,43 @@ impl Simulation {
         };
         let (x, u) = (pairs(&position)?, pairs(&velocity)?);
         let pressure = pressure.as_array().to_vec();
-        self.inner.restore_state(&x, &u, &pressure, time_s, steps).map_err(|e| CoreError(e).into())
+        self.call(py, |sim| sim.restore_state(&x, &u, &pressure, time_s, steps))
     }
 
     /// The liquid's force on each particle of the tank, (N, 2), N/m, tank frame (see `_core.pyi`).
     fn wall_forces<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let forces = py.detach(|| self.inner.wall_forces()).map_err(CoreError)?;
+        let forces = self.call(py, |sim| sim.wall_forces())?;
         Ok(PyArray2::from_vec2(py, &forces.iter().map(|f| f.to_vec()).collect::<Vec<_>>())?)
     }
 
     /// The walls' faces: the particle of each and its unit normal into the liquid (see `_core.pyi`).
     fn wall_faces<'py>(&mut self, py: Python<'py>) -> PyResult<FaceArrays<'py>> {
-        let faces = self.inner.wall_faces();
+        let faces = self.call(py, |sim| Ok(sim.wall_faces().to_vec()))?;
         let particle: Vec<u64> = faces.iter().map(|f| f.particle as u64).collect();
         let normal: Vec<Vec<f64>> = faces.iter().map(|f| f.normal.to_vec()).collect();
         Ok((PyArray1::from_vec(py, particle), PyArray2::from_vec2(py, &normal)?))
+    }
+
+    /// Copies of every particle array, with the time and step count (see `_core.pyi`).
+    fn snapshot<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        let py = slf.py();
+        let this = reading(&slf)?;
+        let particles = this.inner.particles();
+        let pairs =
+            |v: &[[f64; 2]]| -> PyResult<Bound<'py, PyArray2<f64>>> { PyArray1::from_slice(py, v.as_flattened()).reshape([v.len(), 2]) };
+        let d = PyDict::new(py);
+        d.set_item("position", pairs(&particles.position)?)?;
+        d.set_item("velocity", pairs(&particles.velocity)?)?;
+        d.set_item("pressure", PyArray1::from_slice(py, &particles.pressure))?;
+        d.set_item("number_density", PyArray1::from_slice(py, &particles.number_density))?;
+        d.set_item("density", PyArray1::from_slice(py, &particles.density))?;
+        d.set_item("phase", PyArray1::from_slice(py, &particles.phase))?;
+        d.set_item("particle_id", PyArray1::from_slice(py, &particles.particle_id))?;
+        d.set_item("free_surface", PyArray1::from_slice(py, &particles.free_surface))?;
+        d.set_item("kind", PyArray1::from_iter(py, particles.kind.iter().map(|&k| k as u8)))?;
+        d.set_item("time_s", this.inner.time())?;
+        d.set_item("step_count", this.inner.step_count())?;
+        Ok(d)
     }
 
     /// Displacement, angle and their rates at `t_s` (see `_core.pyi`).

@@ -5,7 +5,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::input_error;
+use crate::errors::{guarded, input_error};
 
 /// One fluid region as Python gives it: x0, x1, y0, y1 (m), phase, and the
 /// bottom and top edges' waves as (amplitude m, wavenumber rad/m).
@@ -44,7 +44,7 @@ pub(crate) fn build_tank<'py>(
             top_wave: wave(top),
         })
         .collect();
-    let built = py.detach(|| tank.particles(spacing_m, wall_layers, &regions));
+    let built = guarded(py, || Ok(tank.particles(spacing_m, wall_layers, &regions)))?;
     let n = built.position.len();
     let d = PyDict::new(py);
     let flat: Vec<f64> = built.position.into_iter().flatten().collect();

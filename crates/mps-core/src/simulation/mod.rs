@@ -347,7 +347,8 @@ impl Simulation {
 
     /// Puts back a state saved from a simulation of the same scene: the
     /// positions, velocities and pressures (the warm start of the next solve)
-    /// of every particle in store order, the time and the step count.
+    /// of every particle in store order, the time and the step count. The
+    /// wall particles must be where they are: the tank frame keeps them fixed.
     /// Everything else a step needs is recomputed from these, so the
     /// continued run is bitwise identical to one never stopped (same thread
     /// count). The neighbour list is not state: each phase finds in it every
@@ -369,6 +370,13 @@ impl Simulation {
         let finite = position.iter().chain(velocity).flatten().chain(pressure).all(|v| v.is_finite());
         if !(finite && time.is_finite() && time >= 0.0) {
             return Err(MpsError::InvalidInput("checkpoint: non-finite state or negative time".into()));
+        }
+        // The walls are fixed in the tank frame: a state that moves one is another scene's.
+        let kind = &self.particles.kind;
+        if let Some(i) = (0..n).find(|&i| kind[i] != ParticleKind::Fluid && position[i] != self.particles.position[i]) {
+            return Err(MpsError::InvalidInput(format!(
+                "checkpoint: position[{i}] moves a wall particle, which the tank frame keeps fixed"
+            )));
         }
         self.particles.position.copy_from_slice(position);
         self.particles.velocity.copy_from_slice(velocity);
