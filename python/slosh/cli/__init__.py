@@ -68,7 +68,13 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--vtk", action="store_true", help="also write ParaView files into DIR/vtk as the run goes")
     case_command("check", "validate a case and print it with every default filled in")
     modes = case_command("modes", "linear natural modes of the layers and the steady response at the elevation probes")
-    modes.add_argument("--modes", type=_positive_int, default=5, metavar="N", help="wave numbers n = 1..N (default 5)")
+    modes.add_argument(
+        "--modes",
+        type=_mode_count,
+        default=5,
+        metavar="N",
+        help=f"wave numbers n = 1..N (default 5, at most {MAX_MODES})",
+    )
     modes.add_argument("--json", action="store_true", help="print JSON instead of tables")
     modes.add_argument(
         "--damping",
@@ -201,6 +207,18 @@ def _damping_ratio(text: str) -> float | str:
     if not value >= 0:
         raise argparse.ArgumentTypeError(f"expected a damping ratio >= 0 or '{LAMINAR}', got {text!r}")
     return value
+
+
+MAX_MODES = 1000
+"""Most wave numbers `slosh modes` lists: a mode shorter than the tank's height a thousand times over
+says nothing a sloshing study reads, and a typo must not run for hours."""
+
+
+def _mode_count(text: str) -> int:
+    count = _positive_int(text)
+    if count > MAX_MODES:
+        raise argparse.ArgumentTypeError(f"{count} modes: at most {MAX_MODES}")
+    return count
 
 
 def _positive_int(text: str) -> int:

@@ -78,6 +78,9 @@ def run(
     if not resume and claim_output(out_dir, overwrite) and echo:
         echo(f"replacing the earlier run in {out_dir} (--overwrite)")
     scene = build_scene(case, _core.default_params())
+    if "threads" in scene.models and echo:
+        capped = scene.models["threads"]
+        echo(f"warning: solver.threads {capped['setting']}: {capped['why']}; running on {capped['used']}")
     spacing = case.resolution.spacing_m
     tank = _build_tank(_core, case, scene, scene.regions)
     n = tank["kind"].shape[0]

@@ -7,6 +7,7 @@ run.json's `models`.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from typing import Any
 
@@ -259,6 +260,12 @@ def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], d
     ]
     for key in SWITCHES:
         params[key] = models[key]["enabled"]
+    cpus = os.cpu_count() or 1
+    if params["threads"] > cpus:
+        # More threads than logical CPUs only contend, and thousands hang the pool's start.
+        models["threads"] = {"setting": params["threads"], "used": cpus,
+                             "why": f"capped at the machine's {cpus} logical CPUs"}  # fmt: skip
+        params["threads"] = cpus
 
     fluids = case.fluid_table()
     # Every pair, touching or not: phases apart at the start may meet later.

@@ -8,6 +8,7 @@ ends included (`1.2:2.6:15`).
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -18,6 +19,10 @@ import yaml
 from ..errors import CaseError
 
 SPEC_HELP = "expected KEY=SPEC, SPEC a list a,b,c or a range start:stop:count (count >= 2, both ends included)"
+
+MAX_POINTS = 10_000
+"""Most points a sweep may have, over all its axes: a typo such as 1:2:100000000 must not hang the
+validation of a hundred million cases."""
 
 RANGE_DIGITS = 12
 """Significant digits kept of a range's values: 1.2:2.6:15 gives 1.3, not 1.3000000000000003,
@@ -60,6 +65,8 @@ def _range(spec: str, where: str, source: str) -> tuple[float, ...]:
     if not numbers or not isinstance(parts[2], int) or parts[2] < 2:
         raise CaseError(source, [(where, f"{spec!r} is not a range: {SPEC_HELP}")])
     start, stop, count = parts
+    if count > MAX_POINTS:
+        raise CaseError(source, [(where, f"{count} values: a sweep has at most {MAX_POINTS} points")])
     return tuple(float(f"{v:.{RANGE_DIGITS}g}") for v in np.linspace(start, stop, count))
 
 
@@ -70,6 +77,10 @@ def full_grid(axes: Sequence[Axis], source: str) -> list[dict[str, Any]]:
     twice = sorted({k for k in keys if keys.count(k) > 1})
     if twice:
         raise CaseError(source, [(f"--vary {twice[0]}", "the key is varied twice: give all its values in one --vary")])
+    total = math.prod(len(a.values) for a in axes)
+    if total > MAX_POINTS:
+        where = " ".join(f"--vary {a.key}" for a in axes)
+        raise CaseError(source, [(where, f"{total} points over the axes: a sweep has at most {MAX_POINTS}")])
     return [dict(zip(keys, values, strict=True)) for values in itertools.product(*(a.values for a in axes))]
 
 

@@ -1,0 +1,55 @@
+"""A typo must not take down a shared node (issue 19, items 6 and 7): every unbounded input is
+bounded or refused with exit 2 naming it, and a motion table's errors never quote its content."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+from helpers import MINIMAL_CASE, run_slosh
+
+
+def refused(result, *words: str) -> None:
+    assert result.returncode == 2, result.stderr
+    assert "Traceback" not in result.stderr and all(w in result.stderr for w in words), result.stderr
+
+
+def test_a_motion_table_that_is_a_device_is_not_read(write_case, tmp_path):
+    case = write_case(MINIMAL_CASE + "motion:\n  - {dof: table, file: /dev/zero}\n")
+    refused(run_slosh("check", str(case), cwd=tmp_path, timeout=30), "motion.0", "not a regular file")
+
+
+@pytest.mark.parametrize(
+    ("table", "reason"),
+    [("t_s,x_m\n0,hunter2\n1,0\n", "row 2 is not 2 numbers"), ("hunter2,x_m\n0,1\n1,0\n", "its header row must name")],
+    ids=["a cell", "the header"],
+)
+def test_a_motion_tables_error_never_quotes_its_content(write_case, tmp_path, table, reason):
+    (tmp_path / "motion.csv").write_text(table)
+    case = write_case(MINIMAL_CASE + "motion:\n  - {dof: table, file: motion.csv}\n")
+    result = run_slosh("check", str(case), cwd=tmp_path)
+    refused(result, "motion.0", reason)
+    assert "hunter2" not in result.stderr
+
+
+def test_more_threads_than_cpus_are_capped_with_a_warning(write_case, tmp_path):
+    case = write_case(MINIMAL_CASE)
+    result = run_slosh("run", str(case), "--threads", "10000", "--out", "out", cwd=tmp_path, timeout=60)
+    assert result.returncode == 0, result.stderr
+    cpus = os.cpu_count()
+    assert f"warning: solver.threads 10000: capped at the machine's {cpus} logical CPUs" in result.stderr
+    assert json.loads((tmp_path / "out" / "run.json").read_text())["models"]["threads"]["used"] == cpus
+
+
+def test_a_sweep_of_too_many_points_is_refused_at_once(write_case, tmp_path):
+    case = write_case(MINIMAL_CASE)
+    one = run_slosh("sweep", str(case), "--vary", "time.end_s=1:2:100000000", cwd=tmp_path, timeout=30)
+    refused(one, "--vary time.end_s=1:2:100000000", "at most 10000 points")
+    grid = ("--vary", "time.end_s=1:2:200", "--vary", "layers.0.depth_m=0.05:0.1:200")
+    refused(run_slosh("sweep", str(case), *grid, cwd=tmp_path, timeout=30), "40000 points over the axes")
+
+
+def test_too_many_modes_are_refused(write_case, tmp_path):
+    result = run_slosh("modes", str(write_case(MINIMAL_CASE)), "--modes", "100000000", cwd=tmp_path, timeout=30)
+    refused(result, "--modes", "at most 1000")
