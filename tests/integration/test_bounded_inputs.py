@@ -7,7 +7,9 @@ import json
 import os
 
 import pytest
-from helpers import MINIMAL_CASE, run_slosh
+from helpers import CASES, MINIMAL_CASE, run_slosh
+from slosh import load_case
+from slosh.case.size import particle_estimate
 
 
 def refused(result, *words: str) -> None:
@@ -53,3 +55,23 @@ def test_a_sweep_of_too_many_points_is_refused_at_once(write_case, tmp_path):
 def test_too_many_modes_are_refused(write_case, tmp_path):
     result = run_slosh("modes", str(write_case(MINIMAL_CASE)), "--modes", "100000000", cwd=tmp_path, timeout=30)
     refused(result, "--modes", "at most 1000")
+
+
+def test_a_problem_too_large_is_refused_naming_both_numbers(write_case, tmp_path):
+    case = write_case(MINIMAL_CASE)
+    for command in ("check", "run"):
+        result = run_slosh(command, str(case), "--spacing", "1e-5", cwd=tmp_path, timeout=30)
+        refused(result, "resolution.spacing_m", "about 200,320,064 particles, above the limit of 5,000,000")
+    low = run_slosh("run", str(case), "--max-particles", "100", cwd=tmp_path, timeout=30)
+    refused(low, "above the limit of 100 (--max-particles)")
+    assert not (tmp_path / "runs").exists()
+    check = run_slosh("check", str(case), cwd=tmp_path)
+    assert check.returncode == 0 and "estimate: about 584 particles" in check.stderr
+
+
+def test_the_estimate_is_the_particles_the_tank_builds(tmp_path):
+    result = run_slosh("run", str(CASES / "hydrostatic.yaml"), "--end-time", "0.01", "--out", "out", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    built = json.loads((tmp_path / "out" / "run.json").read_text())["particles"]["total"]
+    # Within 1% (exact for a layered tank at the default radii, whose walls are four layers deep).
+    assert particle_estimate(load_case(CASES / "hydrostatic.yaml")) == pytest.approx(built, rel=0.01)

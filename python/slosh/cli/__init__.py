@@ -18,6 +18,7 @@ import yaml
 from .._version import __version__
 from ..analysis.signals import STEADY_TOLERANCE
 from ..case import Case, load_case, parse_case
+from ..case.size import MAX_PARTICLES, size_issues, size_line
 from ..errors import CaseError, ClusterError, OutputError
 from ..theory.damping import LAMINAR
 
@@ -43,6 +44,10 @@ def _parser() -> argparse.ArgumentParser:
         sub.add_argument("--end-time", type=float, metavar="S", help="shortcut for --set time.end_s=S")
         sub.add_argument("--spacing", type=float, metavar="M", help="shortcut for --set resolution.spacing_m=M")
         sub.add_argument("--threads", type=int, metavar="N", help="shortcut for --set solver.threads=N (0: all cores)")
+        sub.add_argument(
+            "--max-particles", type=_positive_int, default=MAX_PARTICLES, metavar="N",
+            help=f"refuse a case estimated above N particles (default {MAX_PARTICLES:,}) or the memory available",
+        )  # fmt: skip
         return sub
 
     run = case_command("run", "run a case")
@@ -284,7 +289,7 @@ def _run(args: argparse.Namespace, case: Case) -> int:
     try:
         result = run(
             case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr), resume=resume, vtk=args.vtk,
-            overwrite=args.overwrite,
+            overwrite=args.overwrite, max_particles=args.max_particles,
         )  # fmt: skip
     except _core.InputError as e:
         print(f"error: {case.source}: {e}", file=sys.stderr)
@@ -379,8 +384,13 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "validate":
             return _validate(args)
         case = _load(args)
+        if args.command in ("check", "run", "sweep"):
+            issues = size_issues(case, args.max_particles)
+            if issues:
+                raise CaseError(case.source, issues)
         if args.command == "check":
             print(yaml.safe_dump(case.resolved(), sort_keys=False), end="")
+            print(size_line(case), file=sys.stderr)
             return EXIT_OK
         if args.command == "modes":
             from .modes_report import print_modes

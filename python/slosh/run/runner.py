@@ -17,6 +17,7 @@ import yaml
 
 from .._version import __version__
 from ..case import Case
+from ..case.size import MAX_PARTICLES, size_issues
 from ..errors import CaseError
 from ..kinds import FLUID, KIND_NAMES
 from ..scene import Scene, build_scene
@@ -61,12 +62,14 @@ def run(
     resume: bool = False,
     vtk: bool = False,
     overwrite: bool = False,
+    max_particles: int = MAX_PARTICLES,
 ) -> RunResult:
     """Run `case` from rest to `case.time.end_s`, writing into `out_dir`; with `resume`,
     continue the run in `out_dir` from its last checkpoint instead. With `vtk`, ParaView
     files of each snapshot go into `out_dir/vtk` too, as they are written. `out_dir` must be
     absent, empty, or hold an earlier run, which is replaced only with `overwrite` (its files
-    only: see `slosh.run.owned`); anything else raises OutputError.
+    only: see `slosh.run.owned`); anything else raises OutputError. A case estimated above
+    `max_particles` or the memory available raises CaseError (`slosh.case.size`).
 
     Raises CaseError for a model the installed core lacks or a run with nothing to resume,
     and `slosh._core.InputError` for input the core refuses; divergence and Ctrl-C end the
@@ -75,6 +78,9 @@ def run(
     from .. import _core
 
     out_dir = Path(out_dir)
+    too_large = size_issues(case, max_particles)
+    if too_large:
+        raise CaseError(case.source, too_large)
     if not resume and claim_output(out_dir, overwrite) and echo:
         echo(f"replacing the earlier run in {out_dir} (--overwrite)")
     scene = build_scene(case, _core.default_params())

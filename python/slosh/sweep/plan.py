@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..case import Case
+from ..case.size import size_issues
 from ..errors import CaseError
 from .grid import Axis, full_grid, overrides
 from .ids import point_id
@@ -27,6 +28,9 @@ def plan_points(record: dict[str, Any], axes: list[Axis]) -> list[Point]:
     for parameters in full_grid(axes, record["case_file"]):
         try:
             case = point_case(record, parameters)
+            too_large = size_issues(case)
+            if too_large:
+                raise CaseError(case.source, too_large)
         except CaseError as e:
             raise _blame_vary(e, parameters) from None
         key = point_id(parameters)
