@@ -194,11 +194,15 @@ def free_port() -> int:
 @pytest.fixture
 def dask_cluster(tmp_path):
     """A Dask scheduler and two single-threaded workers without nannies (a killed worker stays
-    dead) on loopback, as separate processes; yields (address, workers). The scheduler gives up
-    on a task at the first worker lost with it, so a killed point fails instead of being rerun."""
+    dead) on loopback, as separate processes started in a folder of their own, not the sweep's
+    (issue 19: a relative --out lost every point to the workers' working folder); yields
+    (address, workers). The scheduler gives up on a task at the first worker lost with it, so a
+    killed point fails instead of being rerun."""
     address = f"tcp://127.0.0.1:{free_port()}"
     env = os.environ | {"DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "0"}
-    quiet = {"cwd": tmp_path, "env": env, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    quiet = {"cwd": elsewhere, "env": env, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
     processes = [
         subprocess.Popen(
             [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
@@ -264,3 +268,28 @@ def test_killed_worker_loses_no_finished_point_and_the_sweep_resumes(dask_cluste
     assert [row["status"] for row in rows] == ["completed"] * 4
     assert all((p / "point.json").read_bytes() == data for p, data in markers.items())
     assert all(json.loads((p / "run.json").read_text())["status"] == "completed" for p in killed)
+    assert not any((tmp_path / "elsewhere").iterdir())  # nothing landed in the workers' own folder
+
+
+class FarWorkers:
+    """A client whose one worker writes into a folder of its own: it does not share the sweep's."""
+
+    def __init__(self, far: Path):
+        self.far = far
+
+    def scheduler_info(self, n_workers: int) -> dict:
+        return {"workers": {"tcp://far:1": {}}}
+
+    def run(self, function, folder, name, workers):
+        return {workers[0]: function(str(self.far), name)}
+
+
+def test_workers_that_do_not_see_the_sweep_folder_are_named(tmp_path):
+    from slosh.errors import ClusterError
+    from slosh.sweep.cluster import check_shared_folder
+
+    (tmp_path / "far").mkdir()
+    with pytest.raises(ClusterError, match=r"tcp://far:1: wrote the file where this machine does not see it"):
+        check_shared_folder(FarWorkers(tmp_path / "far"), tmp_path)
+    check_shared_folder(FarWorkers(tmp_path), tmp_path)  # the same folder: seen
+    assert not list(tmp_path.glob(".worker-check-*"))

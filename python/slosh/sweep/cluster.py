@@ -74,6 +74,37 @@ def connect(scheduler: str | None, workers: int | None, points: int) -> Iterator
         yield client
 
 
+def _write_probe(folder: str, name: str) -> str:
+    """On a worker: write `name` into `folder`; the worker's address or the reason it cannot."""
+    try:
+        (Path(folder) / name).write_text("slosh sweep: can this worker write here?\n")
+    except OSError as e:
+        return f"cannot write there ({e.strerror or e})"
+    return ""
+
+
+def check_shared_folder(client: Any, out_dir: Path) -> None:
+    """Every worker writes a file into `out_dir` (absolute) and the client reads each back: the
+    points' outputs land where the sweep reads them. Raises ClusterError naming the workers that
+    cannot."""
+    names = {
+        address: f".worker-check-{uuid.uuid4().hex[:12]}" for address in client.scheduler_info(n_workers=-1)["workers"]
+    }
+    failures = {}
+    for address, name in names.items():
+        reason = client.run(_write_probe, str(out_dir), name, workers=[address])[address]
+        probe = out_dir / name
+        if reason or not probe.is_file():
+            failures[address] = reason or "wrote the file where this machine does not see it"
+        probe.unlink(missing_ok=True)
+    if failures:
+        listed = "; ".join(f"{address}: {reason}" for address, reason in failures.items())
+        raise ClusterError(
+            f"the workers must share the sweep folder {out_dir} with this machine, and some do not ({listed}); "
+            "give --out a folder on a file system they all mount at the same path"
+        )
+
+
 def threads_per_point(client: Any) -> int:
     """Solver threads for every point: on each host, its cores shared among the task slots of the
     workers there, and the least of these over the hosts. One number for all points keeps a

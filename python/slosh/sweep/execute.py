@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..analysis.signals import STEADY_TOLERANCE
 from ..case import Case
-from .cluster import connect, run_points, threads_per_point
+from .cluster import check_shared_folder, connect, run_points, threads_per_point
 from .dataset import results_table, write_results
 from .grid import Axis
 from .plan import plan_points
@@ -43,6 +43,8 @@ def run_sweep(
     Raises CaseError for a bad axis or point (before anything runs) and ClusterError when no
     cluster can be had. The solver threads of a point are `base.solver.threads` where set.
     """
+    # Absolute before anything is submitted: a worker writes relative to its own working folder.
+    out_dir = Path(out_dir).resolve()
     record = sweep_record(base, axes)
     points = plan_points(record, axes)
     open_sweep(out_dir, record)
@@ -52,6 +54,8 @@ def run_sweep(
     try:
         if todo:
             with connect(scheduler, workers, len(todo)) as client, SweepProgress(len(points), skipped) as progress:
+                if scheduler is not None:
+                    check_shared_folder(client, out_dir)
                 threads = base.solver.threads if base.solver.threads is not None else threads_per_point(client)
                 settings = PointSettings(threads, steady_tolerance)
                 failures = run_points(client, todo, out_dir, settings, progress, skipped)
