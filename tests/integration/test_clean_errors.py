@@ -70,3 +70,19 @@ def test_a_truncated_point_summary_exits_2_naming_it(write_case, tmp_path):
     no_traceback(
         run_slosh(*args, cwd=tmp_path, timeout=300), f"{summary.relative_to(tmp_path)}: cannot be read", "remove it"
     )
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        ((), ("a plain tcp:// scheduler off this machine", "--insecure")),
+        (("--tls-ca-file", "ca.pem"), ("--tls-ca-file, --tls-cert and --tls-key go together",)),
+    ],
+    ids=["plain tcp off the loopback", "half the TLS files"],
+)
+def test_a_scheduler_anyone_could_reach_is_refused(write_case, tmp_path, extra, words):
+    # Dask pickles its tasks: whoever reaches a plain scheduler runs code as the sweep's user (issue 19, item 11).
+    case = write_case(MINIMAL_CASE)
+    address = "tcp://10.1.2.3:8786" if not extra else "tls://10.1.2.3:8786"
+    result = run_slosh("sweep", str(case), "--vary", "time.end_s=0.2,0.3", "--scheduler", address, *extra, cwd=tmp_path)
+    no_traceback(result, *words)

@@ -110,6 +110,16 @@ def _sweep_command(sweep: argparse.ArgumentParser) -> None:
         help="run on the Dask scheduler at ADDRESS (tcp://host:port), whose workers share DIR's file system; "
         "default: a local cluster",
     )
+    for flag, what in (("--tls-ca-file", "the CA certificate"), ("--tls-cert", "this client's certificate"),
+                       ("--tls-key", "this client's private key")):  # fmt: skip
+        sweep.add_argument(
+            flag, metavar="FILE", help=f"{what} for a tls:// scheduler (with the other two --tls- flags)"
+        )
+    sweep.add_argument(
+        "--insecure",
+        action="store_true",
+        help="accept a plain tcp:// scheduler off this machine: whoever reaches it runs code as you (Dask pickles tasks)",
+    )
     sweep.add_argument(
         "--workers",
         type=_positive_int,
@@ -349,12 +359,14 @@ def _plot_sweep(args: argparse.Namespace) -> int:
 
 def _sweep(args: argparse.Namespace, base: Case) -> int:
     """`slosh sweep`: 0 when every point completed, 3 when one diverged or failed (rerun to resume)."""
+    from ..sweep.cluster import Access
     from ..sweep.execute import run_sweep
     from ..sweep.grid import parse_vary
 
     axes = [parse_vary(text, base.source) for text in args.vary]
     out_dir = args.out if args.out is not None else Path("sweeps") / _slug(base.name)
-    result = run_sweep(base, axes, out_dir, args.scheduler, args.workers, args.steady_tolerance)
+    access = Access(args.tls_ca_file, args.tls_cert, args.tls_key, args.insecure)
+    result = run_sweep(base, axes, out_dir, args.scheduler, args.workers, args.steady_tolerance, access)
     counts = ", ".join(f"{n} {status}" for status, n in sorted(result.statuses.items()))
     print(f"sweep: {counts} ({result.skipped} finished before); results in {result.results}", file=sys.stderr)
     if set(result.statuses) == {"completed"}:

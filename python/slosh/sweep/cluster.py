@@ -12,6 +12,7 @@ import uuid
 from collections import Counter
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -34,10 +35,53 @@ def available_cores() -> int:
 
 SCHEMES = ("tcp", "tls")
 """The scheduler transports slosh connects through (distributed's others need extra packages)."""
+LOOPBACK = ("127.", "localhost", "[::1]", "::1")
+"""Host names and prefixes of this machine's loopback: a plain tcp:// scheduler there is reached from
+this machine only."""
+
+
+@dataclass(frozen=True)
+class Access:
+    """How to reach a scheduler: TLS files for `distributed.security.Security` (all or none), or
+    `insecure` to accept a plain tcp:// scheduler off this machine. Dask pickles its tasks, so
+    anyone who reaches a plain scheduler runs code as the sweep's user."""
+
+    tls_ca_file: str | None = None
+    tls_cert: str | None = None
+    tls_key: str | None = None
+    insecure: bool = False
+
+    def security(self) -> Any:
+        """The `Security` of the TLS files, None without them."""
+        files = (self.tls_ca_file, self.tls_cert, self.tls_key)
+        if not any(files):
+            return None
+        if not all(files):
+            raise ClusterError("--tls-ca-file, --tls-cert and --tls-key go together: give all three")
+        from distributed.security import Security
+
+        return Security(tls_ca_file=self.tls_ca_file, tls_client_cert=self.tls_cert, tls_client_key=self.tls_key,
+                        require_encryption=True)  # fmt: skip
+
+
+LOCAL_ACCESS = Access()
+"""No TLS, and no plain scheduler off this machine."""
+
+
+def refuse_exposed(scheduler: str, access: Access) -> None:
+    """A plain tcp:// scheduler off the loopback is refused unless `access.insecure`."""
+    scheme, _, rest = scheduler.partition("://") if "://" in scheduler else ("tcp", "", scheduler)
+    host = rest.rsplit(":", 1)[0] if rest.count(":") == 1 or rest.startswith("[") else rest
+    if scheme == "tcp" and not host.startswith(LOOPBACK) and not access.insecure:
+        raise ClusterError(
+            f"--scheduler {scheduler}: a plain tcp:// scheduler off this machine runs, unauthenticated, the "
+            "pickled code of anyone who reaches it; give tls:// with --tls-ca-file, --tls-cert and --tls-key, "
+            "or --insecure on a network only you use"
+        )
 
 
 @contextmanager
-def connect(scheduler: str | None, workers: int | None, points: int) -> Iterator[Any]:
+def connect(scheduler: str | None, workers: int | None, points: int, access: Access = LOCAL_ACCESS) -> Iterator[Any]:
     """A Dask client: of a new local cluster of `workers` single-task processes (default: one per
     core, no more than the points), or of the scheduler at `scheduler`, once `workers` (default 1)
     have joined it. Raises ClusterError if there is none to be had."""
@@ -58,8 +102,9 @@ def connect(scheduler: str | None, workers: int | None, points: int) -> Iterator
             f"--scheduler {scheduler}: the {scheme}:// transport is not supported; give "
             + " or ".join(f"{s}://host:port" for s in SCHEMES)
         )
+    refuse_exposed(scheduler, access)
     try:
-        client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        client = Client(scheduler, timeout=CONNECT_TIMEOUT_S, security=access.security())
     except (OSError, TimeoutError, ValueError, TypeError) as e:
         raise ClusterError(f"cannot reach the Dask scheduler at {scheduler} ({e})") from None
     with client:

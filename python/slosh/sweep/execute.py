@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..analysis.signals import STEADY_TOLERANCE
 from ..case import Case
-from .cluster import check_shared_folder, connect, run_points, threads_per_point
+from .cluster import LOCAL_ACCESS, Access, check_shared_folder, connect, run_points, threads_per_point
 from .dataset import results_table, write_results
 from .grid import Axis
 from .plan import plan_points
@@ -35,13 +35,15 @@ def run_sweep(
     scheduler: str | None,
     workers: int | None,
     steady_tolerance: float = STEADY_TOLERANCE,
+    access: Access = LOCAL_ACCESS,
 ) -> SweepResult:
     """Run every point of the grid of `axes` over `base` that is not finished in `out_dir`, on a new
     local cluster or on `scheduler`, then write results.parquet (also when interrupted). Each
     point's probes are analysed with `steady_tolerance` (see `slosh.analysis.analyze_run`).
 
     Raises CaseError for a bad axis or point (before anything runs) and ClusterError when no
-    cluster can be had. The solver threads of a point are `base.solver.threads` where set.
+    cluster can be had, or `scheduler` is a plain tcp:// one off this machine and `access` does
+    not say `insecure` (see `slosh.sweep.cluster.Access`). The solver threads of a point are `base.solver.threads` where set.
     """
     # Absolute before anything is submitted: a worker writes relative to its own working folder.
     out_dir = Path(out_dir).resolve()
@@ -53,7 +55,10 @@ def run_sweep(
     failures: dict[str, str] = {}
     try:
         if todo:
-            with connect(scheduler, workers, len(todo)) as client, SweepProgress(len(points), skipped) as progress:
+            with (
+                connect(scheduler, workers, len(todo), access) as client,
+                SweepProgress(len(points), skipped) as progress,
+            ):
                 if scheduler is not None:
                     check_shared_folder(client, out_dir)
                 threads = base.solver.threads if base.solver.threads is not None else threads_per_point(client)
