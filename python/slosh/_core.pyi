@@ -160,6 +160,11 @@ class Simulation:
         """Put back a checkpoint of the same scene: (N, 2) positions (m) and velocities (m/s),
         (N,) pressures (Pa, the warm start of the next solve), the time (s) and step count.
         The continued run is bitwise identical to an uninterrupted one on the same threads."""
+    def stable_time_step(self) -> float:
+        """The longest step the present state's flow allows, s: the per-unit-time scheme's adaptive
+        rule (Courant 0.15, acceleration number 0.25, viscous number 0.125, the capillary limit)
+        on the flow's own speed and acceleration, whatever rule the simulation steps by. A fixed
+        step above it is unstable or inaccurate."""
     def snapshot(self) -> dict[str, Any]:
         """Copies of every particle array (`position`, `velocity`, `pressure`, `number_density`,
         `density`, `phase`, `particle_id`, `free_surface`, `kind`), with `time_s` and `step_count`:

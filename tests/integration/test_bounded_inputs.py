@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 
+import numpy as np
 import pytest
 from helpers import CASES, MINIMAL_CASE, run_slosh
 from slosh import load_case
@@ -75,3 +76,43 @@ def test_the_estimate_is_the_particles_the_tank_builds(tmp_path):
     built = json.loads((tmp_path / "out" / "run.json").read_text())["particles"]["total"]
     # Within 1% (exact for a layered tank at the default radii, whose walls are four layers deep).
     assert particle_estimate(load_case(CASES / "hydrostatic.yaml")) == pytest.approx(built, rel=0.01)
+
+
+def test_a_fixed_step_beyond_the_flows_limit_and_a_drifting_volume_are_warned_of(write_case, tmp_path):
+    # Issue 19, item 10: the earlier per-step scheme on a fixed step 1.3 times the flow's limit loses
+    # 7% of the water's volume in 2 s, silently before.
+    case = write_case(MINIMAL_CASE)
+    sets = ["physics.stabilisation=per_step", "solver.time_step.rule=fixed", "solver.time_step.dt_s=0.01"]
+    args = [arg for s in sets for arg in ("--set", s)]
+    result = run_slosh("run", str(case), *args, "--end-time", "2.0", "--out", "out", cwd=tmp_path, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert "warning: solver.time_step.dt_s 0.01 s is 1.3 times the longest step the flow allows" in result.stderr
+    assert "warning: the water phase's volume has drifted by +7" in result.stderr
+    record = json.loads((tmp_path / "out" / "run.json").read_text())
+    assert record["drift"]["water"]["volume"] == pytest.approx(0.072, abs=0.01)
+    assert record["fixed_step_check"]["stable_dt_s"] == pytest.approx(0.00798, rel=0.01)
+    # At the defaults: no warning, and the volume within 0.5%.
+    quiet = run_slosh("run", str(case), "--end-time", "1.0", "--out", "quiet", cwd=tmp_path, timeout=120)
+    assert "warning" not in quiet.stderr
+    assert abs(json.loads((tmp_path / "quiet" / "run.json").read_text())["drift"]["water"]["volume"]) < 0.005
+
+
+def test_an_advances_solver_figures_are_its_own(tmp_path):
+    # Issue 19: cg_iterations_max was the maximum since the start, not over the advance's steps.
+    from slosh import _core
+    from slosh.case import parse_case
+    from slosh.run.runner import _build_tank
+    from slosh.scene import build_scene
+
+    # Jacobi: the first solve, from zero pressure, takes many more iterations than the warm-started later ones.
+    case = parse_case(MINIMAL_CASE, "case.yaml", tmp_path, ["solver.ppe_preconditioner=jacobi"])
+    scene = build_scene(case, _core.default_params())
+    tank = _build_tank(_core, case, scene, scene.regions)
+    n = len(tank["kind"])
+    sim = _core.Simulation(
+        tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"], scene.phase_table,
+        case.resolution.spacing_m, scene.params, scene.domain_m,
+    )  # fmt: skip
+    first = sim.advance(steps=3)
+    one = sim.advance(steps=1)
+    assert one["cg_iterations_max"] == one["cg_iterations_mean"] < first["cg_iterations_max"]

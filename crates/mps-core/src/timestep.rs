@@ -59,6 +59,14 @@ pub fn lattice_time(spacing: f64, speed: f64, kinematic_viscosity: f64, accelera
     }
 }
 
+/// The step the per-unit-time scheme's adaptive rule gives the present state
+/// (arguments as in [`TimeStepRule::step`], the speed not floored): the
+/// longest step the flow's own speed, acceleration, viscosity and tension
+/// allow, against which a fixed step is checked.
+pub fn stable_step(spacing: f64, speed: f64, kinematic_viscosity: f64, acceleration: f64, tension_per_density: f64) -> f64 {
+    SCHEME_RULE.step(spacing, speed, kinematic_viscosity, acceleration, tension_per_density)
+}
+
 /// C_a sqrt(l0 / |a|): the step in which |a| moves a particle from rest by C_a^2 l0 / 2.
 fn acceleration_limit(c_a: f64, spacing: f64, acceleration: f64) -> f64 {
     c_a * (spacing / acceleration).sqrt()

@@ -202,6 +202,11 @@ impl Simulation {
         self.call(py, |sim| sim.restore_state(&x, &u, &pressure, time_s, steps))
     }
 
+    /// The longest step the present flow allows, s (see `_core.pyi`).
+    fn stable_time_step(&mut self, py: Python<'_>) -> PyResult<f64> {
+        self.call(py, |sim| sim.stable_time_step())
+    }
+
     /// The liquid's force on each particle of the tank, (N, 2), N/m, tank frame (see `_core.pyi`).
     fn wall_forces<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let forces = self.call(py, |sim| sim.wall_forces())?;

@@ -125,3 +125,46 @@ def health(
     if bands is not None:
         values += [float(c) for c in wrong_side(position, kind, phase, bands)]
     return values
+
+
+DRIFT_WARNING = 0.01
+"""The volume drift of a phase beyond which a run warns at its end: 1%."""
+
+
+class PhaseDrift:
+    """Each phase's number-density and volume drift against its state at the start: the median number
+    density of its fluid particles over the initial median, minus 1, and the volume it stands for
+    (n0 / n - 1); the last value and the largest magnitude seen (since the start, or the resume). The
+    median, not the mean: a free surface that grows (a dam break spreading) lowers the mean number
+    density of a liquid whose volume has not changed, by 4% in the dam break of cases/, where the
+    median's final drift is 0.0% (its largest, -2.0%, the impact's transient compression)."""
+
+    def __init__(self, phases: list[str], kind: np.ndarray, phase: np.ndarray, number_density: np.ndarray):
+        self._phases = phases
+        self._members = [(kind == FLUID) & (phase == k) for k in range(len(phases))]
+        self._rest = [float(np.median(number_density[m])) if np.any(m) else math.nan for m in self._members]
+        self._last = [0.0] * len(phases)
+        self._largest = [0.0] * len(phases)
+
+    def update(self, number_density: np.ndarray) -> None:
+        for k, (members, rest) in enumerate(zip(self._members, self._rest, strict=True)):
+            if np.any(members):
+                self._last[k] = float(np.median(number_density[members]) / rest - 1.0)
+                self._largest[k] = max(self._largest[k], self._last[k], key=abs)
+
+    def summary(self) -> dict[str, dict[str, float]]:
+        """run.json's `drift`: per phase the last `number_density` and `volume` drift, and the volume
+        drift of the largest number-density drift seen, `largest_volume`."""
+        return {
+            name: {"number_density": last, "volume": 1 / (1 + last) - 1, "largest_volume": 1 / (1 + largest) - 1}
+            for name, last, largest in zip(self._phases, self._last, self._largest, strict=True)
+        }
+
+    def warnings(self) -> list[str]:
+        """A line per phase whose volume has drifted beyond DRIFT_WARNING at the end."""
+        return [
+            f"warning: the {name} phase's volume has drifted by {100 * d['volume']:+.1f}% (at most "
+            f"{100 * d['largest_volume']:+.1f}% on the way): the step or the spacing is too coarse for this flow"
+            for name, d in self.summary().items()
+            if abs(d["volume"]) > DRIFT_WARNING
+        ]

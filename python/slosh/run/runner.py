@@ -24,7 +24,16 @@ from ..scene import Scene, build_scene
 from ..scene.motion import TANK_COLUMNS, motion_plan
 from ..theory.pre_run import pre_run_report, pre_run_text
 from .checkpoint import CHECKPOINT_FILE, Checkpoint, read_checkpoint, write_checkpoint
-from .diagnostics import HEALTH_MEANING, HEALTH_UNITS, accumulate_solves, health, health_names, layer_bands, wrong_side
+from .diagnostics import (
+    HEALTH_MEANING,
+    HEALTH_UNITS,
+    PhaseDrift,
+    accumulate_solves,
+    health,
+    health_names,
+    layer_bands,
+    wrong_side,
+)
 from .output import (
     DIAGNOSTICS_STEM,
     FRAME,
@@ -99,6 +108,10 @@ def run(
         motion.apply(sim)
     # The fluid's mean number density at rest: the reference of the volume drift.
     n_rest = float(np.mean(np.asarray(sim.number_density)[tank["kind"] == FLUID]))
+    drift = PhaseDrift(scene.phases, tank["kind"], tank["phase"], np.asarray(sim.number_density))
+    step_check = _fixed_step_check(case, sim)
+    if step_check is not None and echo:
+        echo(step_check["warning"])
     checkpoint = _resume_point(out_dir, tank, spacing) if resume else None
     if checkpoint is None:
         (out_dir / SNAPSHOTS_DIR).mkdir(exist_ok=True)
@@ -158,6 +171,7 @@ def run(
         if diagnostics_due:
             state = (sim.position, sim.kind, sim.phase, sim.number_density)
             health_log.add(sim.time_s, health(*state, n_rest, tank_m, bands, solves))
+            drift.update(np.asarray(sim.number_density))
             solves.clear()
 
     def stop(due: list[bool], info: dict[str, float]) -> None:
@@ -197,8 +211,31 @@ def run(
         health_log.merge()
         record.update(_totals(sim, earlier_wall_s + time.monotonic() - started, frames))
         record["wrong_side"] = _wrong_side(case, scene, sim)
+        record["drift"] = drift.summary()
+        record["fixed_step_check"] = step_check
         write_run_json(out_dir, record)
+        for line in drift.warnings():
+            if echo:
+                echo(line)
     return RunResult(record["status"], out_dir, record)
+
+
+def _fixed_step_check(case: Case, sim: Any) -> dict[str, Any] | None:
+    """A fixed step against the longest the flow allows at the start (`Simulation.stable_time_step`):
+    its figures and a warning where it is longer; None for the adaptive rule or a step within it."""
+    step = case.solver.time_step
+    if step.rule != "fixed" or step.dt_s is None:
+        return None
+    stable = sim.stable_time_step()
+    if step.dt_s <= stable:
+        return None
+    return {
+        "dt_s": step.dt_s,
+        "stable_dt_s": stable,
+        "warning": f"warning: solver.time_step.dt_s {step.dt_s:g} s is {step.dt_s / stable:.1f} times the longest "
+        f"step the flow allows at the start ({stable:.3g} s: Courant 0.15, acceleration number 0.25); expect "
+        "volume drift or divergence",
+    }
 
 
 def _resume_point(out_dir: Path, tank: dict[str, np.ndarray], spacing_m: float) -> Checkpoint:

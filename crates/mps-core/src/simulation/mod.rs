@@ -208,11 +208,7 @@ impl Simulation {
             } else {
                 0.0
             };
-            let particles = &self.particles;
-            let fastest = (0..particles.len())
-                .filter(|&i| particles.kind[i] == ParticleKind::Fluid)
-                .map(|i| particles.velocity[i][0].hypot(particles.velocity[i][1]))
-                .fold(0.0, f64::max);
+            let fastest = self.fastest_fluid_speed();
             let speed = if rule.floors_speed() { fastest.max(self.velocity_floor) } else { fastest };
             if lattice {
                 let (l0, nu, sigma) = (self.refv.spacing, self.kinematic_viscosity_max, self.tension_per_density_max);
@@ -233,6 +229,28 @@ impl Simulation {
         let dt = self.next_time_step()?;
         let count = (remaining / dt).ceil().max(1.0);
         Ok(Some(remaining / count))
+    }
+
+    /// The largest speed of a fluid particle, m/s.
+    fn fastest_fluid_speed(&self) -> f64 {
+        let particles = &self.particles;
+        (0..particles.len())
+            .filter(|&i| particles.kind[i] == ParticleKind::Fluid)
+            .map(|i| particles.velocity[i][0].hypot(particles.velocity[i][1]))
+            .fold(0.0, f64::max)
+    }
+
+    /// The longest step the present state's flow allows
+    /// ([`crate::timestep::stable_step`]), s, whatever the rule in force: a
+    /// fixed step above it is the caller's to warn of.
+    pub fn stable_time_step(&mut self) -> Result<f64, MpsError> {
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| {
+            let acceleration = self.acceleration_for_step().map_err(|reason| self.diverged(reason))?;
+            let fastest = self.fastest_fluid_speed();
+            let (l0, nu, sigma) = (self.refv.spacing, self.kinematic_viscosity_max, self.tension_per_density_max);
+            Ok(crate::timestep::stable_step(l0, fastest, nu, acceleration, sigma))
+        })
     }
 
     /// The error of a divergence found at the present step.
@@ -258,12 +276,13 @@ impl Simulation {
     }
 
     fn advance_in_pool(&mut self, how: Advance) -> Result<AdvanceInfo, MpsError> {
-        let before = self.solve_stats;
         let mut info = AdvanceInfo::default();
         let mut take = |sim: &mut Self, dt: f64| -> Result<StepInfo, MpsError> {
             let s = sim.step(dt)?;
             info.steps += 1;
             info.dt = s.dt;
+            // This advance's own figures: the simulation's totals run from its construction.
+            info.solves.record(s.cg_iterations, s.cg_residual);
             Ok(s)
         };
         match how {
@@ -284,13 +303,6 @@ impl Simulation {
                 }
             }
         }
-        let after = self.solve_stats;
-        info.solves = SolveStats {
-            solves: after.solves - before.solves,
-            iterations: after.iterations - before.iterations,
-            max_iterations: after.max_iterations,
-            max_residual: after.max_residual,
-        };
         Ok(info)
     }
 
