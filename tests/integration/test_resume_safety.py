@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pyarrow.parquet as pq
 import pytest
 from helpers import MINIMAL_CASE, run_slosh
 
@@ -100,3 +101,25 @@ def test_unreadable_checkpoints_both_exit_2_naming_each(finished, tmp_path):
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert "checkpoint.npz: cannot be read" in result.stderr and "checkpoint.prev.npz: cannot be read" in result.stderr
     assert files(finished) == before
+
+
+def test_a_resume_reads_the_motion_table_the_run_started_with_from_any_folder(write_case, tmp_path):
+    # Issue 19, item 7: a resume re-read the CSV relative to the current folder.
+    (tmp_path / "motion.csv").write_text("t_s,x_m\n0,0\n1,0.01\n2,0\n")
+    case = write_case(CASE.replace("end_s: 0.05", "end_s: 0.03") + "motion:\n  - {dof: table, file: motion.csv}\n")
+    first = run_slosh("run", str(case), "--out", str(tmp_path / "out"), cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    record = json.loads((tmp_path / "out" / "run.json").read_text())
+    kept = record["motion_table"]
+    assert kept["rows"] == 3 and kept["copy"] == "motion_table.csv" and len(kept["sha256"]) == 64
+    (tmp_path / "motion.csv").write_text("t_s,x_m\n0,0\n1,0.5\n2,0\n")  # changed after the run started
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    resumed = run_slosh("run", "--resume", str(tmp_path / "out"), "--end-time", "0.05", cwd=elsewhere)
+    assert resumed.returncode == 0, resumed.stderr
+    assert json.loads((tmp_path / "out" / "run.json").read_text())["motion_table"] == kept
+    moved = pq.read_table(tmp_path / "out" / "probes.parquet").column("tank_x_m").to_numpy()
+    assert 0 < moved[-1] < 0.002  # the kept table's 0.01 m per second, not the changed file's 0.5
+    (tmp_path / "out" / "motion_table.csv").write_text("t_s,x_m\n0,0\n1,1\n")
+    changed = run_slosh("run", "--resume", str(tmp_path / "out"), "--end-time", "0.06", cwd=elsewhere)
+    assert changed.returncode == 2 and "changed since the run started" in changed.stderr

@@ -241,11 +241,13 @@ class Table(StrictModel):
     center_m: Point | None = None  # roll axis; required when the table has theta_rad
 
     _columns: dict[str, np.ndarray] = PrivateAttr(default_factory=dict)
+    _path: Path = PrivateAttr(default=Path())
 
     @model_validator(mode="after")
     def _readable(self, info: ValidationInfo) -> Table:
         base = (info.context or {}).get("base_dir", Path.cwd())
-        self._columns = read_motion_table(Path(base) / self.file)
+        self._path = (Path(base) / self.file).absolute()
+        self._columns = read_motion_table(self._path)
         if "theta_rad" in self._columns and self.center_m is None:
             raise ValueError("center_m (the roll axis) is required with a theta_rad column")
         return self
@@ -254,6 +256,11 @@ class Table(StrictModel):
     def columns(self) -> dict[str, np.ndarray]:
         """The table's columns as read: t_s and any of x_m, y_m, theta_rad."""
         return self._columns
+
+    @property
+    def path(self) -> Path:
+        """The file the table was read from, absolute (`file` is relative to the case file's folder)."""
+        return self._path
 
     @property
     def rolls(self) -> bool:

@@ -268,6 +268,7 @@ def _load_resumed(args: argparse.Namespace) -> Case:
     ) if value]  # fmt: skip
     if clashing:
         raise CaseError(str(run_dir), [("--resume", f"continues the run's own case: drop {', '.join(clashing)}")])
+    from ..run.motion_copy import resumed_table
     from ..run.rundir import read_record
 
     try:
@@ -278,6 +279,13 @@ def _load_resumed(args: argparse.Namespace) -> Case:
             str(run_dir), [("--resume", f"not a slosh run directory with a readable run.json ({e})")]
         ) from None
     overrides = [] if args.end_time is None else [f"time.end_s={args.end_time}"]
+    try:
+        table = resumed_table(run_dir, record)
+    except OutputError as e:
+        raise CaseError(str(run_dir), [("--resume", str(e))]) from None
+    if table is not None:
+        # The copy the run kept, wherever the resume is started from.
+        resolved["motion"] = [c | {"file": str(table)} if c.get("dof") == "table" else c for c in resolved["motion"]]
     text = yaml.safe_dump(resolved, sort_keys=False)
     return parse_case(text, case_file, Path(case_file).parent, overrides)
 

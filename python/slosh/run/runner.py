@@ -34,6 +34,7 @@ from .diagnostics import (
     layer_bands,
     wrong_side,
 )
+from .motion_copy import keep_motion_table
 from .output import (
     DIAGNOSTICS_STEM,
     FRAME,
@@ -48,6 +49,7 @@ from .owned import claim_output
 from .paraview import ParticleSeries
 from .probes import SAMPLING_METHOD, ProbeColumn, ProbeSet
 from .progress import Progress
+from .rundir import read_record
 
 RENAMED_PARAMS = {"ppe_rel_tolerance": "ppe_tolerance"}
 """Keys of run.json's `params` from earlier versions, each kept beside the core's present name (the
@@ -119,6 +121,7 @@ def run(
         checkpoint.apply(sim)
         drop_snapshots_from(out_dir, checkpoint.frames)
     record = _initial_record(case, scene, tank) | {"core_version": _core.__version__}
+    record["motion_table"] = keep_motion_table(case, out_dir) if checkpoint is None else _earlier_table(out_dir)
     record["motion"] = None if motion is None else motion.formula
     record["resumed_from_s"] = None if checkpoint is None else checkpoint.time_s
     write_run_json(out_dir, record)
@@ -218,6 +221,11 @@ def run(
             if echo:
                 echo(line)
     return RunResult(record["status"], out_dir, record)
+
+
+def _earlier_table(out_dir: Path) -> dict[str, Any] | None:
+    """The motion table record of the run being resumed (its copy stays)."""
+    return read_record(out_dir).get("motion_table")
 
 
 def _fixed_step_check(case: Case, sim: Any) -> dict[str, Any] | None:
