@@ -123,3 +123,27 @@ def test_a_resume_reads_the_motion_table_the_run_started_with_from_any_folder(wr
     (tmp_path / "out" / "motion_table.csv").write_text("t_s,x_m\n0,0\n1,1\n")
     changed = run_slosh("run", "--resume", str(tmp_path / "out"), "--end-time", "0.06", cwd=elsewhere)
     assert changed.returncode == 2 and "changed since the run started" in changed.stderr
+
+
+DIVERGING = """\
+name: diverging
+tank: {length_m: 0.2, height_m: 0.2}
+blocks:
+  - {fluid: water, x_m: [0.0, 0.1], y_m: [0.0, 0.15]}
+resolution: {spacing_m: 0.01}
+time: {end_s: 1.0, snapshot_interval_s: 0.5}
+solver: {time_step: {rule: fixed, dt_s: 0.5}}
+"""
+
+
+def test_resuming_a_diverged_run_adds_no_snapshot_of_a_time_already_kept(write_case, tmp_path):
+    # Issue 19: each resume of a diverged run wrote its last good state again, another snapshot.
+    case = write_case(DIVERGING)
+    out = tmp_path / "out"
+    assert run_slosh("run", str(case), "--out", str(out), cwd=tmp_path).returncode == 3
+    kept = sorted(p.name for p in (out / "snapshots").iterdir())
+    for _ in range(2):
+        assert run_slosh("run", "--resume", str(out), cwd=tmp_path).returncode == 3
+    assert sorted(p.name for p in (out / "snapshots").iterdir()) == kept
+    times = [pq.read_table(out / "snapshots" / name).column("t_s")[0].as_py() for name in kept]
+    assert len(set(times)) == len(times)

@@ -149,8 +149,12 @@ def run(
     earlier_wall_s = 0.0 if checkpoint is None else checkpoint.wall_s
     frames = 0 if checkpoint is None else checkpoint.frames
 
+    # The time of the last snapshot on disk: a resumed run's is its checkpoint's.
+    last_snapshot_s = None if checkpoint is None else checkpoint.time_s
+
     def snapshot() -> None:
-        nonlocal frames
+        nonlocal frames, last_snapshot_s
+        last_snapshot_s = sim.time_s
         path = write_snapshot(out_dir, frames, sim.time_s, _copy_fields(sim))
         if series is not None:
             series.add(path)
@@ -206,7 +210,8 @@ def run(
             "reason": e.reason, "step": e.step, "time_s": e.time_s, "particle_id": e.particle_id,
             "message": str(e), "last_good_frame": frames,
         }  # fmt: skip
-        snapshot()  # the particle arrays hold the last good state
+        if sim.time_s != last_snapshot_s:  # the last good state, unless a snapshot already holds it
+            snapshot()
     except KeyboardInterrupt:
         record["status"] = "interrupted"
     finally:
