@@ -4,6 +4,8 @@ with --overwrite, and replacing a run, its plots or its VTK files removes slosh'
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from helpers import MINIMAL_CASE, run_slosh
 
 
@@ -53,7 +55,10 @@ def test_plot_and_vtk_keep_a_users_files_in_their_folders(write_case, tmp_path):
 def test_an_out_that_is_a_file_or_under_one_is_refused(write_case, tmp_path):
     case = write_case(MINIMAL_CASE)
     (tmp_path / "f").write_text("x")
-    for out, reason in ((tmp_path / "f", "is a file, not a folder"), (tmp_path / "f" / "d", "cannot be made")):
+    # /proc takes no new folder, even from root.
+    cases = ((tmp_path / "f", "is a file, not a folder"), (tmp_path / "f" / "d", "cannot be made"),
+             (Path("/proc/slosh-out"), "cannot be made"))  # fmt: skip
+    for out, reason in cases:
         result = run_slosh("run", str(case), "--end-time", "0.05", "--out", str(out), cwd=tmp_path)
         assert result.returncode == 2 and reason in result.stderr and "Traceback" not in result.stderr
     assert (tmp_path / "f").read_text() == "x"
