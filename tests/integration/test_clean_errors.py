@@ -86,3 +86,19 @@ def test_a_scheduler_anyone_could_reach_is_refused(write_case, tmp_path, extra, 
     address = "tcp://10.1.2.3:8786" if not extra else "tls://10.1.2.3:8786"
     result = run_slosh("sweep", str(case), "--vary", "time.end_s=0.2,0.3", "--scheduler", address, *extra, cwd=tmp_path)
     no_traceback(result, *words)
+
+
+def test_a_reader_that_stops_early_gets_no_broken_pipe_traceback(tmp_path):
+    # Issue 20: `slosh modes ... | head` ended in a BrokenPipeError traceback.
+    import subprocess
+    import sys
+
+    from helpers import CASES
+
+    command = [sys.executable, "-m", "slosh", "modes", str(CASES / "three_layer_roll.yaml"), "--modes", "500"]
+    with subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE) as process:
+        assert process.stdout is not None and process.stderr is not None
+        process.stdout.readline()
+        process.stdout.close()
+        stderr = process.stderr.read().decode()
+        assert process.wait(timeout=60) == 0 and "Traceback" not in stderr, stderr

@@ -55,3 +55,15 @@ def test_every_cited_theory_section_is_a_heading():
     }
     assert headings >= {"1", "2", "3", "1.2", "2.7", "3.4"}, sorted(headings)
     assert not missing, sorted(missing)
+
+
+def test_the_licence_and_the_citation_ship_and_cite_the_seed_paper():
+    # Issue 20: a LICENSE for the MIT the metadata names, and a CITATION.cff that cites the method's paper.
+    import yaml
+
+    assert "MIT License" in (ROOT / "LICENSE").read_text(encoding="utf-8")
+    citation = yaml.safe_load((ROOT / "CITATION.cff").read_text(encoding="utf-8"))
+    assert citation["license"] == "MIT" and citation["cff-version"] == "1.2.0"
+    paper = citation["references"][0]
+    assert paper["title"] == "Numerical simulations of multi-layer-liquid sloshing by multiphase MPS method"
+    assert [a["family-names"] for a in paper["authors"]] == ["Wen", "Zhao", "Wan"] and paper["year"] == 2021
