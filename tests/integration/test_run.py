@@ -17,6 +17,7 @@ RUN_KEYS = {
     "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame",
     "pressure", "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
     "phase_seconds", "neighbour_rebuilds", "reference", "snapshots", "wrong_side", "motion", "resumed_from_s", "pre_run",
+    "drift", "fixed_step_check", "motion_table",
 }  # fmt: skip
 TANK_UNITS = {"tank_x_m": "m", "tank_y_m": "m", "tank_theta_rad": "rad"}
 SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind", "free_surface"]
@@ -28,7 +29,7 @@ def test_run_writes_the_output_layout(write_case, tmp_path):
     assert result.returncode == 0, result.stderr
     out = tmp_path / "out"
     assert sorted(p.name for p in out.iterdir()) == [
-        "checkpoint.npz", "diagnostics.parquet", "probes.parquet", "run.json", "snapshots",
+        "checkpoint.npz", "checkpoint.prev.npz", "diagnostics.parquet", "probes.parquet", "run.json", "snapshots",
     ]  # fmt: skip
     assert sorted(p.name for p in (out / "snapshots").iterdir()) == [f"{k:06d}.parquet" for k in range(4)]
 

@@ -73,7 +73,7 @@ def reached(path, key: str, prop: dict[str, Any]) -> set[str]:
             continue
         params, models = core_params(case, _core.default_params())
         changed |= {k for k in params if params[k] != base_params[k]}
-        changed |= {f"models.{k}" for k in models if models[k].get("enabled") != base_models[k].get("enabled")}
+        changed |= {f"models.{k}" for k in models if models[k].get("enabled") != base_models.get(k, {}).get("enabled")}
     return changed
 
 

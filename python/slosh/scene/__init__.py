@@ -261,7 +261,7 @@ def core_params(case: Case, defaults: dict[str, Any]) -> tuple[dict[str, Any], d
     for key in SWITCHES:
         params[key] = models[key]["enabled"]
     cpus = os.cpu_count() or 1
-    if params["threads"] > cpus:
+    if params.get("threads", 0) > cpus:
         # More threads than logical CPUs only contend, and thousands hang the pool's start.
         models["threads"] = {"setting": params["threads"], "used": cpus,
                              "why": f"capped at the machine's {cpus} logical CPUs"}  # fmt: skip
