@@ -15,11 +15,10 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
 from run_tank import CASE
 from slosh import _core, load_case
 from slosh.run.probes import ProbeSet
-from slosh.run.runner import _build_tank
+from slosh.run.runner import simulation_of
 from slosh.scene import build_scene
 
 PROBES = """\
@@ -46,12 +45,8 @@ def main() -> None:
         path.write_text(CASE % {"end": 1.0} + PROBES)
         case = load_case(path, [f"solver.threads={args.threads}"])
     scene = build_scene(case, _core.default_params())
-    tank = _build_tank(_core, case, scene, scene.regions)
+    sim, tank = simulation_of(case, scene)
     n = tank["kind"].shape[0]
-    sim = _core.Simulation(
-        tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"],
-        scene.phase_table, case.resolution.spacing_m, scene.params, scene.domain_m,
-    )  # fmt: skip
     probes = ProbeSet(
         case.probes, case.resolution.spacing_m, tank["position"], tank["kind"], tank["phase"], scene.phases, case,
         sim.wall_faces(),

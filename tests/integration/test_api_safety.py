@@ -13,20 +13,12 @@ import slosh
 from helpers import MINIMAL_CASE
 from slosh import _core
 from slosh.case import parse_case
-from slosh.run.runner import _build_tank
-from slosh.scene import build_scene
+from slosh.run.runner import simulation_of
 
 
 @pytest.fixture
 def sim(tmp_path):
-    case = parse_case(MINIMAL_CASE, "case.yaml", tmp_path)
-    scene = build_scene(case, _core.default_params())
-    tank = _build_tank(_core, case, scene, scene.regions)
-    n = len(tank["kind"])
-    return _core.Simulation(
-        tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"], scene.phase_table,
-        case.resolution.spacing_m, scene.params, scene.domain_m,
-    )  # fmt: skip
+    return simulation_of(parse_case(MINIMAL_CASE, "case.yaml", tmp_path))[0]
 
 
 def test_every_core_error_is_a_slosh_error_and_exported():

@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 import os
 
-import numpy as np
 import pytest
 from helpers import CASES, MINIMAL_CASE, run_slosh
 from slosh import load_case
@@ -99,20 +98,12 @@ def test_a_fixed_step_beyond_the_flows_limit_and_a_drifting_volume_are_warned_of
 
 def test_an_advances_solver_figures_are_its_own(tmp_path):
     # Issue 19: cg_iterations_max was the maximum since the start, not over the advance's steps.
-    from slosh import _core
     from slosh.case import parse_case
-    from slosh.run.runner import _build_tank
-    from slosh.scene import build_scene
+    from slosh.run.runner import simulation_of
 
     # Jacobi: the first solve, from zero pressure, takes many more iterations than the warm-started later ones.
     case = parse_case(MINIMAL_CASE, "case.yaml", tmp_path, ["solver.ppe_preconditioner=jacobi"])
-    scene = build_scene(case, _core.default_params())
-    tank = _build_tank(_core, case, scene, scene.regions)
-    n = len(tank["kind"])
-    sim = _core.Simulation(
-        tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"], scene.phase_table,
-        case.resolution.spacing_m, scene.params, scene.domain_m,
-    )  # fmt: skip
+    sim, _ = simulation_of(case)
     first = sim.advance(steps=3)
     one = sim.advance(steps=1)
     assert one["cg_iterations_max"] == one["cg_iterations_mean"] < first["cg_iterations_max"]

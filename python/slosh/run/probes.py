@@ -263,10 +263,12 @@ class ProbeSet:
             p.name: [] for p in self._probes if isinstance(p, PressureProbe) and p.statistic != "sample"
         }
         loads = [p for p in self._probes if isinstance(p, LoadProbe)]
-        if loads and case is None:
-            raise UsageError("load probes need the case: its tank's parts and its motion's centre")
-        parts = wall_parts(position, kind, case) if loads and case is not None else None
-        self._loads = {p.name: LoadReader(p, case, parts) for p in loads if case is not None and parts is not None}
+        self._loads: dict[str, LoadReader] = {}
+        if loads:
+            if case is None:
+                raise UsageError("load probes need the case: its tank's parts and its motion's centre")
+            parts = wall_parts(position, kind, case)
+            self._loads = {p.name: LoadReader(p, case, parts) for p in loads}
         self._spacing = spacing_m
         phases = phases or []
         self._pairs: list[tuple[int, int] | None] = []

@@ -99,12 +99,7 @@ def run(
         capped = scene.models["threads"]
         echo(f"warning: solver.threads {capped['setting']}: {capped['why']}; running on {capped['used']}")
     spacing = case.resolution.spacing_m
-    tank = _build_tank(_core, case, scene, scene.regions)
-    n = tank["kind"].shape[0]
-    sim = _core.Simulation(
-        tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"],
-        scene.phase_table, spacing, scene.params, scene.domain_m,
-    )  # fmt: skip
+    sim, tank = simulation_of(case, scene)
     motion = motion_plan(case)
     if motion is not None:
         motion.apply(sim)
@@ -258,6 +253,22 @@ def _resume_point(out_dir: Path, tank: dict[str, np.ndarray], spacing_m: float) 
             str(out_dir), [("--resume", f"no {CHECKPOINT_FILE} here: the run wrote no snapshot to resume from")]
         )
     return checkpoint
+
+
+def simulation_of(case: Case, scene: Scene | None = None) -> tuple[Any, dict[str, np.ndarray]]:
+    """A core simulation of `case` at rest, its tank's particles built, and those particles
+    (`position`, `kind`, `phase`); `scene` is `build_scene`'s for the case (built here if not
+    given). The motion is not set: `slosh.scene.motion.motion_plan(case).apply(sim)` does it."""
+    from .. import _core
+
+    scene = build_scene(case, _core.default_params()) if scene is None else scene
+    tank = _build_tank(_core, case, scene, scene.regions)
+    n = tank["kind"].shape[0]
+    sim = _core.Simulation(
+        tank["position"], np.zeros((n, 2)), tank["kind"], tank["phase"],
+        scene.phase_table, case.resolution.spacing_m, scene.params, scene.domain_m,
+    )  # fmt: skip
+    return sim, tank
 
 
 def _build_tank(core: Any, case: Case, scene: Scene, regions: list[Any]) -> dict[str, np.ndarray]:
