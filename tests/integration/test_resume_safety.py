@@ -46,6 +46,32 @@ def test_the_run_keeps_its_last_two_checkpoints(finished):
         assert float(before["time_s"]) < float(last["time_s"])
 
 
+def test_a_checkpoint_is_never_absent_while_the_next_is_written(tmp_path, monkeypatch):
+    """A run killed at any instant of writing a checkpoint leaves one (CI once killed a run in the
+    moment the last was renamed aside)."""
+    from slosh.run import checkpoint
+
+    class State:
+        position = velocity = np.zeros((3, 2))
+        pressure = np.zeros(3)
+        time_s, step_count = 0.1, 7
+
+    seen = []
+    real = checkpoint.sync_replace
+
+    def observed(partial, path):
+        seen.append((path.exists(), (tmp_path / checkpoint.PREVIOUS_FILE).exists()))
+        real(partial, path)
+
+    monkeypatch.setattr(checkpoint, "sync_replace", observed)
+    for frames in (1, 2, 3):
+        checkpoint.write_checkpoint(tmp_path, State, frames, 1.0)
+    assert seen == [(False, False), (True, True), (True, True)]
+    with np.load(tmp_path / checkpoint.PREVIOUS_FILE) as before, np.load(tmp_path / "checkpoint.npz") as last:
+        assert int(before["frames"]) == 2 and int(last["frames"]) == 3
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["checkpoint.npz", "checkpoint.prev.npz"]
+
+
 def moved_wall(position):
     moved = position.copy()
     moved[-1] = [1e6, 1e6]  # the last particle is a wall's

@@ -15,6 +15,7 @@ the snapshots on disk before a resume touches any file.
 from __future__ import annotations
 
 import os
+import shutil
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -59,8 +60,21 @@ def write_checkpoint(out_dir: Path, sim: Any, frames: int, wall_s: float) -> Non
             time_s=sim.time_s, steps=sim.step_count, frames=frames, wall_s=wall_s,
         )  # fmt: skip
     if path.exists():
-        os.replace(path, out_dir / PREVIOUS_FILE)
+        _keep_previous(path, out_dir / PREVIOUS_FILE)
     sync_replace(partial, path)
+
+
+def _keep_previous(path: Path, previous: Path) -> None:
+    """Make `previous` a second name of the checkpoint in `path` (a copy where the file system
+    has no hard links) without `path` ever being absent: a run killed at any instant leaves a
+    `checkpoint.npz`."""
+    linked = previous.with_name(previous.name + ".partial")
+    linked.unlink(missing_ok=True)
+    try:
+        os.link(path, linked)
+    except OSError:
+        shutil.copyfile(path, linked)
+    os.replace(linked, previous)
 
 
 def read_checkpoint(out_dir: Path, position: np.ndarray, kind: np.ndarray, spacing_m: float) -> Checkpoint | None:
