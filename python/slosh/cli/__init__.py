@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 
-from .._version import __version__
+from .._version import DISTRIBUTION, __version__
 from ..analysis.signals import STEADY_TOLERANCE
 from ..case import Case, load_case, parse_case
 from ..case.size import MAX_PARTICLES, size_issues, size_line
@@ -299,7 +299,9 @@ def _run(args: argparse.Namespace, case: Case) -> int:
     try:
         from .. import _core
     except ImportError as e:
-        print(f"error: the compiled solver slosh._core cannot be loaded ({e}); reinstall slosh", file=sys.stderr)
+        print(
+            f"error: the compiled solver slosh._core cannot be loaded ({e}); reinstall {DISTRIBUTION}", file=sys.stderr
+        )
         return EXIT_BROKEN
     from ..run.runner import run
 
