@@ -1,9 +1,11 @@
 """What pip installs (issue 20): the distribution `slosh-mps` (`slosh` on the package index is another
-project) with the `slosh` module and command, and the version read from that distribution's metadata."""
+project) with the `slosh` module and command, Dask only in the `sweep` extra, which the `test` extra
+takes in, and the version read from that distribution's metadata."""
 
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 import tomllib
@@ -15,9 +17,20 @@ ROOT = Path(__file__).resolve().parents[2]
 PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
 
 
+def requirement_names(requirements: list[str]) -> list[str]:
+    return [re.match(r"[A-Za-z0-9._-]+(\[[^]]*\])?", r).group(0) for r in requirements]
+
+
 def test_the_distribution_is_slosh_mps_with_the_slosh_command():
     assert PROJECT["name"] == DISTRIBUTION == "slosh-mps"
     assert PROJECT["scripts"] == {"slosh": "slosh.cli:main"}
+
+
+def test_dask_is_the_sweep_extra_which_the_test_extra_takes_in():
+    extras = PROJECT["optional-dependencies"]
+    assert not any(name.startswith("dask") for name in requirement_names(PROJECT["dependencies"]))
+    assert requirement_names(extras["sweep"]) == ["dask[distributed]"]
+    assert f"{DISTRIBUTION}[sweep]" in requirement_names(extras["test"])
 
 
 def test_the_readmes_test_line_is_unchanged():

@@ -1,11 +1,13 @@
 """Running a sweep's points on `dask.distributed`: a local cluster, or an existing scheduler.
 
 Each point is one task; the scheduler places them, and reschedules the points of a worker
-that dies (up to its `allowed-failures`). Dask is imported here only, when a sweep runs.
+that dies (up to its `allowed-failures`). Dask is imported here only, when a sweep runs; it is the
+`sweep` extra, and `require_distributed` says how to install it where it is missing.
 """
 
 from __future__ import annotations
 
+import importlib
 import logging
 import os
 import uuid
@@ -16,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from .._version import DISTRIBUTION
 from ..errors import ClusterError
 from .plan import Point
 from .point import PointSettings, run_point
@@ -38,6 +41,20 @@ SCHEMES = ("tcp", "tls")
 LOOPBACK = ("127.", "localhost", "[::1]", "::1")
 """Host names and prefixes of this machine's loopback: a plain tcp:// scheduler there is reached from
 this machine only."""
+
+
+INSTALL_SWEEP = f'pip install "{DISTRIBUTION}[sweep]"'
+"""The command that installs Dask: the `sweep` extra, not a dependency, since only a sweep needs it."""
+
+
+def require_distributed() -> None:
+    """Raises ClusterError, with the command that installs it, where `dask.distributed` cannot be imported."""
+    try:
+        importlib.import_module("distributed")
+    except ImportError as e:
+        raise ClusterError(
+            f"slosh sweep needs dask.distributed, which cannot be imported ({e}); install it with {INSTALL_SWEEP}"
+        ) from None
 
 
 @dataclass(frozen=True)

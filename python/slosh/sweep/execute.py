@@ -8,7 +8,15 @@ from pathlib import Path
 
 from ..analysis.signals import STEADY_TOLERANCE
 from ..case import Case
-from .cluster import LOCAL_ACCESS, Access, check_shared_folder, connect, run_points, threads_per_point
+from .cluster import (
+    LOCAL_ACCESS,
+    Access,
+    check_shared_folder,
+    connect,
+    require_distributed,
+    run_points,
+    threads_per_point,
+)
 from .dataset import results_table, write_results
 from .grid import Axis
 from .plan import plan_points
@@ -42,9 +50,10 @@ def run_sweep(
     point's probes are analysed with `steady_tolerance` (see `slosh.analysis.analyze_run`).
 
     Raises CaseError for a bad axis or point (before anything runs) and ClusterError when no
-    cluster can be had, or `scheduler` is a plain tcp:// one off this machine and `access` does
-    not say `insecure` (see `slosh.sweep.cluster.Access`). The solver threads of a point are `base.solver.threads` where set.
+    cluster can be had (Dask not installed among them), or `scheduler` is a plain tcp:// one off
+    this machine and `access` does not say `insecure` (see `slosh.sweep.cluster.Access`). The solver threads of a point are `base.solver.threads` where set.
     """
+    require_distributed()  # before the sweep directory is made
     # Absolute before anything is submitted: a worker writes relative to its own working folder.
     out_dir = Path(out_dir).resolve()
     record = sweep_record(base, axes)
