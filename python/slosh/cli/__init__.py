@@ -11,7 +11,6 @@ import math
 import os
 import re
 import sys
-from importlib import resources
 from pathlib import Path
 
 import yaml
@@ -19,6 +18,7 @@ import yaml
 from .._version import DISTRIBUTION, __version__
 from ..analysis.signals import STEADY_TOLERANCE
 from ..case import Case, load_case, parse_case
+from ..case.builtin import DEFAULT, builtin_named, builtin_path
 from ..case.size import MAX_PARTICLES, size_issues, size_line
 from ..errors import CaseError, ClusterError, OutputError
 from ..theory.damping import LAMINAR
@@ -33,7 +33,13 @@ def _parser() -> argparse.ArgumentParser:
 
     def case_command(name: str, help: str) -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help, description=help)
-        sub.add_argument("case", nargs="?", type=Path, help="case file (YAML); default: the built-in example")
+        sub.add_argument(
+            "case",
+            nargs="?",
+            type=Path,
+            help="case file (YAML), or the name of a built-in case where no such file exists "
+            "(slosh/cases/); default: the built-in example",
+        )
         sub.add_argument(
             "--set",
             dest="overrides",
@@ -254,10 +260,11 @@ def _load(args: argparse.Namespace) -> Case:
     ):
         if value is not None:
             overrides.append(f"{key}={value}")
-    if args.case is not None:
+    name = DEFAULT if args.case is None else builtin_named(args.case)
+    if name is None:
         return load_case(args.case, overrides)
-    with resources.as_file(resources.files("slosh") / "cases" / "default.yaml") as default:
-        return load_case(default, overrides)
+    with builtin_path(name) as path:
+        return load_case(path, overrides)
 
 
 def _load_resumed(args: argparse.Namespace) -> Case:
