@@ -1,5 +1,6 @@
-"""The built-in cases (issue 20): the installed package carries every file of cases/ and the default,
-and the case commands take a built-in name where no such file exists."""
+"""The built-in cases (issue 20): the installed package carries every file of cases/ and the default;
+`slosh cases` lists them, `slosh cases copy NAME [DIR]` writes one out to edit, and the case commands
+take a built-in name where no such file exists."""
 
 from __future__ import annotations
 
@@ -18,6 +19,15 @@ def test_the_installed_package_carries_every_case_of_cases_unchanged():
     for case in CASE_FILES:
         with builtin_path(case.stem) as shipped:
             assert shipped.read_bytes() == case.read_bytes(), f"copy cases/{case.name} into python/slosh/cases/"
+
+
+def test_cases_lists_each_built_in_case_with_its_title(tmp_path):
+    result = run_slosh("cases", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    listed = dict(line.split(None, 1) for line in result.stdout.splitlines())
+    titles = {c.stem: yaml.safe_load(c.read_text(encoding="utf-8"))["name"] for c in CASE_FILES}
+    assert listed.pop(DEFAULT) == "default three-layer roll (coarse)"
+    assert listed == titles
 
 
 @pytest.mark.parametrize("command", [["check"], ["modes", "--json"]])
@@ -59,3 +69,44 @@ def test_an_unknown_case_exits_2_naming_it_and_listing_the_built_in_cases(tmp_pa
     assert result.stderr.startswith("error: dam_brake: CASE: no such file, and no built-in case of that name")
     assert all(name in result.stderr for name in builtin_names()), result.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_copy_writes_the_case_out_to_edit(tmp_path):
+    result = run_slosh("cases", "copy", "dam_break", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "dam_break.yaml").read_bytes() == (CASES / "dam_break.yaml").read_bytes()
+    result = run_slosh("cases", "copy", DEFAULT, "my/cases", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "wrote my/cases/default.yaml" in result.stderr
+    copied = tmp_path / "my" / "cases" / "default.yaml"
+    assert yaml.safe_load(copied.read_text(encoding="utf-8"))["name"] == "default three-layer roll (coarse)"
+    # The copy is a case file like any other.
+    assert run_slosh("check", "my/cases/default.yaml", cwd=tmp_path).returncode == 0
+
+
+def test_copy_refuses_to_overwrite_without_overwrite(tmp_path):
+    edited = tmp_path / "hydrostatic.yaml"
+    edited.write_text("# my edits\n")
+    result = run_slosh("cases", "copy", "hydrostatic", cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr == "error: hydrostatic.yaml exists; give --overwrite to replace it\n"
+    assert edited.read_text() == "# my edits\n"
+    result = run_slosh("cases", "copy", "hydrostatic", ".", "--overwrite", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert edited.read_bytes() == (CASES / "hydrostatic.yaml").read_bytes()
+
+
+def test_copy_of_an_unknown_name_exits_2_listing_the_built_in_cases(tmp_path):
+    result = run_slosh("cases", "copy", "dam_brake", "out", cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.startswith("error: dam_brake: NAME: no built-in case of that name; the built-in cases are")
+    assert all(name in result.stderr for name in builtin_names()), result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_copy_into_a_file_exits_2(tmp_path):
+    (tmp_path / "notes").write_text("mine\n")
+    result = run_slosh("cases", "copy", "dam_break", "notes", cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr == "error: notes is not a folder\n"
+    assert (tmp_path / "notes").read_text() == "mine\n"

@@ -1,4 +1,4 @@
-"""The built-in cases: the case files the package carries, named by their stem.
+"""The built-in cases: the case files the package carries, named by their stem (`slosh cases`).
 
 The package's `cases/` folder holds `default.yaml`, the example `slosh run` runs without a case,
 and a copy of every file in the repository's `cases/`, so that an installation without the source
@@ -14,7 +14,9 @@ from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
 
-from ..errors import CaseError
+import yaml
+
+from ..errors import CaseError, OutputError
 
 DEFAULT = "default"
 """The built-in case `slosh run` runs without a case."""
@@ -31,7 +33,7 @@ def builtin_names() -> list[str]:
 
 
 def _listing() -> str:
-    return f"the built-in cases are {', '.join(builtin_names())} (in slosh/cases/)"
+    return f"the built-in cases are {', '.join(builtin_names())} (`slosh cases` describes them)"
 
 
 def _builtin(name: str) -> Traversable:
@@ -39,6 +41,11 @@ def _builtin(name: str) -> Traversable:
     if name not in builtin_names():
         raise CaseError(name, [("NAME", f"no built-in case of that name; {_listing()}")])
     return _folder() / f"{name}{SUFFIX}"
+
+
+def builtin_title(name: str) -> str:
+    """The built-in case's one-line description: its `name` field."""
+    return str(yaml.safe_load(_builtin(name).read_text(encoding="utf-8")).get("name", ""))
 
 
 @contextmanager
@@ -61,3 +68,21 @@ def builtin_named(argument: Path) -> str | None:
     if argument.exists():
         return None  # a folder or a device: reading it says what it is
     raise CaseError(str(argument), [("CASE", f"no such file, and no built-in case of that name; {_listing()}")])
+
+
+def copy_builtin(name: str, folder: Path, overwrite: bool = False) -> Path:
+    """Write the built-in case `name` into `folder` (made if absent) as NAME.yaml, to edit; returns its
+    path. OutputError where `folder` is not one, the file exists and `overwrite` is not set, or it
+    cannot be written."""
+    text = _builtin(name).read_bytes()
+    target = folder / f"{name}{SUFFIX}"
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(f"{folder} is not a folder")
+    if (target.exists() or target.is_symlink()) and not overwrite:
+        raise OutputError(f"{target} exists; give --overwrite to replace it")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(text)
+    except OSError as e:
+        raise OutputError(f"cannot write {target} ({e.strerror or e})") from None
+    return target

@@ -18,7 +18,7 @@ import yaml
 from .._version import DISTRIBUTION, __version__
 from ..analysis.signals import STEADY_TOLERANCE
 from ..case import Case, load_case, parse_case
-from ..case.builtin import DEFAULT, builtin_named, builtin_path
+from ..case.builtin import DEFAULT, builtin_named, builtin_names, builtin_path, builtin_title, copy_builtin
 from ..case.size import MAX_PARTICLES, size_issues, size_line
 from ..errors import CaseError, ClusterError, OutputError
 from ..theory.damping import LAMINAR
@@ -37,8 +37,8 @@ def _parser() -> argparse.ArgumentParser:
             "case",
             nargs="?",
             type=Path,
-            help="case file (YAML), or the name of a built-in case where no such file exists "
-            "(slosh/cases/); default: the built-in example",
+            help="case file (YAML), or the name of a built-in case where no such file exists (`slosh cases` "
+            "lists them); default: the built-in example",
         )
         sub.add_argument(
             "--set",
@@ -98,7 +98,21 @@ def _parser() -> argparse.ArgumentParser:
     _sweep_command(case_command("sweep", "run a case over a grid of values (RAOs) on a Dask cluster"))
     _output_commands(commands)
     _validate_command(commands)
+    _cases_command(commands)
     return parser
+
+
+def _cases_command(commands: argparse._SubParsersAction) -> None:
+    """`slosh cases` lists the built-in cases; `slosh cases copy NAME [DIR]` writes one out to edit."""
+    help = "list the built-in cases (run one by name: slosh run NAME), or copy one out to edit"
+    sub = commands.add_parser("cases", help=help, description=help)
+    actions = sub.add_subparsers(dest="cases_action", title="commands")
+    help = "write the built-in case NAME into DIR as NAME.yaml, to edit"
+    copy = actions.add_parser("copy", help=help, description=help)
+    copy.add_argument("name", metavar="NAME", help="a built-in case, as `slosh cases` lists them")
+    copy.add_argument("dir", nargs="?", type=Path, default=Path("."), metavar="DIR",
+                      help="the folder to write into (default: the current folder; made if absent)")  # fmt: skip
+    copy.add_argument("--overwrite", action="store_true", help="replace DIR/NAME.yaml if it exists")
 
 
 def _sweep_command(sweep: argparse.ArgumentParser) -> None:
@@ -393,6 +407,19 @@ def _sweep(args: argparse.Namespace, base: Case) -> int:
     return EXIT_DIVERGED
 
 
+def _cases(args: argparse.Namespace) -> int:
+    """`slosh cases`: one line per built-in case, its name and its title; `slosh cases copy`."""
+    if args.cases_action == "copy":
+        target = copy_builtin(args.name, args.dir, args.overwrite)
+        print(f"wrote {target}", file=sys.stderr)
+        return EXIT_OK
+    names = builtin_names()
+    width = max(map(len, names))
+    for name in names:
+        print(f"{name:<{width}}  {builtin_title(name)}")
+    return EXIT_OK
+
+
 def _validate(args: argparse.Namespace) -> int:
     from ..validation.suite import validate
 
@@ -413,6 +440,8 @@ def main(argv: list[str] | None = None) -> int:
             return _output(args)
         if args.command == "validate":
             return _validate(args)
+        if args.command == "cases":
+            return _cases(args)
         case = _load(args)
         if args.command in ("check", "run", "sweep"):
             issues = size_issues(case, args.max_particles)
