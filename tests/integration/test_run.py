@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -137,3 +138,23 @@ def test_every_error_slosh_raises_derives_from_slosherror():
 
     with pytest.raises(slosh.SloshError, match="spacing_m must be > 0"):
         _core.build_tank(1.0, 1.0, -0.01, 1, [], [])
+
+
+def test_off_a_terminal_the_run_prints_a_progress_line_every_interval(write_case, tmp_path):
+    # stderr is a pipe here, as in a batch job's log: no bar, a plain line after every stop at interval 0.
+    result = run_slosh("run", str(write_case(MINIMAL_CASE)), "--out", "out", "--progress-interval", "0", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    lines = [line for line in result.stderr.splitlines() if line.startswith("t = ")]
+    # One per probe sample (every 0.01 s to 0.05 s): simulated t, steps, steps/s and the ETA.
+    assert [line.split(" (")[0] for line in lines] == [f"t = {0.01 * k:.3f}/0.050 s" for k in range(1, 6)]
+    steps = json.loads((tmp_path / "out" / "run.json").read_text())["steps"]
+    assert re.fullmatch(rf"t = 0\.050/0\.050 s \(100%\), {steps} steps, \d+ steps/s, ETA 00:00", lines[-1]), lines
+    assert "\r" not in result.stderr  # no bar was drawn
+
+
+def test_a_progress_interval_that_is_no_number_of_seconds_exits_2(write_case, tmp_path):
+    for bad in ("-1", "soon", "inf"):
+        result = run_slosh("run", str(write_case(MINIMAL_CASE)), "--progress-interval", bad, cwd=tmp_path)
+        assert result.returncode == 2 and "--progress-interval" in result.stderr, result.stderr
+        assert "expected a number of seconds >= 0" in result.stderr
+    assert not (tmp_path / "runs").exists()

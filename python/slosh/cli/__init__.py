@@ -21,6 +21,7 @@ from ..case import Case, load_case, parse_case
 from ..case.builtin import DEFAULT, builtin_named, builtin_names, builtin_path, builtin_title, copy_builtin
 from ..case.size import MAX_PARTICLES, size_issues, size_line
 from ..errors import CaseError, ClusterError, OutputError
+from ..run.progress import PROGRESS_INTERVAL_S
 from ..theory.damping import LAMINAR
 
 EXIT_OK, EXIT_BROKEN, EXIT_INPUT, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
@@ -78,6 +79,14 @@ def _parser() -> argparse.ArgumentParser:
         "(bitwise identical to an uninterrupted run on the same threads); --end-time may extend it",
     )
     run.add_argument("--vtk", action="store_true", help="also write ParaView files into DIR/vtk as the run goes")
+    run.add_argument(
+        "--progress-interval",
+        type=_non_negative,
+        default=PROGRESS_INTERVAL_S,
+        metavar="S",
+        help="where stderr is not a terminal, print a progress line (simulated t, steps, steps/s, ETA) every S "
+        f"wall seconds (default {PROGRESS_INTERVAL_S:g}; 0: after every snapshot and probe sample)",
+    )
     case_command("check", "validate a case and print it with every default filled in")
     modes = case_command("modes", "linear natural modes of the layers and the steady response at the elevation probes")
     modes.add_argument(
@@ -209,6 +218,16 @@ def _steady_tolerance_option(sub: argparse.ArgumentParser) -> None:
     )
 
 
+def _non_negative(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not 0 <= value < math.inf:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds >= 0, got {text!r}")
+    return value
+
+
 def _fraction(text: str) -> float:
     try:
         value = float(text)
@@ -331,7 +350,7 @@ def _run(args: argparse.Namespace, case: Case) -> int:
     try:
         result = run(
             case, out_dir, progress=True, echo=lambda line: print(line, file=sys.stderr), resume=resume, vtk=args.vtk,
-            overwrite=args.overwrite, max_particles=args.max_particles,
+            overwrite=args.overwrite, max_particles=args.max_particles, progress_interval_s=args.progress_interval,
         )  # fmt: skip
     except _core.InputError as e:
         print(f"error: {case.source}: {e}", file=sys.stderr)

@@ -6,7 +6,6 @@ The compiled core is imported here, on first use, so the rest of the package wor
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,7 +47,7 @@ from .output import (
 from .owned import claim_output
 from .paraview import ParticleSeries
 from .probes import SAMPLING_METHOD, ProbeColumn, ProbeSet
-from .progress import Progress
+from .progress import PROGRESS_INTERVAL_S, Pace, Progress
 from .rundir import read_record
 
 RENAMED_PARAMS = {"ppe_rel_tolerance": "ppe_tolerance"}
@@ -74,13 +73,16 @@ def run(
     vtk: bool = False,
     overwrite: bool = False,
     max_particles: int = MAX_PARTICLES,
+    progress_interval_s: float = PROGRESS_INTERVAL_S,
 ) -> RunResult:
     """Run `case` from rest to `case.time.end_s`, writing into `out_dir`; with `resume`,
     continue the run in `out_dir` from its last checkpoint instead. With `vtk`, ParaView
     files of each snapshot go into `out_dir/vtk` too, as they are written. `out_dir` must be
     absent, empty, or hold an earlier run, which is replaced only with `overwrite` (its files
     only: see `slosh.run.owned`); anything else raises OutputError. A case estimated above
-    `max_particles` or the memory available raises CaseError (`slosh.case.size`).
+    `max_particles` or the memory available raises CaseError (`slosh.case.size`). With
+    `progress`, a bar on a terminal or in a notebook, elsewhere a line on stderr every
+    `progress_interval_s` wall seconds (`slosh.run.progress`).
 
     Raises CaseError for a model the installed core lacks or a run with nothing to resume,
     and `slosh._core.InputError` for input the core refuses; divergence and Ctrl-C end the
@@ -140,7 +142,7 @@ def run(
     solves: dict[str, float] = {}
     tank_m = (case.tank.length_m, case.tank.height_m)
     series = ParticleSeries(out_dir / VTK_DIR) if vtk else None
-    started = time.monotonic()
+    pace = Pace(case.time.end_s, sim.time_s, sim.step_count)
     earlier_wall_s = 0.0 if checkpoint is None else checkpoint.wall_s
     frames = 0 if checkpoint is None else checkpoint.frames
 
@@ -158,7 +160,7 @@ def run(
         # from it with nothing missing (the logs otherwise flush by wall time only).
         log.flush()
         health_log.flush()
-        write_checkpoint(out_dir, sim, frames, earlier_wall_s + time.monotonic() - started)
+        write_checkpoint(out_dir, sim, frames, earlier_wall_s + pace.elapsed_s())
 
     def wall_forces() -> np.ndarray | None:
         # Before the first step no pressure has been solved for: the load is not known yet.
@@ -197,7 +199,8 @@ def run(
             if probes.observes_every_step
             else None
         )
-        _advance_all(case.time.end_s, sim, intervals, stop, progress, observe)
+        with Progress(pace, enabled=progress, interval_s=progress_interval_s) as bar:
+            _advance_all(case.time.end_s, sim, intervals, stop, bar, observe)
         record["status"] = "completed"
     except _core.DivergedError as e:
         record["status"] = "diverged"
@@ -212,7 +215,7 @@ def run(
     finally:
         log.merge()
         health_log.merge()
-        record.update(_totals(sim, earlier_wall_s + time.monotonic() - started, frames))
+        record.update(_totals(sim, earlier_wall_s + pace.elapsed_s(), frames))
         record["wrong_side"] = _wrong_side(case, scene, sim)
         record["drift"] = drift.summary()
         record["fixed_step_check"] = step_check
@@ -291,27 +294,27 @@ def _advance_all(
     sim: Any,
     intervals: list[float],
     stop: Callable[[list[bool], dict[str, float]], None],
-    progress: bool,
+    bar: Progress,
     observe: Callable[[], None] | None = None,
 ) -> None:
     """Advance to `end_s`, stopping on every multiple of each of `intervals` (counted from 0, not
     accumulated); after each advance `stop(due, info)` gets, per interval, whether one of its
     times is reached, and the advance's figures (steps, CG iterations). With `observe`, the advance
-    goes step by step through the same steps, and `observe()` is called after each."""
+    goes step by step through the same steps, and `observe()` is called after each; `bar` shows
+    the time reached after each advance."""
     tolerance = 1e-9 * min(intervals)
     # The next multiple of each interval after the current time (1 from rest; later on a resume).
     count = [math.floor((sim.time_s + tolerance) / dt) + 1 for dt in intervals]
-    with Progress(end_s, enabled=progress) as bar:
-        while sim.time_s < end_s - tolerance:
-            target = min(end_s, *(k * dt for k, dt in zip(count, intervals, strict=True)))
-            info = sim.advance(until_s=target) if observe is None else _observed_advance(sim, target, observe)
-            due = [sim.time_s >= k * dt - tolerance for k, dt in zip(count, intervals, strict=True)]
-            count = [
-                math.floor((sim.time_s + tolerance) / dt) + 1 if now else k
-                for k, dt, now in zip(count, intervals, due, strict=True)
-            ]
-            stop(due, info)
-            bar.update(sim.time_s, sim.step_count)
+    while sim.time_s < end_s - tolerance:
+        target = min(end_s, *(k * dt for k, dt in zip(count, intervals, strict=True)))
+        info = sim.advance(until_s=target) if observe is None else _observed_advance(sim, target, observe)
+        due = [sim.time_s >= k * dt - tolerance for k, dt in zip(count, intervals, strict=True)]
+        count = [
+            math.floor((sim.time_s + tolerance) / dt) + 1 if now else k
+            for k, dt, now in zip(count, intervals, due, strict=True)
+        ]
+        stop(due, info)
+        bar.update(sim.time_s, sim.step_count)
 
 
 def _observed_advance(sim: Any, until_s: float, observe: Callable[[], None]) -> dict[str, float]:

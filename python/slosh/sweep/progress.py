@@ -1,13 +1,13 @@
 """Progress of a sweep on stderr: points done out of all, running, failed, and the ETA.
 
-As for a run, the bar is drawn only on a terminal (tqdm's `disable=None`).
+As for a run, the bar is drawn only on a terminal or in a notebook (`tqdm.auto`, `disable=None`).
 """
 
 from __future__ import annotations
 
 import sys
 
-from tqdm import tqdm
+from tqdm.auto import tqdm
 
 
 class SweepProgress:
