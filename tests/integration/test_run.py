@@ -18,7 +18,7 @@ RUN_KEYS = {
     "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame",
     "pressure", "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
     "phase_seconds", "neighbour_rebuilds", "reference", "snapshots", "wrong_side", "motion", "resumed_from_s", "pre_run",
-    "drift", "fixed_step_check", "motion_table",
+    "drift", "fixed_step_check", "motion_table", "eta_s",
 }  # fmt: skip
 TANK_UNITS = {"tank_x_m": "m", "tank_y_m": "m", "tank_theta_rad": "rad"}
 SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind", "free_surface"]
@@ -158,3 +158,38 @@ def test_a_progress_interval_that_is_no_number_of_seconds_exits_2(write_case, tm
         assert result.returncode == 2 and "--progress-interval" in result.stderr, result.stderr
         assert "expected a number of seconds >= 0" in result.stderr
     assert not (tmp_path / "runs").exists()
+
+
+def test_run_json_says_how_far_a_running_run_has_got(tmp_path, monkeypatch):
+    import copy
+
+    from slosh import run
+    from slosh.case import parse_case
+    from slosh.run import runner
+
+    written = []
+
+    def write_run_json(out_dir, record):
+        written.append(copy.deepcopy(record))
+        write_run_json_as_before(out_dir, record)
+
+    write_run_json_as_before = runner.write_run_json
+    monkeypatch.setattr(runner, "write_run_json", write_run_json)
+    text = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 0.03, snapshot_interval_s: 0.01}")
+    result = run(parse_case(text, "case.yaml", tmp_path), tmp_path / "out", progress=False)
+    assert result.status == "completed"
+    # Before the first snapshot, at each of the four (t = 0, 0.01, 0.02, 0.03 s), and at the end.
+    first, *running, final = written
+    assert len(running) == 4
+    assert first["status"] == "running" and first["steps"] == 0 and first["simulated_s"] == 0.0
+    assert first["eta_s"] is None and first["snapshots"] == 0
+    assert all(r["status"] == "running" for r in running)
+    assert [r["simulated_s"] for r in running] == pytest.approx([0.0, 0.01, 0.02, 0.03], abs=1e-12)
+    assert [r["snapshots"] for r in running] == [1, 2, 3, 4]
+    steps = [r["steps"] for r in running]
+    assert steps[0] == 0 and steps == sorted(steps) and steps[-1] == final["steps"] > 0
+    assert all(r["wall_s"] >= 0 for r in running)
+    # No ETA before any simulated time has passed; a positive one on the way; none left at the end.
+    assert running[0]["eta_s"] is None and all(r["eta_s"] > 0 for r in running[1:3]) and running[3]["eta_s"] == 0
+    assert final["status"] == "completed" and final["eta_s"] is None
+    assert set(final) == RUN_KEYS

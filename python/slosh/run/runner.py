@@ -117,10 +117,14 @@ def run(
     else:
         checkpoint.apply(sim)
         drop_snapshots_from(out_dir, checkpoint.frames)
+    earlier_wall_s = 0.0 if checkpoint is None else checkpoint.wall_s
+    frames = 0 if checkpoint is None else checkpoint.frames
     record = _initial_record(case, scene, tank) | {"core_version": _core.__version__}
     record["motion_table"] = keep_motion_table(case, out_dir) if checkpoint is None else _earlier_table(out_dir)
     record["motion"] = None if motion is None else motion.formula
     record["resumed_from_s"] = None if checkpoint is None else checkpoint.time_s
+    # How far the run has got, updated at every snapshot (a resumed run starts from its checkpoint's).
+    record.update(_totals(sim, earlier_wall_s, frames), eta_s=None)
     write_run_json(out_dir, record)
     if echo:
         echo(_header(case, record, out_dir))
@@ -143,8 +147,6 @@ def run(
     tank_m = (case.tank.length_m, case.tank.height_m)
     series = ParticleSeries(out_dir / VTK_DIR) if vtk else None
     pace = Pace(case.time.end_s, sim.time_s, sim.step_count)
-    earlier_wall_s = 0.0 if checkpoint is None else checkpoint.wall_s
-    frames = 0 if checkpoint is None else checkpoint.frames
 
     # The time of the last snapshot on disk: a resumed run's is its checkpoint's.
     last_snapshot_s = None if checkpoint is None else checkpoint.time_s
@@ -160,7 +162,11 @@ def run(
         # from it with nothing missing (the logs otherwise flush by wall time only).
         log.flush()
         health_log.flush()
-        write_checkpoint(out_dir, sim, frames, earlier_wall_s + pace.elapsed_s())
+        wall_s = earlier_wall_s + pace.elapsed_s()
+        write_checkpoint(out_dir, sim, frames, wall_s)
+        # run.json says how far the run has got, as of its last checkpoint.
+        record.update(_totals(sim, wall_s, frames), eta_s=pace.eta_s(sim.time_s))
+        write_run_json(out_dir, record)
 
     def wall_forces() -> np.ndarray | None:
         # Before the first step no pressure has been solved for: the load is not known yet.
@@ -189,7 +195,6 @@ def run(
     # Stop on every snapshot, every case-wide probe time (a probe-log row and the diagnostics)
     # and every time of each probe's own interval.
     intervals = [case.time.snapshot_interval_s, case.time.probe_interval_s, *(p.interval_s for p in case.probes)]
-    record["status"] = "failed"  # replaced below unless an unexpected error escapes
     try:
         if checkpoint is None:
             snapshot()
@@ -213,9 +218,11 @@ def run(
     except KeyboardInterrupt:
         record["status"] = "interrupted"
     finally:
+        if record["status"] == "running":  # an unexpected error escaped
+            record["status"] = "failed"
         log.merge()
         health_log.merge()
-        record.update(_totals(sim, earlier_wall_s + pace.elapsed_s(), frames))
+        record.update(_totals(sim, earlier_wall_s + pace.elapsed_s(), frames), eta_s=None)
         record["wrong_side"] = _wrong_side(case, scene, sim)
         record["drift"] = drift.summary()
         record["fixed_step_check"] = step_check
