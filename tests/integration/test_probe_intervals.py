@@ -4,6 +4,7 @@ sample times, null where a probe is not due; the diagnostics stay at time.probe_
 from __future__ import annotations
 
 import json
+import math
 
 import pyarrow.parquet as pq
 import pytest
@@ -56,7 +57,10 @@ def test_a_coarse_probe_reads_what_the_fine_one_reads(logs):
     shared = [row for row in rows if row["FS_coarse"] is not None]
     assert len(shared) == len(multiples(0.05))
     assert all(row["FS_coarse"] == row["FS"] for row in shared)
-    assert all(row["P_025"] == row["P"] for row in rows if row["P_025"] is not None and row["P"] is not None)
+    both = [row for row in rows if row["P_025"] is not None and row["P"] is not None]
+    # At t = 0, before the first pressure solve, both read NaN (not null: they were due).
+    assert math.isnan(both[0]["P_025"]) and math.isnan(both[0]["P"]) and both[0]["t_s"] == 0.0
+    assert all(row["P_025"] == row["P"] for row in both[1:])
 
 
 def test_the_metadata_says_when_each_probe_samples(logs):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import re
 import signal
 import subprocess
@@ -39,6 +40,12 @@ def test_run_writes_the_output_layout(write_case, tmp_path):
     assert probes.column("t_s").to_pylist() == pytest.approx([0.01 * k for k in range(7)], abs=1e-12)
     assert json.loads(probes.schema.metadata[b"units"]) == {"t_s": "s", "P": "Pa", "FS": "m"} | TANK_UNITS
     assert b"small tank" in probes.schema.metadata[b"case"]
+    # The row at t = 0 precedes the first pressure solve: its pressure is NaN (as a load's is), not
+    # the initial 0 Pa; null stays the mark of a probe not due. The metadata says so.
+    first, second = probes.slice(0, 1).to_pylist()[0], probes.slice(1, 1).to_pylist()[0]
+    assert math.isnan(first["P"]) and probes.column("P").null_count == 0
+    assert first["FS"] == pytest.approx(0.0, abs=0.01) and second["P"] > 0
+    assert b"NaN" in probes.schema.metadata[b"before_first_solve"]
 
     health = pq.read_table(out / "diagnostics.parquet").to_pydict()
     assert list(health) == [

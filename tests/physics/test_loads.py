@@ -128,8 +128,9 @@ def impact(tmp_path_factory) -> tuple[dict[str, np.ndarray], Path]:
 def test_peak_pressure_statistics_keep_an_impact_between_samples(impact):
     probes, _ = impact
     t = probes["t_s"]
+    # NaN where not due, and at t = 0, before the first pressure solve.
     coarse, fine = ~np.isnan(probes["P_max"]), ~np.isnan(probes["P_fine"])
-    assert np.count_nonzero(fine) == 2001
+    assert np.count_nonzero(fine) == 2000 and t[fine][0] == pytest.approx(0.0002)
     # Each coarse max is the largest of the fine maxima since the last coarse sample (every step is
     # in one fine interval), and each coarse mean lies within the fine readings' range there.
     times, peaks, means = t[coarse], probes["P_max"][coarse], probes["P_mean"][coarse]
@@ -155,6 +156,9 @@ def test_a_sensor_reads_the_mean_of_the_wall_particles_under_it(impact):
         )
         assert np.count_nonzero(under) == 4
         row = np.flatnonzero(np.isclose(probes["t_s"], snap["t_s"][0]))[0]
-        assert probes["S"][row] == pytest.approx(snap["p_pa"][under].mean(), rel=1e-12, abs=1e-9)
+        if snap["t_s"][0] == 0.0:  # before the first pressure solve: no reading
+            assert np.isnan(probes["S"][row])
+        else:
+            assert probes["S"][row] == pytest.approx(snap["p_pa"][under].mean(), rel=1e-12, abs=1e-9)
         checked += 1
     assert checked == 5

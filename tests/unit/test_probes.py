@@ -175,6 +175,28 @@ def test_max_and_mean_are_taken_over_the_observed_steps_and_start_afresh_at_each
     assert probe_set.sample(position, kind, 0.5 * pressure) == pytest.approx([0.5 * at_rest] * 3)
 
 
+def test_before_any_pressure_solve_every_pressure_probe_reads_nan_and_the_others_read_as_ever():
+    s = 0.01
+    position, kind, pressure = still_tank(40, 30, s)
+    floor = np.flatnonzero(kind == WALL)
+    faces = (floor.astype(np.uint64), np.tile([0.0, 1.0], (floor.size, 1)))
+    probes = [
+        ElevationProbe(name="FS", kind="elevation", x_m=0.2),
+        PressureProbe(name="P", kind="pressure", x_m=0.2, y_m=0.02),
+        PressureProbe(name="P_max", kind="pressure", x_m=0.2, y_m=0.02, statistic="max"),
+        PressureProbe(name="S", kind="pressure", x_m=0.2, y_m=0.0, size_m=0.04),
+        FrontProbe(name="front", kind="front"),
+    ]
+    probe_set = ProbeSet(probes, s, position, kind, faces=faces)
+    fs, *pressures, front = probe_set.sample(position, kind, None)
+    assert fs == pytest.approx(0.0) and front == pytest.approx(0.4)
+    assert len(pressures) == 3 and all(math.isnan(p) for p in pressures)  # NaN, not None (null: not due)
+    # Once solved, each reads its pressure again (the max over no observed step: the state's own).
+    # The sensor averages the floor's first layer, whose centres lie half a spacing below the floor.
+    solved = [RHO * G * 0.28, RHO * G * 0.28, RHO * G * (0.3 + s / 2)]
+    assert probe_set.sample(position, kind, pressure)[1:4] == pytest.approx(solved)
+
+
 def test_a_sensor_averages_the_wall_particles_whose_faces_it_covers():
     s = 0.01
     position, kind, pressure = still_tank(40, 30, s)

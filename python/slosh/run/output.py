@@ -50,8 +50,9 @@ class ProbeLog:
     `add` buffers a sample and writes a closed part when `flush_every_s` of wall time
     have passed; `merge` joins the parts into probes.parquet and removes them. A value of
     None is written as null: a probe not sampled at that time (NaN stays a reading that
-    found nothing). `sampling` says in the metadata when each column is sampled. With another
-    `stem` the same log holds other per-sample columns (the diagnostics).
+    found nothing). `sampling` says in the metadata when each column is sampled, and
+    `before_first_solve` what the row at t = 0 holds. With another `stem` the same log holds
+    other per-sample columns (the diagnostics).
     """
 
     def __init__(
@@ -61,6 +62,7 @@ class ProbeLog:
         case_text: str,
         motion: str = "",
         sampling: str = "",
+        before_first_solve: str = "",
         flush_every_s: float = 2.0,
         stem: str = "probes",
     ):
@@ -79,6 +81,7 @@ class ProbeLog:
                 "case": case_text,
                 "motion": motion,
                 "sampling": sampling,
+                "before_first_solve": before_first_solve,
             },
         )
         self._rows: list[list[float]] = []

@@ -57,12 +57,12 @@ PRESSURE_METHOD = (
     "(that of the nearest fluid particle) within radius_m of it, weighted by 1 - r / radius_m, so "
     "that the kink of p(y) at an interface is not averaged across; where those particles do not "
     "span two directions, the weighted mean of every fluid and wall particle within radius_m; NaN "
-    "when there is no such particle"
+    "when there is no such particle, and at t = 0, before the first pressure solve"
 )
 SENSOR_METHOD = (
     "gauge pressure of a sensor size_m long on the wall at (x_m, y_m): the mean pressure of the "
     "first-type wall particles with a face (a side of the particle's cell bordering the inside) "
-    "whose centre lies within size_m / 2 of the point"
+    "whose centre lies within size_m / 2 of the point; NaN at t = 0, before the first pressure solve"
 )
 STATISTIC_METHOD = {
     "sample": "the reading at the sample time",
@@ -87,6 +87,12 @@ SAMPLING_METHOD = (
     "tank's motion at every row; a probe not due at a row is null there (NaN is a reading that "
     "found nothing)"
 )
+BEFORE_FIRST_SOLVE = (
+    "the row at t = 0 comes before the first pressure solve, when the particles still hold their "
+    "initial 0 Pa: every pressure and load column is NaN there (no reading; null marks a probe not "
+    "due), and the elevation, front and tank-motion columns are read from the initial particles"
+)
+"""The probe log's metadata on its first row (key `before_first_solve`)."""
 
 
 def surface_heights(y: np.ndarray, spacing_m: float) -> np.ndarray:
@@ -331,7 +337,7 @@ class ProbeSet:
         self,
         position: np.ndarray,
         kind: np.ndarray,
-        pressure: np.ndarray,
+        pressure: np.ndarray | None,
         phase: np.ndarray | None = None,
         due: Sequence[bool] | None = None,
         wall_forces: Callable[[], np.ndarray | None] | None = None,
@@ -339,8 +345,9 @@ class ProbeSet:
     ) -> list[float | None]:
         """Every column's reading for one particle state, in the order of `columns`; None for a
         probe whose `due` flag is false (not sampled at this time; by default every probe is due).
-        Load probes read `wall_forces()` (the core's, tank frame; None before any pressure solve,
-        which reads NaN), asked for once, and the tank's angle `theta_rad`."""
+        `pressure` is None before any pressure solve: the pressure probes then read NaN (see
+        BEFORE_FIRST_SOLVE). Load probes read `wall_forces()` (the core's, tank frame; None before
+        any pressure solve, which reads NaN), asked for once, and the tank's angle `theta_rad`."""
         phase = np.zeros(len(kind), dtype=np.uint32) if phase is None else phase
         due = [True] * len(self._probes) if due is None else due
         values: list[float | None] = []
@@ -363,6 +370,8 @@ class ProbeSet:
                 values.append(None)
             elif isinstance(probe, ElevationProbe):
                 values.append(self._elevation(probe, pair, position, kind, phase, near_m=rest) - rest)
+            elif isinstance(probe, PressureProbe) and pressure is None:
+                values.append(math.nan)
             elif isinstance(probe, PressureProbe) and probe.statistic != "sample":
                 seen = self._statistics[probe.name] or [self._pressure(probe, position, kind, pressure, phase)]
                 values.append(max(seen) if probe.statistic == "max" else float(np.mean(seen)))

@@ -46,7 +46,7 @@ from .output import (
 )
 from .owned import claim_output
 from .paraview import ParticleSeries
-from .probes import SAMPLING_METHOD, ProbeColumn, ProbeSet
+from .probes import BEFORE_FIRST_SOLVE, SAMPLING_METHOD, ProbeColumn, ProbeSet
 from .progress import PROGRESS_INTERVAL_S, Pace, Progress
 from .rundir import read_record
 
@@ -136,7 +136,10 @@ def run(
     probes = ProbeSet(case.probes, spacing, rest["position"], rest["kind"], rest["phase"], scene.phases, case, faces)
     tank_columns = [ProbeColumn(name, unit, {"meaning": meaning}) for name, (unit, meaning) in TANK_COLUMNS.items()]
     motion_text = record["motion"] or "none: the tank is at rest"
-    log = ProbeLog(out_dir, probes.columns + tank_columns, case_text, motion=motion_text, sampling=SAMPLING_METHOD)
+    log = ProbeLog(
+        out_dir, probes.columns + tank_columns, case_text, motion=motion_text, sampling=SAMPLING_METHOD,
+        before_first_solve=BEFORE_FIRST_SOLVE,
+    )  # fmt: skip
     bands = layer_bands(case, scene.phases)
     health_log = ProbeLog(out_dir, _health_columns(scene.phases, bands is not None), case_text, stem=DIAGNOSTICS_STEM)
     if checkpoint is not None:
@@ -174,8 +177,10 @@ def run(
 
     def sample(probes_due: list[bool], diagnostics_due: bool) -> None:
         tank = sim.tank_kinematics(sim.time_s)
+        # Nor is the pressure (the particles' initial 0 Pa): the pressure probes read NaN, as the loads.
+        pressure = sim.pressure if sim.step_count > 0 else None
         readings = probes.sample(
-            sim.position, sim.kind, sim.pressure, sim.phase, probes_due, wall_forces, tank["theta_rad"]
+            sim.position, sim.kind, pressure, sim.phase, probes_due, wall_forces, tank["theta_rad"]
         )
         log.add(sim.time_s, [*readings, tank["x_m"], tank["y_m"], tank["theta_rad"]])
         if diagnostics_due:
