@@ -1,7 +1,8 @@
 """slosh: a 2-D multiphase MPS solver for layered-liquid sloshing.
 
 The curated API: `load_case` reads and validates a case file, `run` runs it into an
-output directory, `Simulation` is the compiled solver (imported on first use, so case
+output directory and returns a `RunResult` (its probe log, snapshots and run.json; `RunResult.open`
+reads any run directory back, finished or not), `Simulation` is the compiled solver (imported on first use, so case
 handling works without it), `__version__` the package version. Errors: `SloshError` is the
 base of every error slosh raises; `CaseError` (a case file), `OutputError` (a folder the output
 commands cannot use), and the core's `InputError` (a value the core refuses), `DivergedError`

@@ -63,11 +63,17 @@ def read_record(path: Path) -> dict[str, Any]:
 def open_run(path: Path) -> RunDir:
     """Read the run in `path`; raises OutputError if it is not one."""
     record = read_record(path)
-    snapshots = sorted((path / SNAPSHOTS_DIR).glob("[0-9]*.parquet"))
-    return RunDir(path, record, _read_probes(path), snapshots)
+    return RunDir(path, record, read_probes(path), snapshot_files(path))
 
 
-def _read_probes(path: Path) -> pa.Table | None:
+def snapshot_files(path: Path) -> list[Path]:
+    """The snapshot files of the run in `path`, in frame order (a frame being written is not one yet)."""
+    return sorted((path / SNAPSHOTS_DIR).glob("[0-9]*.parquet"))
+
+
+def read_probes(path: Path) -> pa.Table | None:
+    """The probe log of the run in `path`: probes.parquet, or while the run goes (or after it was
+    killed) its closed parts joined; None before the first part is written."""
     if (path / PROBES_FILE).is_file():
         return read_parquet(path / PROBES_FILE)
     # Each part is a closed file with the full schema and its metadata; a `.partial` one is skipped.

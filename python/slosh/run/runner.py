@@ -6,18 +6,20 @@ The compiled core is imported here, on first use, so the rest of the package wor
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pyarrow as pa
 import yaml
 
 from .._version import __version__
 from ..case import Case
 from ..case.size import MAX_PARTICLES, size_issues
-from ..errors import CaseError
+from ..errors import CaseError, OutputError
 from ..kinds import FLUID, KIND_NAMES
 from ..scene import Scene, build_scene
 from ..scene.motion import TANK_COLUMNS, motion_plan
@@ -37,10 +39,13 @@ from .motion_copy import keep_motion_table
 from .output import (
     DIAGNOSTICS_STEM,
     FRAME,
+    PARTS_DIR,
+    PROBES_FILE,
     SNAPSHOTS_DIR,
     VTK_DIR,
     ProbeLog,
     drop_snapshots_from,
+    read_parquet,
     write_run_json,
     write_snapshot,
 )
@@ -48,7 +53,7 @@ from .owned import claim_output
 from .paraview import ParticleSeries
 from .probes import BEFORE_FIRST_SOLVE, SAMPLING_METHOD, ProbeColumn, ProbeSet
 from .progress import PROGRESS_INTERVAL_S, Pace, Progress
-from .rundir import read_record
+from .rundir import read_probes, read_record, snapshot_files
 
 RENAMED_PARAMS = {"ppe_rel_tolerance": "ppe_tolerance"}
 """Keys of run.json's `params` from earlier versions, each kept beside the core's present name (the
@@ -57,11 +62,69 @@ case's own key) so that scripts that read them go on working."""
 
 @dataclass(frozen=True)
 class RunResult:
-    """How a run ended: status is completed, diverged or interrupted; record is run.json's content."""
+    """A run and its outputs: what `run` returns, or `RunResult.open(out_dir)` reads back.
+
+    `status` is run.json's: completed, diverged or interrupted once the run has ended (failed for
+    an error of slosh's own); running while it goes, and after it was killed. `run_info` (also
+    `record`, its earlier name) is run.json's content as it was read. `probes()`, `snapshots()` and
+    `snapshot(i)` read the files each time they are called, so a run still going shows what it has
+    written so far.
+    """
 
     status: str
     out_dir: Path
     record: dict[str, Any]
+
+    @classmethod
+    def open(cls, out_dir: str | Path) -> RunResult:
+        """The run in `out_dir`, finished or not; raises OutputError where it holds no run (no
+        run.json, or one that is not a run's record: `slosh.run.rundir.read_record`)."""
+        out_dir = Path(out_dir)
+        record = read_record(out_dir)
+        return cls(str(record.get("status", "unknown")), out_dir, record)
+
+    @property
+    def run_info(self) -> dict[str, Any]:
+        """run.json's content: the case, the settings, the counts and timings, the status."""
+        return self.record
+
+    def probes(self) -> pa.Table:
+        """The probe log as a pyarrow Table: `t_s`, a column per probe, the tank's motion (SI units;
+        each field's unit and the log's descriptions in the schema's metadata). Read from
+        probes.parquet, or from its parts while the run goes. Raises OutputError before the run
+        has written any probe sample."""
+        table = read_probes(self.out_dir)
+        if table is None:
+            raise OutputError(f"{self.out_dir}: no probe samples written yet: neither {PROBES_FILE} nor {PARTS_DIR}/")
+        return table
+
+    def probes_frame(self) -> Any:
+        """The probe log as a pandas DataFrame (`probes()` converted: null samples become NaN, and
+        the units stay in `probes().schema.metadata`). pandas is not among slosh's dependencies:
+        raises ImportError saying so where it is not installed."""
+        try:
+            import pandas  # noqa: F401
+        except ImportError:
+            raise ImportError(
+                "RunResult.probes_frame() needs pandas, which slosh does not install: install pandas, "
+                "or read the same log as a pyarrow Table with RunResult.probes()"
+            ) from None
+        return self.probes().to_pandas()
+
+    def snapshots(self) -> list[Path]:
+        """The snapshot files (`snapshots/NNNNNN.parquet`), in frame order; `len` counts them."""
+        return snapshot_files(self.out_dir)
+
+    def snapshot(self, i: int) -> pa.Table:
+        """The `i`-th snapshot as a pyarrow Table (columns `t_s, particle_id, x_m, y_m, u_m_s, v_m_s,
+        p_pa, phase, kind, free_surface`); a negative `i` counts from the last. Raises IndexError
+        naming how many snapshots the run has."""
+        files = self.snapshots()
+        n = len(files)
+        if not -n <= operator.index(i) < n:
+            valid = f": 0 to {n - 1}, or -{n} to -1 from the last" if n else ""
+            raise IndexError(f"snapshot {i}: the run in {self.out_dir} has {n} snapshot{'' if n == 1 else 's'}{valid}")
+        return read_parquet(files[i])
 
 
 def run(
