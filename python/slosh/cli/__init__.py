@@ -369,6 +369,31 @@ def _run(args: argparse.Namespace, case: Case) -> int:
     return EXIT_OK
 
 
+def _check(case: Case) -> int:
+    """`slosh check`: the case with every value filled in, as the core will run it, on stdout; why
+    each `auto` switch went its way, and the size estimate, on stderr."""
+    try:
+        from .. import _core
+    except ImportError as e:
+        print(yaml.safe_dump(case.resolved(), sort_keys=False), end="")
+        print(f"warning: the compiled solver slosh._core cannot be loaded ({e}): the physics and solver "
+              "values it fills in are left null", file=sys.stderr)  # fmt: skip
+        print(size_line(case), file=sys.stderr)
+        return EXIT_OK
+    from ..scene import SWITCHES, build_scene, resolved_case, threads_warning
+
+    scene = build_scene(case, _core.default_params())
+    print(yaml.safe_dump(resolved_case(case, scene), sort_keys=False), end="")
+    for key in SWITCHES:
+        if scene.models[key]["setting"] == "auto":
+            print(f"physics.{key}: {scene.models[key]['why']}", file=sys.stderr)
+    capped = threads_warning(scene)
+    if capped is not None:
+        print(capped, file=sys.stderr)
+    print(size_line(case), file=sys.stderr)
+    return EXIT_OK
+
+
 def _output(args: argparse.Namespace) -> int:
     """`slosh plot`, `slosh vtk` and `slosh analyze`; the plotting and VTK libraries are imported only here."""
     from ..run.output import PLOTS_DIR
@@ -467,9 +492,7 @@ def main(argv: list[str] | None = None) -> int:
             if issues:
                 raise CaseError(case.source, issues)
         if args.command == "check":
-            print(yaml.safe_dump(case.resolved(), sort_keys=False), end="")
-            print(size_line(case), file=sys.stderr)
-            return EXIT_OK
+            return _check(case)
         if args.command == "modes":
             from .modes_report import print_modes
 

@@ -21,7 +21,7 @@ from ..case import Case
 from ..case.size import MAX_PARTICLES, size_issues
 from ..errors import CaseError, OutputError
 from ..kinds import FLUID, KIND_NAMES
-from ..scene import Scene, build_scene
+from ..scene import Scene, build_scene, threads_warning
 from ..scene.motion import TANK_COLUMNS, motion_plan
 from ..theory.pre_run import pre_run_report, pre_run_text
 from .checkpoint import CHECKPOINT_FILE, Checkpoint, read_checkpoint, write_checkpoint
@@ -160,9 +160,9 @@ def run(
     if not resume and claim_output(out_dir, overwrite) and echo:
         echo(f"replacing the earlier run in {out_dir} (--overwrite)")
     scene = build_scene(case, _core.default_params())
-    if "threads" in scene.models and echo:
-        capped = scene.models["threads"]
-        echo(f"warning: solver.threads {capped['setting']}: {capped['why']}; running on {capped['used']}")
+    capped = threads_warning(scene)
+    if capped is not None and echo:
+        echo(capped)
     spacing = case.resolution.spacing_m
     sim, tank = simulation_of(case, scene)
     motion = motion_plan(case)

@@ -310,6 +310,39 @@ def _decide(switch: str, auto_on: bool, why_auto: str) -> dict[str, Any]:
     return {"enabled": switch == "on", "setting": switch, "why": "set in the case"}
 
 
+def threads_warning(scene: Scene) -> str | None:
+    """The warning that the case's `solver.threads` was capped at the machine's CPUs, or None."""
+    capped = scene.models.get("threads")
+    if capped is None:
+        return None
+    return f"warning: solver.threads {capped['setting']}: {capped['why']}; running on {capped['used']}"
+
+
+def resolved_case(case: Case, scene: Scene) -> dict[str, Any]:
+    """`case.resolved()` with the physics and solver values the core runs with (`slosh check`'s
+    output): each value the case leaves out as `scene.params` holds it (the core's default, or the
+    stabilisation scheme's), each `auto` switch as its decision, on or off (`scene.models`), and
+    gravity as its magnitude, all under the case's own keys, so that the result read as a case runs
+    with the same settings. An `auto` the core decides as it runs (`divergence_relaxation_time_s`,
+    `velocity_smoothing_scope`) stays `auto`, and an adaptive step's `dt_s` null."""
+    resolved = case.resolved()
+    params = scene.params
+    physics = resolved["physics"]
+    for key in physics:
+        if key in SWITCHES:
+            physics[key] = "on" if scene.models[key]["enabled"] else "off"
+        elif key == "gravity_m_s2":  # the core's is a vector, the case's the magnitude along -y
+            physics[key] = math.hypot(*params[key])
+        elif key in params:
+            physics[key] = params[key]
+    step = resolved["solver"]["time_step"]
+    for section in (resolved["solver"], step):
+        for key in section:
+            if key in params and not (key == "dt_s" and step["rule"] == "adaptive"):
+                section[key] = params[key]
+    return resolved
+
+
 def build_scene(case: Case, defaults: dict[str, Any]) -> Scene:
     """The core's inputs for `case`, with `defaults` the core's `default_params()`."""
     fluid_table = case.fluid_table()
