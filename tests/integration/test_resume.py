@@ -72,7 +72,8 @@ def test_killed_run_keeps_its_probe_log_and_resumes_bitwise(write_case, tmp_path
         for column in expected.column_names:
             want, have = expected.column(column), got.column(column)
             assert have.is_null().to_pylist() == want.is_null().to_pylist(), (name, column)
-            assert np.array_equal(have.to_numpy(), want.to_numpy(), equal_nan=want.null_count > 0), (name, column)
+            # NaN equals NaN: the nulls are compared above, and a pressure reads NaN at t = 0.
+            assert np.array_equal(have.to_numpy(), want.to_numpy(), equal_nan=True), (name, column)
 
 
 def test_resume_refuses_a_directory_without_a_checkpoint(write_case, tmp_path):
