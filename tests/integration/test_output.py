@@ -9,6 +9,8 @@ import pyarrow.parquet as pq
 from slosh.run.output import ProbeLog, write_run_json, write_snapshot
 from slosh.run.owned import claim_output
 from slosh.run.probes import ProbeColumn
+from slosh.run.rundir import snapshot_pose
+from slosh.scene.motion import TankPose
 
 COLUMNS = [ProbeColumn("FS", "m", {"kind": "elevation"}), ProbeColumn("P", "Pa", {"kind": "pressure"})]
 
@@ -48,8 +50,9 @@ def test_snapshot_columns_and_types(tmp_path):
         "phase": np.zeros(n, dtype=np.uint32), "kind": np.array([0, 0, 0, 1, 2], dtype=np.uint8),
         "free_surface": np.array([0, 1, 0, 0, 0], dtype=np.uint8),
     }  # fmt: skip
-    path = write_snapshot(tmp_path, 12, 0.25, fields)
+    path = write_snapshot(tmp_path, 12, 0.25, fields, TankPose(0.01, -0.002, 0.05, (0.2, 0.1)))
     assert path == tmp_path / "snapshots" / "000012.parquet"
+    assert snapshot_pose(path) == TankPose(0.01, -0.002, 0.05, (0.2, 0.1))
     table = pq.read_table(path)
     assert table.column_names == [
         "t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind", "free_surface",

@@ -1,14 +1,22 @@
-"""`slosh plot`: probe, motion and snapshot figures of a finished run, of a killed one, and refusals."""
+"""`slosh plot`: probe, motion and snapshot figures of a finished run, of a killed one, and refusals;
+snapshots in the earth or the tank frame, coloured by phase or pressure."""
 
 from __future__ import annotations
 
+import math
 import shutil
 from pathlib import Path
 
 import numpy as np
+import pyarrow.parquet as pq
 import pytest
 from helpers import MINIMAL_CASE, run_slosh
+from matplotlib import colormaps
+from matplotlib.colors import Normalize, to_rgba
 from PIL import Image
+from slosh.plot import snapshots
+from slosh.plot.snapshots import PRESSURE_PERCENTILES, WALL_GREY, plot_snapshots
+from slosh.run.rundir import open_run, snapshot_pose
 
 ROLLING_CASE = (
     MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 0.06, snapshot_interval_s: 0.02}")
@@ -97,3 +105,110 @@ def test_a_directory_that_is_not_a_run_exits_2(tmp_path, command):
 def test_every_must_be_positive(rolling_run):
     result = run_slosh("plot", str(rolling_run), "--every", "0", cwd=rolling_run.parent)
     assert result.returncode == 2 and "--every" in result.stderr
+
+
+ROLL_RAD, ROLL_OMEGA, ROLL_CENTRE = math.radians(1.0), 20.0, (0.1, 0.0)
+"""ROLLING_CASE's motion: theta(t) = ROLL_RAD sin(ROLL_OMEGA t) about ROLL_CENTRE, no ramp."""
+
+
+def test_snapshots_record_the_tanks_pose(rolling_run):
+    probes = pq.read_table(rolling_run / "probes.parquet").to_pydict()
+    rows = dict(zip(probes["t_s"], probes["tank_theta_rad"], strict=True))
+    for path in sorted((rolling_run / "snapshots").glob("*.parquet")):
+        t_s = pq.read_table(path).column("t_s")[0].as_py()
+        pose = snapshot_pose(path)
+        assert pose.theta_rad == pytest.approx(ROLL_RAD * math.sin(ROLL_OMEGA * t_s), rel=1e-12, abs=1e-15)
+        assert pose.theta_rad == rows[t_s]  # the probe log's row at the snapshot's time
+        assert (pose.x_m, pose.y_m, pose.center_m) == (0.0, 0.0, ROLL_CENTRE)
+        assert pq.read_schema(path).metadata[b"frame"].startswith(b"tank-fixed")
+
+
+def drawn(run_dir: Path, out_dir: Path, monkeypatch, **options) -> list[dict]:
+    """What each snapshot image shows (title, axis labels, the points' places and colours, the colour
+    bar's label and range), captured as plot_snapshots saves it."""
+    frames = []
+
+    def capture(figure, path):
+        axes, *bar = figure.axes
+        points = axes.collections[0]
+        frames.append({
+            "title": axes.get_title(), "xlabel": axes.get_xlabel(), "ylabel": axes.get_ylabel(),
+            "offsets": np.array(points.get_offsets()), "colours": np.array(points.get_facecolors()),
+            "bar": [(b.get_ylabel(), b.get_ylim()) for b in bar],
+        })  # fmt: skip
+        return path
+
+    monkeypatch.setattr(snapshots, "save", capture)
+    plot_snapshots(open_run(run_dir), out_dir, every=1, movie=None, **options)
+    return frames
+
+
+def test_snapshots_are_drawn_in_the_earth_frame_at_the_rolls_angle(rolling_run, tmp_path, monkeypatch):
+    frames = drawn(rolling_run, tmp_path, monkeypatch)
+    files = sorted((rolling_run / "snapshots").glob("*.parquet"))
+    assert len(frames) == len(files) == 4
+    for image, path in zip(frames, files, strict=True):
+        table, pose = pq.read_table(path), snapshot_pose(path)
+        x_e, y_e = pose.to_earth(table.column("x_m").to_numpy(), table.column("y_m").to_numpy())
+        np.testing.assert_array_equal(image["offsets"], np.column_stack([x_e, y_e]))
+        t_s = table.column("t_s")[0].as_py()
+        assert image["title"] == f"small tank: t = {t_s:.3f} s, theta = {math.degrees(pose.theta_rad):.3f} deg"
+        assert (image["xlabel"], image["ylabel"]) == ("x (m), earth frame", "y (m), earth frame")
+    assert frames[-1]["title"].endswith("theta = 0.932 deg")  # 1 deg sin(1.2)
+    # The bottom row of walls, level in the tank, rises at the tank's angle in the earth frame.
+    table = pq.read_table(files[-1])
+    bottom = table.column("y_m").to_numpy() == table.column("y_m").to_numpy().min()
+    x_e, y_e = frames[-1]["offsets"][bottom].T
+    slope = np.polyfit(x_e, y_e, 1)[0]
+    assert slope == pytest.approx(math.tan(snapshot_pose(files[-1]).theta_rad), rel=1e-9)
+
+
+def test_the_tank_frame_draws_the_snapshots_positions(rolling_run, tmp_path, monkeypatch):
+    frames = drawn(rolling_run, tmp_path, monkeypatch, frame="tank")
+    last = pq.read_table(sorted((rolling_run / "snapshots").glob("*.parquet"))[-1])
+    np.testing.assert_array_equal(
+        frames[-1]["offsets"], np.column_stack([last.column("x_m").to_numpy(), last.column("y_m").to_numpy()])
+    )
+    assert frames[-1]["xlabel"] == "x (m), tank frame" and frames[-1]["title"].endswith("theta = 0.932 deg")
+    assert frames[-1]["bar"] == []  # coloured by phase: a legend, no colour bar
+
+
+def test_pressure_colours_the_fluid_on_a_bar_in_pa(rolling_run, tmp_path, monkeypatch):
+    frames = drawn(rolling_run, tmp_path, monkeypatch, colour="pressure")
+    files = sorted((rolling_run / "snapshots").glob("*.parquet"))
+    fluid_p = []
+    for path in files:
+        table = pq.read_table(path)
+        fluid_p.append(table.column("p_pa").to_numpy()[table.column("kind").to_numpy() == 0])
+    low = min(np.percentile(p, PRESSURE_PERCENTILES[0]) for p in fluid_p)
+    high = max(np.percentile(p, PRESSURE_PERCENTILES[1]) for p in fluid_p)
+    assert high > 500  # about rho g h at the bottom of the 0.1 m of water
+    for image, path, p in zip(frames, files, fluid_p, strict=True):
+        ((label, (vmin, vmax)),) = image["bar"]
+        assert label == "gauge pressure (Pa)" and (vmin, vmax) == pytest.approx((low, high), rel=1e-12)
+        fluid = pq.read_table(path).column("kind").to_numpy() == 0
+        expected = colormaps["viridis"](Normalize(low, high)(p))
+        np.testing.assert_allclose(image["colours"][fluid], expected, atol=1e-12)
+        assert np.all(image["colours"][~fluid] == to_rgba(WALL_GREY))
+
+
+def test_snapshots_without_a_pose_are_drawn_in_the_tank_frame(rolling_run, tmp_path, monkeypatch):
+    older = tmp_path / "older"
+    shutil.copytree(rolling_run, older, ignore=shutil.ignore_patterns("plots", "csv", "vtk"))
+    for path in (older / "snapshots").glob("*.parquet"):  # as slosh wrote them before they held the pose
+        pq.write_table(pq.read_table(path).replace_schema_metadata(None), path)
+    frames = drawn(older, tmp_path, monkeypatch)
+    assert frames[-1]["xlabel"] == "x (m), tank frame" and frames[-1]["title"] == "small tank: t = 0.060 s"
+
+
+def test_frame_and_color_options(rolling_run, tmp_path):
+    result = run_slosh("plot", str(rolling_run), "--frame", "tank", "--color", "pressure", cwd=rolling_run.parent)
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in (rolling_run / "plots" / "snapshots").iterdir()) == [f"{k:06d}.png" for k in range(4)]
+    pixels(rolling_run / "plots" / "snapshots" / "000003.png")
+    bad = run_slosh("plot", str(rolling_run), "--frame", "ship", cwd=rolling_run.parent)
+    assert bad.returncode == 2 and "--frame" in bad.stderr and "'earth'" in bad.stderr
+    (tmp_path / "sweep").mkdir()
+    (tmp_path / "sweep" / "sweep.json").write_text("{}")
+    refused = run_slosh("plot", "sweep", "--color", "pressure", cwd=tmp_path)
+    assert refused.returncode == 2 and "is a sweep: --every, --movie, --frame and --color" in refused.stderr

@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import pytest
 from helpers import MINIMAL_CASE
 from slosh import _core, load_case
 from slosh.scene import build_scene, core_params
+from slosh.scene.motion import TankPose
 
 # The core's parameter names and defaults, from the installed core itself so they cannot drift.
 CORE_DEFAULTS = _core.default_params()
@@ -96,3 +100,19 @@ def test_per_unit_time_is_the_default_sets_rates_and_the_step_of_the_flow_and_ca
     fixed = ["physics.stabilisation=per_unit_time", "solver.time_step.rule=fixed", "solver.time_step.dt_s=0.002"]
     params, _ = core_params(load_case(write_case(MINIMAL_CASE), fixed), CORE_DEFAULTS)
     assert params["dt_s"] == 0.002 and params["acceleration_number"] == 0.0
+
+
+def test_a_tank_pose_puts_tank_frame_points_where_the_tank_is_in_the_earth_frame():
+    x, y = np.array([0.1, 1.1, 0.1]), np.array([0.2, 0.2, 1.2])  # the roll centre, one metre right of it, above it
+    at_rest = TankPose(0.0, 0.0, 0.0, (0.1, 0.2))
+    assert [a.tolist() for a in at_rest.to_earth(x, y)] == [x.tolist(), y.tolist()]
+    turned = TankPose(0.3, -0.1, math.pi / 2, (0.1, 0.2))  # a quarter turn counter-clockwise, the centre moved
+    x_e, y_e = turned.to_earth(x, y)
+    np.testing.assert_allclose(x_e, [0.4, 0.4, -0.6], atol=1e-15)
+    np.testing.assert_allclose(y_e, [0.1, 1.1, 0.1], atol=1e-15)
+    # The inverse is the tank frame the core solves in: r = c + R(theta)^T (X - D - c).
+    pose = TankPose(0.02, 0.01, 0.3, (0.5, 0.1))
+    x_e, y_e = pose.to_earth(x, y)
+    s, c = math.sin(pose.theta_rad), math.cos(pose.theta_rad)
+    dx, dy = x_e - pose.x_m - 0.5, y_e - pose.y_m - 0.1
+    np.testing.assert_allclose([0.5 + c * dx + s * dy, 0.1 - s * dx + c * dy], [x, y], atol=1e-15)

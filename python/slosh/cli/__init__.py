@@ -196,6 +196,15 @@ def _output_commands(commands: argparse._SubParsersAction) -> None:
     )
     plot.add_argument("--every", type=_positive_int, default=1, metavar="N", help="draw every N-th snapshot only")
     plot.add_argument("--movie", choices=("gif", "mp4"), help="also make a movie of the snapshot images")
+    plot.add_argument(
+        "--frame", choices=("earth", "tank"), default="earth",
+        help="draw the snapshots in the earth frame, the tank where it was at its roll angle (default), or in "
+        "the tank frame, as the solver and the probes see them",
+    )  # fmt: skip
+    plot.add_argument(
+        "--color", dest="colour", choices=("phase", "pressure"), default="phase",
+        help="colour the fluid by its phase (default) or by its gauge pressure, with a colour bar in Pa",
+    )  # fmt: skip
     output_command("vtk", "write a run's snapshots as ParaView files (.vtu and a .pvd series) into DIR/vtk")
     analyze = output_command(
         "analyze",
@@ -417,7 +426,7 @@ def _output(args: argparse.Namespace) -> int:
         return EXIT_OK
     from ..plot import plot_run
 
-    written = plot_run(run, every=args.every, movie=args.movie)
+    written = plot_run(run, every=args.every, movie=args.movie, frame=args.frame, colour=args.colour)
     print(f"wrote {len(written)} files into {args.run_dir / PLOTS_DIR}", file=sys.stderr)
     return EXIT_OK
 
@@ -426,8 +435,10 @@ def _plot_sweep(args: argparse.Namespace) -> int:
     from ..plot import plot_sweep
     from ..run.output import PLOTS_DIR
 
-    if args.every != 1 or args.movie is not None:
-        raise OutputError(f"{args.run_dir} is a sweep: --every and --movie are for the snapshots of a run")
+    if args.every != 1 or args.movie is not None or args.frame != "earth" or args.colour != "phase":
+        raise OutputError(
+            f"{args.run_dir} is a sweep: --every, --movie, --frame and --color are for the snapshots of a run"
+        )
     written = plot_sweep(args.run_dir)
     print(f"wrote {len(written)} files into {args.run_dir / PLOTS_DIR}", file=sys.stderr)
     return EXIT_OK

@@ -17,6 +17,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from ..scene.motion import TankPose
 from .probes import ProbeColumn
 
 PROBES_FILE = "probes.parquet"
@@ -28,6 +29,9 @@ RUN_FILE = "run.json"
 VTK_DIR = "vtk"
 PLOTS_DIR = "plots"
 FRAME = "tank-fixed: origin at the bottom-left inner corner, x along the bottom, y up the tank's vertical"
+POSE_KEY = "tank_pose"
+"""A snapshot's schema metadata key of the tank's pose at its time (JSON: `tank_x_m`, `tank_y_m`,
+`tank_theta_rad` as the probe log's columns, and `roll_center_m`)."""
 
 
 def read_parquet(path: Path) -> pa.Table:
@@ -134,9 +138,10 @@ class ProbeLog:
         return path
 
 
-def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.ndarray]) -> Path:
+def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.ndarray], pose: TankPose) -> Path:
     """Write frame `frame` at time `t_s`: columns t_s, particle_id, x_m, y_m, u_m_s, v_m_s, p_pa, phase, kind,
-    free_surface (1 where eqs. 11-12 flag the particle).
+    free_surface (1 where eqs. 11-12 flag the particle), in the tank frame; the schema's metadata
+    holds the frame and the tank's `pose` then (POSE_KEY), so a frame can be drawn where the tank was.
 
     `fields` holds copies of the particle arrays under the names `particle_id`, `position`,
     `velocity`, `pressure`, `phase`, `kind`, `free_surface`. The file appears complete or
@@ -157,6 +162,11 @@ def write_snapshot(out_dir: Path, frame: int, t_s: float, fields: dict[str, np.n
             "free_surface": pa.array(fields["free_surface"].astype(np.uint8)),
         }
     )
+    placed = {
+        "tank_x_m": pose.x_m, "tank_y_m": pose.y_m, "tank_theta_rad": pose.theta_rad,
+        "roll_center_m": list(pose.center_m),
+    }  # fmt: skip
+    table = table.replace_schema_metadata({"frame": FRAME, POSE_KEY: json.dumps(placed)})
     path = out_dir / SNAPSHOTS_DIR / f"{frame:06d}.parquet"
     pq.write_table(table, path.with_suffix(".partial"))
     os.replace(path.with_suffix(".partial"), path)

@@ -53,6 +53,15 @@ def remove_owned(root: Path, patterns: tuple[str, ...]) -> None:
             folder.rmdir()
 
 
+def fresh_folder(folder: Path, patterns: tuple[str, ...]) -> Path:
+    """`folder`, made if absent, emptied of the files an earlier export wrote there (`patterns`; a
+    user's own files are kept)."""
+    if folder.is_dir():
+        remove_owned(folder, patterns)
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
 def claim_output(out_dir: Path, overwrite: bool) -> bool:
     """Make `out_dir` ready for a new run: create it if absent; an empty folder is used as it is; a
     folder holding a slosh run is replaced (its files only, see OWNED) with `overwrite`, and refused

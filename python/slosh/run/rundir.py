@@ -12,9 +12,11 @@ from pathlib import Path
 from typing import Any
 
 import pyarrow as pa
+import pyarrow.parquet as pq
 
 from ..errors import OutputError
-from .output import PARTS_DIR, PROBES_FILE, RUN_FILE, SNAPSHOTS_DIR, read_parquet
+from ..scene.motion import TankPose
+from .output import PARTS_DIR, POSE_KEY, PROBES_FILE, RUN_FILE, SNAPSHOTS_DIR, read_parquet
 
 
 @dataclass(frozen=True)
@@ -69,6 +71,16 @@ def open_run(path: Path) -> RunDir:
 def snapshot_files(path: Path) -> list[Path]:
     """The snapshot files of the run in `path`, in frame order (a frame being written is not one yet)."""
     return sorted((path / SNAPSHOTS_DIR).glob("[0-9]*.parquet"))
+
+
+def snapshot_pose(path: Path) -> TankPose | None:
+    """The tank's pose at the time of the snapshot file `path`; None for a snapshot written before
+    snapshots recorded it."""
+    metadata = pq.read_schema(path).metadata or {}
+    if POSE_KEY.encode() not in metadata:
+        return None
+    pose = json.loads(metadata[POSE_KEY.encode()])
+    return TankPose(pose["tank_x_m"], pose["tank_y_m"], pose["tank_theta_rad"], tuple(pose["roll_center_m"]))
 
 
 def read_probes(path: Path) -> pa.Table | None:

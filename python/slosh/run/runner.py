@@ -22,7 +22,7 @@ from ..case.size import MAX_PARTICLES, size_issues
 from ..errors import CaseError, OutputError
 from ..kinds import FLUID, KIND_NAMES
 from ..scene import Scene, build_scene, threads_warning
-from ..scene.motion import TANK_COLUMNS, motion_plan
+from ..scene.motion import TANK_COLUMNS, TankPose, motion_plan
 from ..theory.pre_run import pre_run_report, pre_run_text
 from .checkpoint import CHECKPOINT_FILE, Checkpoint, read_checkpoint, write_checkpoint
 from .diagnostics import (
@@ -168,6 +168,7 @@ def run(
     motion = motion_plan(case)
     if motion is not None:
         motion.apply(sim)
+    roll_center = (0.0, 0.0) if motion is None else motion.center_m
     # The fluid's mean number density at rest: the reference of the volume drift.
     n_rest = float(np.mean(np.asarray(sim.number_density)[tank["kind"] == FLUID]))
     drift = PhaseDrift(scene.phases, tank["kind"], tank["phase"], np.asarray(sim.number_density))
@@ -220,7 +221,9 @@ def run(
     def snapshot() -> None:
         nonlocal frames, last_snapshot_s
         last_snapshot_s = sim.time_s
-        path = write_snapshot(out_dir, frames, sim.time_s, _copy_fields(sim))
+        tank = sim.tank_kinematics(sim.time_s)
+        pose = TankPose(tank["x_m"], tank["y_m"], tank["theta_rad"], roll_center)
+        path = write_snapshot(out_dir, frames, sim.time_s, _copy_fields(sim), pose)
         if series is not None:
             series.add(path)
         frames += 1

@@ -27,6 +27,27 @@ TANK_COLUMNS = {
 
 
 @dataclass(frozen=True)
+class TankPose:
+    """Where the tank is at one instant: the displacement (m) of the roll centre `center_m` (tank
+    frame, m) and the roll angle (rad, counter-clockwise positive), as in TANK_COLUMNS.
+
+    The earth frame is the tank frame of the tank at rest: a point r of the tank frame is at
+    c + D + R(theta) (r - c) there, the inverse of the map `mps_core::motion::frame` solves in.
+    """
+
+    x_m: float
+    y_m: float
+    theta_rad: float
+    center_m: tuple[float, float]
+
+    def to_earth(self, x_m: np.ndarray, y_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Earth-frame coordinates (m) of the tank-frame points (x_m, y_m)."""
+        (cx, cy), s, c = self.center_m, math.sin(self.theta_rad), math.cos(self.theta_rad)
+        dx, dy = x_m - cx, y_m - cy
+        return cx + self.x_m + c * dx - s * dy, cy + self.y_m + s * dx + c * dy
+
+
+@dataclass(frozen=True)
 class MotionPlan:
     """The arguments of `slosh._core.Simulation.set_motion`, and the motion as a formula."""
 
