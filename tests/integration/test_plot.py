@@ -1,5 +1,5 @@
 """`slosh plot`: probe, motion and snapshot figures of a finished run, of a killed one, and refusals;
-snapshots in the earth or the tank frame, coloured by phase or pressure."""
+snapshots in the earth or the tank frame, coloured by phase or pressure; a sweep's RAO panels."""
 
 from __future__ import annotations
 
@@ -8,15 +8,20 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
-from helpers import MINIMAL_CASE, run_slosh
+from helpers import MINIMAL_CASE, SWAYING_CASE, run_slosh
 from matplotlib import colormaps
 from matplotlib.colors import Normalize, to_rgba
 from PIL import Image
-from slosh.plot import snapshots
+from slosh import load_case
+from slosh.plot import rao, snapshots
 from slosh.plot.snapshots import PRESSURE_PERCENTILES, WALL_GREY, plot_snapshots
 from slosh.run.rundir import open_run, snapshot_pose
+from slosh.sweep.dataset import probe_columns
+from slosh.sweep.grid import parse_vary
+from slosh.sweep.store import sweep_record
 
 ROLLING_CASE = (
     MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 0.06, snapshot_interval_s: 0.02}")
@@ -212,3 +217,22 @@ def test_frame_and_color_options(rolling_run, tmp_path):
     (tmp_path / "sweep" / "sweep.json").write_text("{}")
     refused = run_slosh("plot", "sweep", "--color", "pressure", cwd=tmp_path)
     assert refused.returncode == 2 and "is a sweep: --every, --movie, --frame and --color" in refused.stderr
+
+
+@pytest.mark.filterwarnings("error")
+def test_the_rao_draws_only_the_panels_with_data_and_warns_of_nothing(tmp_path, monkeypatch):
+    # SWAYING_CASE's pressure probe P has no linear theory; with no steady first harmonic at any point
+    # it has nothing to draw, and no panel: FS and the load's force and moment have theirs.
+    (tmp_path / "case.yaml").write_text(SWAYING_CASE)
+    key = "motion.0.omega_rad_s"
+    record = sweep_record(load_case(tmp_path / "case.yaml"), [parse_vary(f"{key}=7.0,8.0,9.0", "case.yaml")])
+    rows = [{key: omega, "status": "completed", probe_columns("FS", "m")["amplitude"]: 0.002 * omega,
+             probe_columns("P", "Pa")["amplitude"]: None} for omega in (7.0, 8.0, 9.0)]  # fmt: skip
+    figures = []
+    monkeypatch.setattr(rao, "save", lambda figure, path: figures.append(figure) or path)
+    assert rao.plot_rao(pa.Table.from_pylist(rows), record, "RAO", tmp_path) == [tmp_path / "rao.png"]
+    ((figure,),) = [figures]
+    titles = [axes.get_title() for axes in figure.axes]
+    assert titles == ["FS (free_surface, x = 0.02 m)", "L force along x", "L moment about (0.1, 0.1) m"]
+    simulated = [line for line in figure.axes[0].get_lines() if line.get_label().startswith("simulated")]
+    np.testing.assert_allclose(simulated[0].get_ydata(), [0.2 * omega for omega in (7.0, 8.0, 9.0)])

@@ -66,30 +66,41 @@ def rao_panels(case: Case) -> list[RaoPanel]:
 
 
 def plot_rao(results: pa.Table, record: dict[str, Any], title: str, out_dir: Path) -> list[Path]:
-    """Write `rao.png` into `out_dir` from a sweep's results table and sweep.json; returns the file."""
+    """Write `rao.png` into `out_dir` from a sweep's results table and sweep.json; returns the file.
+    A probe whose panel would be empty (no completed point read a first harmonic there, and linear
+    theory gives it no curve) has no panel."""
     rows = results.to_pylist()
     cases = [point_case(record, {a["key"]: row[a["key"]] for a in record["vary"]}) for row in rows]
-    probes = rao_panels(cases[0])
     component = excitation(cases[0])
-    if component is None or not probes:
+    if component is None or not rao_panels(cases[0]):
         raise OutputError(
             "the sweep's case has no sway or roll excitation, or no elevation, pressure or load probe: no RAO"
         )
     families = _families(record, rows, cases)
-    columns = 2 if len(probes) > 1 else 1
-    panel_rows = math.ceil(len(probes) / columns)
+    theories = {label: _family_theory(members) for label, members in families.items()}
+    panels: dict[RaoPanel, dict[str, FamilyLines]] = {}
+    for panel in rao_panels(cases[0]):
+        lines = {label: _family_lines(panel, members, theories[label][1]) for label, members in families.items()}
+        if any(curve is not None or simulated for curve, simulated in lines.values()):
+            panels[panel] = lines
+    if not panels:
+        raise OutputError(
+            "no completed point of the sweep has a first harmonic at any probe, and linear theory gives no "
+            "curve for the case: no RAO to draw"
+        )
+    columns = 2 if len(panels) > 1 else 1
+    panel_rows = math.ceil(len(panels) / columns)
     figure = new_figure(6.5 * columns, 0.6 + 3.6 * panel_rows)
     excitation_unit = rao_amplitude(component)[1]
-    theories = {label: _family_theory(members) for label, members in families.items()}
-    for k, probe in enumerate(probes):
+    for k, (panel, lines) in enumerate(panels.items()):
         axes = figure.add_subplot(panel_rows, columns, k + 1)
         for k_family, (label, members) in enumerate(families.items()):
             colour = f"C{k_family % 10}"  # matplotlib's colour cycle
-            _draw_family(axes, probe, label, members, theories[label], colour)
+            _draw_family(axes, label, lines[label], members[0][0], theories[label][0], colour)
         axes.set(
             xlabel="omega (rad/s)",
-            ylabel=f"amplitude per unit excitation ({probe.unit}/{excitation_unit})",
-            title=probe.title,
+            ylabel=f"amplitude per unit excitation ({panel.unit}/{excitation_unit})",
+            title=panel.title,
             yscale="log",
         )
         axes.grid(True, alpha=0.3, which="both")
@@ -124,30 +135,37 @@ def _family_theory(members: list[Member]) -> FamilyTheory:
     return grid, rao_curves(members[0][1], grid)
 
 
-def _draw_family(
-    axes: Any,
-    probe: RaoPanel,
-    label: str,
-    members: list[Member],
-    theory: FamilyTheory,
-    colour: str,
-) -> None:
-    """The family's simulated points, its linear-theory line and its natural frequencies in range."""
-    grid, curves = theory
-    low, high = grid[0], grid[-1]
-    curve = curves.get(probe.curve)
+FamilyLines = tuple[np.ndarray | None, list[tuple[float, float]]]
+"""A family's lines in a panel: its linear-theory curve (None without one) and its simulated
+points (omega, amplitude per unit excitation)."""
+
+
+def _family_lines(panel: RaoPanel, members: list[Member], curves: dict[str, np.ndarray]) -> FamilyLines:
+    """The family's theory curve and simulated points in `panel`, of the values a log axis can show
+    (positive and finite)."""
+    curve = curves.get(panel.curve)
+    if curve is not None and not np.any(np.isfinite(curve) & (curve > 0)):
+        curve = None
+    simulated = []
+    for row, case in members:
+        component = excitation(case)
+        value = row.get(panel.column)
+        if row["status"] == "completed" and value is not None:
+            ratio = value / rao_amplitude(component)[0]
+            if math.isfinite(ratio) and ratio > 0:
+                simulated.append((component.omega, ratio))
+    return curve, simulated
+
+
+def _draw_family(axes: Any, label: str, lines: FamilyLines, row: dict[str, Any], grid: np.ndarray, colour: str) -> None:
+    """The family's simulated points, its linear-theory line over `grid` and the natural frequencies
+    (from its results `row`) within the grid."""
+    curve, simulated = lines
     if curve is not None:
         axes.plot(grid, curve, color=colour, label=f"linear theory ({label})")
-    column = probe.column
-    components = [(row, excitation(c)) for row, c in members]
-    simulated = [
-        (component.omega, row[column] / rao_amplitude(component)[0])
-        for row, component in components
-        if row["status"] == "completed" and row.get(column) is not None
-    ]
     if simulated:
         axes.plot(*zip(*simulated, strict=True), "o", color=colour, label=f"simulated ({label})")
-    row = members[0][0]
+    low, high = grid[0], grid[-1]
     for n in range(1, THEORY_MODES + 1, 2):
         b = 0
         while row.get(natural_column(n, b)) is not None:
