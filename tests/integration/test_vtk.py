@@ -1,5 +1,6 @@
 """ParaView output: `slosh vtk DIR` and `slosh run --vtk` write a .pvd series of .vtu particle files that
-hold the snapshots' values; a killed run keeps a series of the frames written so far."""
+hold the snapshots' values and the phase names, and series of the fluid and of the walls apart; a
+killed run keeps a series of the frames written so far."""
 
 from __future__ import annotations
 
@@ -11,6 +12,9 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 from helpers import MINIMAL_CASE, run_slosh
+from slosh.run.output import write_snapshot
+from slosh.run.paraview import ParticleSeries
+from slosh.scene.motion import TankPose
 
 CASE = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 0.06, snapshot_interval_s: 0.02}")
 
@@ -24,17 +28,19 @@ def vtk_run(tmp_path_factory) -> Path:
     return tmp_path / "out"
 
 
-def series(vtk_dir: Path) -> list[tuple[float, Path]]:
-    """(time, .vtu file) of each frame listed in the .pvd, in order."""
-    root = ET.parse(vtk_dir / "particles.pvd").getroot()
+def series(vtk_dir: Path, name: str = "particles") -> list[tuple[float, Path]]:
+    """(time, .vtu file) of each frame listed in `<name>.pvd`, in order."""
+    root = ET.parse(vtk_dir / f"{name}.pvd").getroot()
     assert root.get("type") == "Collection"
     return [(float(d.get("timestep")), vtk_dir / d.get("file")) for d in root.iter("DataSet")]
 
 
-def check_frame(vtu: Path, snapshot: Path) -> None:
-    """The .vtu holds the snapshot's particles and values."""
-    frame = pq.read_table(snapshot).to_pydict()
+def check_frame(vtu: Path, snapshot: Path, kinds: tuple[int, ...] = (0, 1, 2)) -> None:
+    """The .vtu holds the snapshot's particles of these kinds, their values, and the phase names."""
+    table = pq.read_table(snapshot)
+    frame = table.filter(np.isin(table.column("kind").to_numpy(), kinds)).to_pydict()
     mesh = meshio.read(vtu)
+    assert mesh.field_data == {"phase:water": [[0]]}
     n = len(frame["t_s"])
     assert mesh.points.shape == (n, 3)
     assert np.array_equal(mesh.points[:, 0], frame["x_m"]) and np.array_equal(mesh.points[:, 1], frame["y_m"])
@@ -62,12 +68,48 @@ def test_run_with_vtk_writes_every_frame(vtk_run):
     assert flagged.sum() == 20 and np.all(y[flagged] > y[fluid].max() - 0.005)
 
 
+def test_the_fluid_and_the_walls_have_series_of_their_own(vtk_run):
+    snapshots = sorted((vtk_run / "snapshots").glob("*.parquet"))
+    for name, kinds in (("fluid", (0,)), ("walls", (1, 2))):
+        frames = series(vtk_run / "vtk", name)
+        assert [vtu.relative_to(vtk_run / "vtk").as_posix() for _, vtu in frames] == [
+            f"{name}/{k:06d}.vtu" for k in range(4)
+        ]
+        assert [t for t, _ in frames] == [t for t, _ in series(vtk_run / "vtk")]
+        for (_, vtu), snapshot in zip(frames, snapshots, strict=True):
+            check_frame(vtu, snapshot, kinds)
+
+
 def test_vtk_command_converts_a_run(vtk_run):
-    written = (vtk_run / "vtk" / "particles.pvd").read_text()
+    written = {name: (vtk_run / "vtk" / f"{name}.pvd").read_text() for name in ("particles", "fluid", "walls")}
     result = run_slosh("vtk", str(vtk_run), cwd=vtk_run.parent)
     assert result.returncode == 0, result.stderr
-    assert (vtk_run / "vtk" / "particles.pvd").read_text() == written
-    assert sorted(p.name for p in (vtk_run / "vtk").iterdir()) == [f"{k:06d}.vtu" for k in range(4)] + ["particles.pvd"]
+    assert {name: (vtk_run / "vtk" / f"{name}.pvd").read_text() for name in written} == written
+    frames = [f"{k:06d}.vtu" for k in range(4)]
+    assert sorted(p.name for p in (vtk_run / "vtk").iterdir()) == [
+        *frames, "fluid", "fluid.pvd", "particles.pvd", "walls", "walls.pvd",
+    ]  # fmt: skip
+    for part in ("fluid", "walls"):
+        assert sorted(p.name for p in (vtk_run / "vtk" / part).iterdir()) == frames
+
+
+def test_phase_names_are_field_data_whatever_their_characters(tmp_path):
+    (tmp_path / "snapshots").mkdir()
+    # Eight particles, three of them fluid: meshio 5.3 maps raw appended offsets back by searching for
+    # each, which mixes arrays up at some sizes (four particles, or two of fluid); VTK's readers take
+    # the offsets as written.
+    n = 8
+    fields = {
+        "particle_id": np.arange(n), "position": np.random.rand(n, 2), "velocity": np.random.rand(n, 2),
+        "pressure": np.random.rand(n), "phase": np.array([0, 1, 1, 0, 0, 0, 0, 0]),
+        "kind": np.array([0, 0, 0, 1, 2, 1, 2, 1]), "free_surface": np.zeros(n),
+    }  # fmt: skip
+    snapshot = write_snapshot(tmp_path, 0, 0.0, fields, TankPose(0.0, 0.0, 0.0, (0.0, 0.0)))
+    phases = ["water", 'oil "light" & <cheap>']
+    vtu = ParticleSeries(tmp_path / "vtk", phases).add(snapshot)
+    assert meshio.read(vtu).field_data == {"phase:water": [[0]], 'phase:oil "light" & <cheap>': [[1]]}
+    check = meshio.read(tmp_path / "vtk" / "fluid" / "000000.vtu")
+    assert check.points.shape == (3, 3) and list(check.point_data["phase"].ravel()) == [0, 1, 1]
 
 
 def test_a_killed_run_keeps_its_series(killed_run):

@@ -205,7 +205,11 @@ def _output_commands(commands: argparse._SubParsersAction) -> None:
         "--color", dest="colour", choices=("phase", "pressure"), default="phase",
         help="colour the fluid by its phase (default) or by its gauge pressure, with a colour bar in Pa",
     )  # fmt: skip
-    output_command("vtk", "write a run's snapshots as ParaView files (.vtu and a .pvd series) into DIR/vtk")
+    output_command(
+        "vtk",
+        "write a run's snapshots as ParaView files into DIR/vtk: .vtu files and .pvd series of every particle, "
+        "of the fluid and of the walls",
+    )
     analyze = output_command(
         "analyze",
         "frequencies, free decay, steady state and first harmonics of a run's probes, also written to "

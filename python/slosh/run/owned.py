@@ -18,8 +18,12 @@ from .output import DIAGNOSTICS_STEM, PARTS_DIR, PLOTS_DIR, PROBES_FILE, RUN_FIL
 PLOT_FILES = ("*.png", "snapshots/[0-9]*.png", "snapshots.gif", "snapshots.mp4")
 """What `slosh plot` writes under plots/: its figures (each named after its content), the particle
 images and their movie."""
-VTK_FILES = ("[0-9]*.vtu", "particles.pvd", "*.partial")
-"""What the ParaView export writes under vtk/."""
+VTK_FILES = (
+    "[0-9]*.vtu", "particles.pvd", "*.partial", ".particles.pvd",
+    *(f for part in ("fluid", "walls") for f in (f"{part}/[0-9]*.vtu", f"{part}.pvd", f".{part}.pvd")),
+)  # fmt: skip
+"""What the ParaView export writes under vtk/: the series of every particle, of the fluid and of the
+walls (a `.<name>.pvd` is one being rewritten)."""
 OWNED = (
     RUN_FILE, f"{RUN_FILE}.partial", PROBES_FILE, f"{PROBES_FILE}.partial", f"{DIAGNOSTICS_STEM}.parquet",
     f"{DIAGNOSTICS_STEM}.partial", CHECKPOINT_FILE, f"{CHECKPOINT_FILE}.partial", PREVIOUS_FILE,

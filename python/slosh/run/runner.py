@@ -212,7 +212,7 @@ def run(
     # CG figures since the last diagnostics sample (after a resume: since the checkpoint).
     solves: dict[str, float] = {}
     tank_m = (case.tank.length_m, case.tank.height_m)
-    series = ParticleSeries(out_dir / VTK_DIR) if vtk else None
+    series = ParticleSeries(out_dir / VTK_DIR, scene.phases) if vtk else None
     pace = Pace(case.time.end_s, sim.time_s, sim.step_count)
 
     # The time of the last snapshot on disk: a resumed run's is its checkpoint's.
