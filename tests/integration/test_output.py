@@ -72,8 +72,9 @@ def test_replacing_a_run_removes_only_the_files_slosh_wrote(tmp_path):
     write_run_json(tmp_path, {"version": "0.1.0", "status": "completed", "case": {}})
     (tmp_path / "snapshots").mkdir()
     (tmp_path / "snapshots" / "000099.parquet").write_text("old")
-    for derived, old in (("vtk", "000001.vtu"), ("plots", "pressures.png")):
-        (tmp_path / derived).mkdir()
+    for derived, old in (("vtk", "000001.vtu"), ("vtk/walls", "000001.vtu"), ("vtk", "walls.pvd"),
+                         ("plots", "pressures.png"), ("csv", "probes.csv"), ("csv/snapshots", "000001.csv")):  # fmt: skip
+        (tmp_path / derived).mkdir(exist_ok=True)
         (tmp_path / derived / old).write_text("old")
     (tmp_path / "plots" / "mine.txt").write_text("mine")
     (tmp_path / "notes.txt").write_text("mine")

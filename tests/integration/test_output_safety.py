@@ -1,6 +1,7 @@
-"""`slosh run --out`, `slosh plot` and `slosh vtk` never remove a file slosh did not write (issue 19,
-item 1): a folder that is not empty and holds no run is refused, an earlier run is replaced only
-with --overwrite, and replacing a run, its plots or its VTK files removes slosh's files only."""
+"""`slosh run --out`, `slosh plot`, `slosh vtk` and `slosh export` never remove a file slosh did not
+write (issue 19, item 1): a folder that is not empty and holds no run is refused, an earlier run is
+replaced only with --overwrite, and replacing a run, its plots, its VTK or its CSV files removes
+slosh's files only."""
 
 from __future__ import annotations
 
@@ -38,18 +39,25 @@ def test_an_earlier_run_is_replaced_only_with_overwrite_and_only_its_files(write
     assert '"end_s": 0.03' in (out / "run.json").read_text()
 
 
-def test_plot_and_vtk_keep_a_users_files_in_their_folders(write_case, tmp_path):
+def test_plot_vtk_and_export_keep_a_users_files_in_their_folders(write_case, tmp_path):
     case = write_case(MINIMAL_CASE)
     out = tmp_path / "d"
     assert run_slosh("run", str(case), "--end-time", "0.05", "--out", str(out), cwd=tmp_path).returncode == 0
-    for folder in ("plots", "vtk"):
+    folders = ("plots", "vtk", "vtk/walls", "csv", "csv/snapshots")
+    for folder in folders:
         (out / folder).mkdir()
         (out / folder / "mine.txt").write_text("x")
-    for command in ("plot", "vtk", "plot", "vtk"):  # twice: the second replaces the first's files
-        result = run_slosh(command, str(out), cwd=tmp_path)
+    commands = (["plot"], ["vtk"], ["export", "--csv", "--snapshots"])
+    for command in commands * 2:  # twice: the second replaces the first's files
+        result = run_slosh(command[0], str(out), *command[1:], cwd=tmp_path)
         assert result.returncode == 0, result.stderr
-    assert (out / "plots" / "mine.txt").read_text() == "x" and (out / "vtk" / "mine.txt").read_text() == "x"
+    assert all((out / folder / "mine.txt").read_text() == "x" for folder in folders)
     assert (out / "plots" / "pressures.png").is_file() and (out / "vtk" / "particles.pvd").is_file()
+    assert (out / "vtk" / "walls" / "000000.vtu").is_file() and (out / "csv" / "snapshots" / "000000.csv").is_file()
+    again = run_slosh("run", str(case), "--end-time", "0.03", "--out", str(out), "--overwrite", cwd=tmp_path)
+    assert again.returncode == 0, again.stderr
+    for folder in folders:  # the run's own files went with --overwrite, the user's stayed
+        assert sorted(p.name for p in (out / folder).iterdir() if p.is_file()) == ["mine.txt"]
 
 
 def test_an_out_that_is_a_file_or_under_one_is_refused(write_case, tmp_path):

@@ -210,6 +210,15 @@ def _output_commands(commands: argparse._SubParsersAction) -> None:
         "write a run's snapshots as ParaView files into DIR/vtk: .vtu files and .pvd series of every particle, "
         "of the fluid and of the walls",
     )
+    export = output_command("export", "write a run's outputs in other formats into DIR")
+    formats = export.add_mutually_exclusive_group(required=True)
+    formats.add_argument(
+        "--csv", action="store_true",
+        help="the probe log as DIR/csv/probes.csv, a units row under the names (its metadata in probes.json)",
+    )  # fmt: skip
+    export.add_argument(
+        "--snapshots", action="store_true", help="with --csv, also each snapshot as csv/snapshots/NNNNNN.csv"
+    )
     analyze = output_command(
         "analyze",
         "frequencies, free decay, steady state and first harmonics of a run's probes, also written to "
@@ -408,7 +417,8 @@ def _check(case: Case) -> int:
 
 
 def _output(args: argparse.Namespace) -> int:
-    """`slosh plot`, `slosh vtk` and `slosh analyze`; the plotting and VTK libraries are imported only here."""
+    """`slosh plot`, `slosh vtk`, `slosh export` and `slosh analyze`; the plotting and VTK libraries are
+    imported only here."""
     from ..run.output import PLOTS_DIR
     from ..run.rundir import open_run
     from ..sweep.store import is_sweep
@@ -427,6 +437,13 @@ def _output(args: argparse.Namespace) -> int:
 
         series = convert_run(run)
         print(f"wrote {len(run.snapshots)} frames into {series.path}", file=sys.stderr)
+        return EXIT_OK
+    if args.command == "export":
+        from ..run.csv_export import export_csv
+        from ..run.output import CSV_DIR
+
+        written = export_csv(run, snapshots=args.snapshots)
+        print(f"wrote {len(written)} files into {args.run_dir / CSV_DIR}", file=sys.stderr)
         return EXIT_OK
     from ..plot import plot_run
 
@@ -495,7 +512,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the `slosh` console script; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
-        if args.command in ("plot", "vtk", "analyze"):
+        if args.command in ("plot", "vtk", "export", "analyze"):
             return _output(args)
         if args.command == "validate":
             return _validate(args)

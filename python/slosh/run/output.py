@@ -28,10 +28,17 @@ SNAPSHOTS_DIR = "snapshots"
 RUN_FILE = "run.json"
 VTK_DIR = "vtk"
 PLOTS_DIR = "plots"
+CSV_DIR = "csv"
 FRAME = "tank-fixed: origin at the bottom-left inner corner, x along the bottom, y up the tank's vertical"
 POSE_KEY = "tank_pose"
 """A snapshot's schema metadata key of the tank's pose at its time (JSON: `tank_x_m`, `tank_y_m`,
 `tank_theta_rad` as the probe log's columns, and `roll_center_m`)."""
+SNAPSHOT_UNITS = {
+    "t_s": "s", "particle_id": "", "x_m": "m", "y_m": "m", "u_m_s": "m/s", "v_m_s": "m/s", "p_pa": "Pa",
+    "phase": "", "kind": "", "free_surface": "",
+}  # fmt: skip
+"""A snapshot's columns and their units ("" for an index or a flag: `phase` indexes run.json's
+`phases`, `kind` is 0 fluid, 1 wall, 2 dummy wall)."""
 
 
 def read_parquet(path: Path) -> pa.Table:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ..errors import OutputError
 from .checkpoint import CHECKPOINT_FILE, PREVIOUS_FILE
-from .output import DIAGNOSTICS_STEM, PARTS_DIR, PLOTS_DIR, PROBES_FILE, RUN_FILE, SNAPSHOTS_DIR, VTK_DIR
+from .output import CSV_DIR, DIAGNOSTICS_STEM, PARTS_DIR, PLOTS_DIR, PROBES_FILE, RUN_FILE, SNAPSHOTS_DIR, VTK_DIR
 
 PLOT_FILES = ("*.png", "snapshots/[0-9]*.png", "snapshots.gif", "snapshots.mp4")
 """What `slosh plot` writes under plots/: its figures (each named after its content), the particle
@@ -24,12 +24,15 @@ VTK_FILES = (
 )  # fmt: skip
 """What the ParaView export writes under vtk/: the series of every particle, of the fluid and of the
 walls (a `.<name>.pvd` is one being rewritten)."""
+CSV_FILES = ("probes.csv", "probes.json", "probes.json.partial", "snapshots/[0-9]*.csv")
+"""What `slosh export --csv` writes under csv/."""
 OWNED = (
     RUN_FILE, f"{RUN_FILE}.partial", PROBES_FILE, f"{PROBES_FILE}.partial", f"{DIAGNOSTICS_STEM}.parquet",
     f"{DIAGNOSTICS_STEM}.partial", CHECKPOINT_FILE, f"{CHECKPOINT_FILE}.partial", PREVIOUS_FILE,
     f"{PREVIOUS_FILE}.partial", "analysis.json", "analysis.json.partial", "motion_table.csv", f"{PARTS_DIR}/part-*", f"{DIAGNOSTICS_STEM}.parts/part-*",
     f"{SNAPSHOTS_DIR}/[0-9]*.parquet", f"{SNAPSHOTS_DIR}/[0-9]*.partial",
     *(f"{VTK_DIR}/{p}" for p in VTK_FILES), *(f"{PLOTS_DIR}/{p}" for p in PLOT_FILES),
+    *(f"{CSV_DIR}/{p}" for p in CSV_FILES),
 )  # fmt: skip
 """Glob patterns, relative to the run directory, of every file a run and its plots and exports write."""
 RUN_KEYS = ("version", "status", "case")
