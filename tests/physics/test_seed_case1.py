@@ -19,6 +19,9 @@ LAMINAR_DAMPING = 0.0045
 """The 2-D laminar damping ratio of the in-phase internal mode (`slosh modes`)."""
 RMS_OF_PEAK = 0.10
 """Issue 16: the RMS difference from theory over 0-20 s, as a fraction of theory's peak."""
+HANG_S = 3600
+"""How long the run may take before the test calls it hung: 4,000 steps, about 5 minutes on two
+quiet cores, and several times that on a loaded machine."""
 PROBES = {"FS_left": "free_surface", "CW_left": "cyclohexane/water", "WD_left": "water/dichloromethane"}
 
 
@@ -27,7 +30,7 @@ def test_left_wall_histories_follow_linear_theory(tmp_path):
     out = tmp_path / "out"
     path = CASES / "three_layer_roll.yaml"
     result = run_slosh("run", str(path), "--out", str(out), "--end-time", str(END_S), "--set",
-                       f"time.snapshot_interval_s={END_S}", cwd=tmp_path)  # fmt: skip
+                       f"time.snapshot_interval_s={END_S}", cwd=tmp_path, timeout=HANG_S)  # fmt: skip
     assert result.returncode == 0, result.stderr
     probes = pq.read_table(out / "probes.parquet").to_pydict()
     case = load_case(path)
