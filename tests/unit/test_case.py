@@ -5,8 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+import yaml
 from helpers import MINIMAL_CASE, run_slosh
-from slosh import CaseError, load_case
+from pydantic import ValidationError
+from slosh import Case, CaseError, load_case
 from slosh.case.fluids import BUILTIN_FLUIDS
 
 FULL_CASE = """\
@@ -237,6 +239,41 @@ def test_bad_motion_exits_2_naming_the_field(write_case, tmp_path, motion, path,
     result = run_slosh("check", str(case), "--set", motion, cwd=tmp_path)
     assert result.returncode == 2 and "Traceback" not in result.stderr, result.stderr
     assert f"{path}: " in result.stderr and reason in result.stderr, result.stderr
+
+
+SCENE_INPUTS = [
+    # (description, text edit): checks across fields, which pydantic's field types cannot make
+    ("a 0.9 m layer in a 0.2 m tank", lambda t: t.replace("depth_m: 0.1", "depth_m: 0.9")),
+    ("too coarse", lambda t: t.replace("spacing_m: 0.01", "spacing_m: 0.05")),
+    (
+        "unknown fluid and a probe outside",
+        lambda t: t.replace("fluid: water", "fluid: mercury").replace("0.02}", "0.5}"),
+    ),
+    ("sensor off the wall", lambda t: t.replace("y_m: 0.02}", "y_m: 0.02, size_m: 0.02}", 1)),
+    ("ramp without motion", lambda t: t + "ramp: {duration_s: 1.0}\n"),
+]
+
+
+@pytest.mark.parametrize(("what", "edit"), SCENE_INPUTS, ids=[s[0] for s in SCENE_INPUTS])
+def test_every_way_of_making_a_case_runs_the_scene_checks(write_case, what, edit):
+    """`Case(**d)` and `Case.model_validate(d)` refuse what `load_case` refuses: a ValidationError with
+    a line error per issue, at the field, with the YAML path's reason."""
+    text = edit(MINIMAL_CASE)
+    with pytest.raises(CaseError) as from_file:
+        load_case(write_case(text))
+    data = yaml.safe_load(text)
+    for make in (lambda: Case(**data), lambda: Case.model_validate(data)):
+        with pytest.raises(ValidationError) as made:
+            make()
+        issues = [(".".join(map(str, e["loc"])), e["msg"]) for e in made.value.errors()]
+        assert issues == from_file.value.issues
+        for path, reason in issues:
+            assert f"{path}\n  {reason} [type=scene" in str(made.value)
+
+
+def test_a_case_made_from_a_dict_validates_as_from_its_file(write_case):
+    data = yaml.safe_load(MINIMAL_CASE)
+    assert Case(**data).resolved() == load_case(write_case(MINIMAL_CASE)).resolved()
 
 
 def test_ramp_in_periods_needs_a_harmonic_component(write_case):

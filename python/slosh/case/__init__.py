@@ -28,7 +28,7 @@ from pydantic import (
     field_validator,
     model_validator,
 )
-from pydantic_core import PydanticCustomError
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from ..errors import CaseError
 from .fluids import BUILTIN_FLUIDS, FluidProperties
@@ -515,6 +515,17 @@ class Case(StrictModel):
                 probe.interval_s = self.time.probe_interval_s
         return self
 
+    @model_validator(mode="after")
+    def _scene(self) -> Case:
+        """The checks across fields (`_scene_issues`), however the case is made: `Case(**d)`,
+        `Case.model_validate(d)` or `load_case`. Each issue is a line error at its field, so pydantic's
+        message names the field and the reason; `parse_case` turns them back into a CaseError."""
+        issues = _scene_issues(self)
+        if issues:
+            errors = [_scene_error(self, path, reason) for path, reason in issues]
+            raise ValidationError.from_exception_data(type(self).__name__, errors)
+        return self
+
     @property
     def source(self) -> str:
         """The file the case came from, as given (for messages)."""
@@ -560,9 +571,6 @@ def parse_case(text: str, source: str, base_dir: Path, overrides: Sequence[str] 
         case = Case.model_validate(data, context={"base_dir": base_dir})
     except ValidationError as e:
         raise CaseError(source, [_issue(err, data) for err in e.errors()]) from None
-    issues = _scene_issues(case)
-    if issues:
-        raise CaseError(source, issues)
     case._source = source
     return case
 
@@ -581,7 +589,10 @@ def _load_yaml(text: str, source: str) -> dict[str, Any]:
 
 
 def _issue(err: dict[str, Any], data: Any) -> tuple[str, str]:
-    """(dotted path, reason) of one pydantic error, with union tags dropped from the path."""
+    """(dotted path, reason) of one pydantic error, with union tags dropped from the path; a scene
+    check's own path and reason."""
+    if err["type"] == SCENE_ERROR:
+        return err["ctx"]["path"], err["ctx"]["reason"]
     path: list[str] = []
     node = data
     loc = (*err["loc"], err["ctx"]["key"]) if err["type"] == "unknown_key" else err["loc"]
@@ -596,6 +607,29 @@ def _issue(err: dict[str, Any], data: Any) -> tuple[str, str]:
     reason = "required field is missing" if err["type"] == "missing" else err["msg"]
     reason = reason.removeprefix("Value error, ")
     return ".".join(path) or "(top level)", reason
+
+
+SCENE_ERROR = "scene"
+"""The pydantic error type of a check across fields (`Case._scene`)."""
+
+
+def _scene_error(case: Case, path: str, reason: str) -> InitErrorDetails:
+    """One issue of `_scene_issues` as a pydantic line error at its field (the dotted path, list items by
+    index), its input the case's value there."""
+    location = tuple(int(part) if part.isdigit() else part for part in path.split("."))
+    error = PydanticCustomError(SCENE_ERROR, "{reason}", {"reason": reason, "path": path})
+    return InitErrorDetails(type=error, loc=location, input=_value_at(case, location))
+
+
+def _value_at(case: Case, location: tuple[str | int, ...]) -> Any:
+    """The case's value at `location` (None where a part is not there), for the error's input."""
+    node: Any = case
+    for part in location:
+        try:
+            node = node[part] if isinstance(node, (list, dict)) else getattr(node, str(part))
+        except (KeyError, IndexError, AttributeError):
+            return None
+    return node
 
 
 def _scene_issues(case: Case) -> list[tuple[str, str]]:
