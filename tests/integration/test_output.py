@@ -6,8 +6,10 @@ import json
 
 import numpy as np
 import pyarrow.parquet as pq
-from slosh.run.output import ProbeLog, write_run_json, write_snapshot
-from slosh.run.owned import claim_output
+import pytest
+from slosh.run import output
+from slosh.run.output import ProbeLog, read_parquet, write_run_json, write_snapshot
+from slosh.run.owned import OWNED, claim_output, remove_owned
 from slosh.run.probes import ProbeColumn
 from slosh.run.rundir import snapshot_pose
 from slosh.scene.motion import TankPose
@@ -34,6 +36,34 @@ def test_parts_are_complete_files_and_merge_into_one(tmp_path):
     assert json.loads(meta[b"probes"])["P"] == {"kind": "pressure"}
     assert meta[b"case"] == b"name: x\n" and b"tank-fixed" in meta[b"frame"]
     assert table.schema.field("P").metadata == {b"unit": b"Pa"}
+
+
+@pytest.mark.parametrize("stem", ["probes", "diagnostics"])
+def test_the_merged_file_appears_whole_in_one_rename(tmp_path, monkeypatch, stem):
+    """A reader in the instant a run ends sees the earlier file or the merged one, never half of it:
+    the merge writes a partial file and renames it over the merged one (`sync_replace`)."""
+    log = ProbeLog(tmp_path, COLUMNS, "", stem=stem)
+    log.add(0.0, [0.0, 1.0])
+    log.add(0.1, [0.001, 2.0])
+    merged = tmp_path / f"{stem}.parquet"
+    merged.write_bytes(b"an earlier merge")
+    renames = []
+
+    def watched(partial, path):
+        # At the rename: the partial file is complete, the merged one still the earlier.
+        renames.append((partial.name, path.name, read_parquet(partial).num_rows, path.read_bytes()))
+        real_sync_replace(partial, path)
+
+    real_sync_replace = output.sync_replace
+    monkeypatch.setattr(output, "sync_replace", watched)
+    assert log.merge() == merged
+    assert renames == [(f"{stem}.parquet.partial", f"{stem}.parquet", 2, b"an earlier merge")]
+    assert read_parquet(merged).column("P").to_pylist() == [1.0, 2.0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"{stem}.parquet"]
+    # One a killed merge leaves is the run's: replacing the run removes it.
+    (tmp_path / f"{stem}.parquet.partial").write_bytes(b"half")
+    remove_owned(tmp_path, OWNED)
+    assert not any(tmp_path.iterdir())
 
 
 def test_merge_without_samples_writes_an_empty_table(tmp_path):

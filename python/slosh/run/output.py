@@ -134,13 +134,17 @@ class ProbeLog:
         self._rows.clear()
 
     def merge(self) -> Path:
-        """Flush, join every part into the merged file (schema metadata kept), remove the parts."""
+        """Flush, join every part into the merged file (schema metadata kept), written to
+        `<merged>.partial` and renamed over the merged file, then remove the parts."""
         self.flush()
         parts = sorted(self._parts_dir.glob("part-*.parquet"))
         table = pa.concat_tables([read_parquet(p) for p in parts]) if parts else self._schema.empty_table()
         path = self._merged
+        partial = path.with_name(path.name + ".partial")
         # Every part has this log's columns; the metadata is the current run's (a resumed run's too).
-        pq.write_table(table.replace_schema_metadata(self._schema.metadata), path)
+        pq.write_table(table.replace_schema_metadata(self._schema.metadata), partial)
+        # Whole or not at all: a reader in the instant the run ends sees the parts or the merged file.
+        sync_replace(partial, path)
         shutil.rmtree(self._parts_dir)
         return path
 

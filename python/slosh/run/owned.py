@@ -28,7 +28,7 @@ CSV_FILES = ("probes.csv", "probes.json", "probes.json.partial", "snapshots/[0-9
 """What `slosh export --csv` writes under csv/."""
 OWNED = (
     RUN_FILE, f"{RUN_FILE}.partial", PROBES_FILE, f"{PROBES_FILE}.partial", f"{DIAGNOSTICS_STEM}.parquet",
-    f"{DIAGNOSTICS_STEM}.partial", CHECKPOINT_FILE, f"{CHECKPOINT_FILE}.partial", PREVIOUS_FILE,
+    f"{DIAGNOSTICS_STEM}.parquet.partial", CHECKPOINT_FILE, f"{CHECKPOINT_FILE}.partial", PREVIOUS_FILE,
     f"{PREVIOUS_FILE}.partial", "analysis.json", "analysis.json.partial", "motion_table.csv", f"{PARTS_DIR}/part-*", f"{DIAGNOSTICS_STEM}.parts/part-*",
     f"{SNAPSHOTS_DIR}/[0-9]*.parquet", f"{SNAPSHOTS_DIR}/[0-9]*.partial",
     *(f"{VTK_DIR}/{p}" for p in VTK_FILES), *(f"{PLOTS_DIR}/{p}" for p in PLOT_FILES),
