@@ -55,7 +55,8 @@ def laminar_damping_ratio(s: Stack, mode: Mode) -> float:
     dissipation = 0.5 * stokes[-1] * a[-1] ** 2 * length / 2  # the bottom: u_t = -A sin(kx)
     dissipation += float(np.sum(0.5 * stokes * 2 * side))  # both end walls of every layer
     jump = a[:-1] - top[1:]  # tangential velocity above less below each liquid-liquid interface
-    pair = stokes[:-1] * stokes[1:] / (stokes[:-1] + stokes[1:])
+    both, either = stokes[:-1] * stokes[1:], stokes[:-1] + stokes[1:]
+    pair = np.divide(both, either, out=np.zeros_like(both), where=either > 0)  # 0 between inviscid layers
     dissipation += float(np.sum(0.5 * jump**2 * length / 2 * pair))
     total = float(np.sum(energy))
     interior = float(np.sum(2 * mu / rho * k**2 * energy)) / total
