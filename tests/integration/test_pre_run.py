@@ -9,7 +9,9 @@ import math
 import pytest
 from helpers import MINIMAL_CASE, run_slosh
 from slosh.case import load_case
+from slosh.cli import main
 from slosh.theory.modes import natural_modes, stack
+from slosh.theory.pre_run_checks import pre_run_warnings, warning_line
 
 G = 9.81
 L, SPACING = 0.2, 0.01
@@ -38,9 +40,24 @@ def three_layer_run(tmp_path_factory):
     tmp_path = tmp_path_factory.mktemp("pre_run")
     (tmp_path / "case.yaml").write_text(THREE_LAYERS)
     done = run_slosh("run", "case.yaml", "--out", "out", cwd=tmp_path)
-    assert done.returncode == 0, done.stderr
+    assert done.returncode == 0, done.stderr  # the warnings stop nothing
     record = json.loads((tmp_path / "out" / "run.json").read_text())
     return load_case(tmp_path / "case.yaml"), record, done.stderr
+
+
+def test_warnings_go_to_stderr_and_run_json_and_slosh_check_prints_the_same(three_layer_run, capsys):
+    case, record, stderr = three_layer_run
+    warnings = record["pre_run"]["warnings"]
+    # Ends inside its one-period ramp; 5, 4 and 6 particles across layers that need 8 for their internal modes.
+    assert [(w["check"], w["field"]) for w in warnings] == [
+        ("steady_state", "time.end_s"), ("thin_layer", "layers.0.depth_m"),
+        ("thin_layer", "layers.1.depth_m"), ("thin_layer", "layers.2.depth_m"),
+    ]  # fmt: skip
+    assert warnings == pre_run_warnings(case)
+    lines = [warning_line(w) for w in warnings]
+    assert all(line in stderr.splitlines() for line in lines)
+    assert main(["check", case.source]) == 0
+    assert [line for line in capsys.readouterr().err.splitlines() if line in lines] == lines
 
 
 def test_nearest_modes_are_those_of_slosh_modes(three_layer_run):
@@ -99,6 +116,7 @@ def test_a_tank_at_rest_prints_no_excitation(write_case, tmp_path):
     assert done.returncode == 0, done.stderr
     report = json.loads((tmp_path / "out" / "run.json").read_text())["pre_run"]
     assert report["excitation"] == [] and "rad/s" not in done.stderr
+    assert report["warnings"] == [] and "warning" not in done.stderr
     assert report["interfaces"][0]["bond_number"] == pytest.approx(1000.0 * G * 0.2**2 / 0.0727)
     assert report["thinnest_layer"]["particles_across"] == pytest.approx(10.0)
 

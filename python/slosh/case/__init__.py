@@ -721,18 +721,24 @@ def _sensor_issues(path: str, probe: PressureProbe, case: Case) -> list[tuple[st
     issues: list[tuple[str, str]] = []
     if probe.radius_m is not None:
         issues.append((f"{path}.size_m", "a sensor averages the wall under it: give size_m or radius_m, not both"))
-    length, height, x, y = case.tank.length_m, case.tank.height_m, probe.x_m, probe.y_m
+    x, y = probe.x_m, probe.y_m
+    distance = wall_distance_m(case, x, y)
+    if distance > ON_WALL_M:
+        issues.append((f"{path}.size_m", f"a sensor lies on a wall, but ({x:g}, {y:g}) m is {distance:.3g} m from one"))
+    return issues
+
+
+def wall_distance_m(case: Case, x_m: float, y_m: float) -> float:
+    """Distance (m) from the point (x_m, y_m) to the nearest wall surface: the tank's sides, bottom
+    and roof, and each baffle's faces and top."""
+    length, height, x, y = case.tank.length_m, case.tank.height_m, x_m, y_m
     distances = [abs(x), abs(x - length), abs(y), abs(y - height)]
     for b in case.tank.baffles:
         left, right = b.x_m - b.thickness_m / 2, b.x_m + b.thickness_m / 2
         for (x0, y0), (x1, y1) in (((left, 0), (left, b.height_m)), ((right, 0), (right, b.height_m)),
                                    ((left, b.height_m), (right, b.height_m))):  # fmt: skip
             distances.append(math.hypot(x - min(max(x, x0), x1), y - min(max(y, y0), y1)))
-    if min(distances) > ON_WALL_M:
-        issues.append(
-            (f"{path}.size_m", f"a sensor lies on a wall, but ({x:g}, {y:g}) m is {min(distances):.3g} m from one")
-        )
-    return issues
+    return min(distances)
 
 
 def _load_issues(path: str, probe: LoadProbe, case: Case) -> list[tuple[str, str]]:

@@ -393,14 +393,17 @@ def _run(args: argparse.Namespace, case: Case) -> int:
 
 def _check(case: Case) -> int:
     """`slosh check`: the case with every value filled in, as the core will run it, on stdout; why
-    each `auto` switch went its way, and the size estimate, on stderr."""
+    each `auto` switch went its way, the pre-run report's warnings and the size estimate, on stderr."""
+    from ..theory.pre_run_checks import pre_run_warnings, warning_line
+
+    warnings = [warning_line(w) for w in pre_run_warnings(case)]
     try:
         from .. import _core
     except ImportError as e:
         print(yaml.safe_dump(case.resolved(), sort_keys=False), end="")
         print(f"warning: the compiled solver slosh._core cannot be loaded ({e}): the physics and solver "
               "values it fills in are left null", file=sys.stderr)  # fmt: skip
-        print(size_line(case), file=sys.stderr)
+        print(*warnings, size_line(case), sep="\n", file=sys.stderr)
         return EXIT_OK
     from ..scene import SWITCHES, build_scene, resolved_case, threads_warning
 
@@ -412,7 +415,7 @@ def _check(case: Case) -> int:
     capped = threads_warning(scene)
     if capped is not None:
         print(capped, file=sys.stderr)
-    print(size_line(case), file=sys.stderr)
+    print(*warnings, size_line(case), sep="\n", file=sys.stderr)
     return EXIT_OK
 
 

@@ -12,7 +12,9 @@ Printed by `slosh run` before it steps and kept in run.json under `pre_run`:
   the sloshing modes) and the Atwood number At = (rho_lower - rho_upper) / (rho_lower + rho_upper)
   (1 at the free surface, where no air phase is modelled; negative for heavy over light);
 - the particles across the thinnest layer, depth / spacing;
-- what each `auto` model switch became, and why, exactly as `slosh.scene` decided it.
+- what each `auto` model switch became, and why, exactly as `slosh.scene` decided it;
+- the warnings of `slosh.theory.pre_run_checks`: a run too short for a steady state, a probe at a
+  wall, a layer too thin for its internal modes.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from ..case import Case, Heave, Roll, Sway
 from ..errors import CaseError
 from ..scene import Scene, atwood_number, bond_number, interfaces
 from .modes import Mode, Stack, stack, wave_modes
+from .pre_run_checks import pre_run_warnings, shortest_wave_mode, warning_line
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,7 @@ def pre_run_report(case: Case, scene: Scene) -> dict[str, Any]:
             for key, decision in scene.models.items()
             if decision["setting"] == "auto"
         },
+        "warnings": pre_run_warnings(case),
     }
 
 
@@ -85,8 +89,7 @@ def nearest_modes(layers: Stack, omega: float, resonance: Resonance, n_max: int)
 
 def _excitation(index: int, component: Sway | Heave | Roll, layers: Stack | None, case: Case) -> dict[str, Any]:
     resonance = RESONANCES[component.dof]
-    n_max = max(1, math.floor(case.tank.length_m / case.resolution.spacing_m + 1e-9))
-    modes = [] if layers is None else nearest_modes(layers, component.omega, resonance, n_max)
+    modes = [] if layers is None else nearest_modes(layers, component.omega, resonance, shortest_wave_mode(case))
     return {
         "component": index,
         "dof": component.dof,
@@ -176,4 +179,5 @@ def pre_run_text(report: dict[str, Any]) -> str:
             f"{thinnest['particles_across']:.3g} particles across"
         )
     lines += [f"{key}: {decision['why']}" for key, decision in report["auto_models"].items()]
+    lines += [warning_line(w) for w in report["warnings"]]
     return "\n".join(lines)
