@@ -6,6 +6,8 @@ from __future__ import annotations
 import cmath
 import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +16,8 @@ import pytest
 from helpers import SWAYING_STEADY_TOLERANCE, run_slosh
 from slosh import load_case
 from slosh.analysis.analyze import ANALYSIS_FILE, analyze_run, excitation_of
-from slosh.analysis.signals import STEADY_TOLERANCE
+from slosh.analysis.report import COLUMNS, print_analysis
+from slosh.analysis.signals import NO_READINGS, NO_TONE, NOT_A_DECAY, STEADY_TOLERANCE
 from slosh.run.output import ProbeLog, write_run_json
 from slosh.run.probes import ProbeColumn
 from slosh.theory.damping import laminar_damping_ratio
@@ -128,6 +131,76 @@ def test_a_growing_response_is_never_steady(tmp_path):
     x = 0.01 * (t / 20) * np.sin(3.0 * t)  # resonance without damping
     probe = analyze_run(synthetic_run(tmp_path / "run", t, {"FS": ("elevation", x)}, [sway(0.01, 3.0)]))["probes"]["FS"]
     assert probe["steady_from_s"] is None and probe["first_harmonic"] is None and probe["free_decay"] is None
+
+
+def test_every_missing_value_says_why(tmp_path):
+    """A forced run that ends 3.8 s after its 4.19 s ramp, a probe that read nothing, a constant one."""
+    t = np.arange(0, 8, DT)
+    signals = {
+        "FS": ("elevation", 0.01 * np.minimum(t / 4, 1) * np.sin(3.0 * t)),
+        "P_empty": ("pressure", np.full(t.size, np.nan)),
+        "P_still": ("pressure", np.full(t.size, 1000.0)),
+    }
+    run = synthetic_run(tmp_path / "run", t, signals, [sway(0.01, 3.0)])
+    record = json.loads((run / "run.json").read_text())
+    record["case"]["ramp"] = {"periods": 2.0, "duration_s": None}
+    write_run_json(run, record)
+    report = analyze_run(run)
+    ramp_s = 2 * 2 * math.pi / 3.0
+    unsteady = (
+        f"no steady window: the run ends {t[-1] - ramp_s:.3g} s after the ramp (until {ramp_s:.4g} s), "
+        f"under 3 excitation periods ({3 * 2 * math.pi / 3.0:.3g} s)"
+    )
+    forced = "no free decay under a harmonic excitation"
+    probes = report["probes"]
+    assert probes["FS"]["missing"] == {"free_decay": forced, "steady_from_s": unsteady, "first_harmonic": unsteady}
+    assert probes["P_empty"]["missing"] == {
+        "dominant": NO_READINGS, "free_decay": forced, "steady_from_s": NO_READINGS, "first_harmonic": NO_READINGS,
+        "peak": NO_READINGS,
+    }  # fmt: skip
+    assert probes["P_still"]["missing"]["dominant"] == NO_TONE
+    assert json.loads((run / ANALYSIS_FILE).read_text()) == report
+    # At rest: no excitation to be steady under; a signal that does not decay is no decay.
+    at_rest = analyze_run(synthetic_run(tmp_path / "rest", t, signals, []))["probes"]["FS"]["missing"]
+    assert at_rest == {"free_decay": NOT_A_DECAY, "steady_from_s": "no harmonic excitation",
+                       "first_harmonic": "no harmonic excitation"}  # fmt: skip
+
+
+def test_the_table_aligns_its_columns_and_footnotes_each_reason_once(tmp_path, capsys):
+    t = np.arange(0, 20, DT)
+    signals = {
+        "FS": ("elevation", 0.01 * np.sin(3.0 * t) + 0.004 * np.sin(6.0 * t) + 0.002 * np.sin(9.0 * t)),
+        "a_pressure_probe_with_a_long_name": ("pressure", np.full(t.size, np.nan)),
+        "P": ("pressure", 980.0 + 1.234e4 * np.sin(3.0 * t)),
+    }
+    print_analysis(analyze_run(synthetic_run(tmp_path / "run", t, signals, [sway(0.01, 3.0)])), as_json=False)
+    lines = capsys.readouterr().out.splitlines()
+    header, rows, notes = lines[1], lines[2:5], lines[5:]
+    assert notes == ["[1] no free decay under a harmonic excitation", f"[2] {NO_READINGS}"]
+    assert rows[1].split()[3:] == ["-[2]", "-[1]", "-[1]"] + ["-[2]"] * 5
+    position = 0
+    for heading, align in COLUMNS:
+        start = header.index(heading, position)
+        end = position = start + len(heading)
+        for row in [header, *rows]:
+            if align == "<":  # every cell starts under its heading
+                assert row[start] != " " and (start == 0 or row[start - 1] == " "), (heading, row)
+            else:  # and a number ends under its heading's end
+                assert row[end - 1] != " " and (end == len(row) or row[end] == " "), (heading, row)
+
+
+@pytest.mark.parametrize("as_json", [False, True], ids=["table", "json"])
+def test_a_reader_that_stops_early_gets_no_broken_pipe_traceback(tmp_path, as_json):
+    # `slosh analyze DIR | head -1`: 1500 probes print far more than a pipe holds.
+    t = np.arange(0, 0.32, DT)
+    run = synthetic_run(tmp_path / "run", t, {f"P{i}": ("pressure", np.sin(t + i)) for i in range(1500)}, [])
+    command = [sys.executable, "-m", "slosh", "analyze", str(run), *(["--json"] if as_json else [])]
+    with subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE) as process:
+        assert process.stdout is not None and process.stderr is not None
+        process.stdout.readline()
+        process.stdout.close()
+        stderr = process.stderr.read().decode()
+        assert process.wait(timeout=120) == 0 and "Traceback" not in stderr, stderr
 
 
 def test_the_strongest_of_several_components_is_the_excitation():

@@ -59,6 +59,16 @@ STEADY_PERIODS = 3
 MIN_SAMPLES_PER_PERIOD = 8
 """Fewest samples per excitation period for a first-harmonic fit over one period."""
 
+NO_READINGS = "no readings: the probe read NaN at every sample"
+"""Why a probe that found nothing has no tone, decay, steady state or peak."""
+NO_TONE = "no tone: the signal is constant, or its periods are longer than a third of the record"
+"""Why `dominant_frequencies` found none in a signal with readings."""
+NOT_A_DECAY = (
+    f"not a decay: no {MIN_HALF_WAVES} successive half-waves whose heights follow one exponential "
+    f"(R^2 >= {DECAY_MIN_R2:g}) and fall by {DECAY_MIN_DROP:.0%} or more"
+)
+"""Why `free_decay` found none in a signal with readings."""
+
 
 @dataclass(frozen=True)
 class Peak:
@@ -211,6 +221,14 @@ def harmonic_fit(t: np.ndarray, x: np.ndarray, omega_rad_s: float) -> Harmonic:
     return Harmonic(float(math.hypot(a, b)), float(math.atan2(b, a)), float(c))
 
 
+@dataclass(frozen=True)
+class SteadyWindow:
+    """Where the steady state starts (`steady_from`), or why there is none."""
+
+    from_s: float | None
+    why_not: str | None  # None when from_s is a time
+
+
 def steady_from(t: np.ndarray, x: np.ndarray, omega_rad_s: float, tolerance: float = STEADY_TOLERANCE) -> float | None:
     """The time from which the first harmonic at `omega_rad_s` is steady within `tolerance`, or None.
 
@@ -218,16 +236,33 @@ def steady_from(t: np.ndarray, x: np.ndarray, omega_rad_s: float, tolerance: flo
     over each. Steady from the start of the earliest period from which every later period's
     first harmonic lies within `tolerance` of their mean (see STEADY_TOLERANCE), with at least STEADY_PERIODS
     periods; None when no such stretch exists or a period holds fewer than
-    MIN_SAMPLES_PER_PERIOD samples.
+    MIN_SAMPLES_PER_PERIOD samples (`steady_window` says which).
     """
+    return steady_window(t, x, omega_rad_s, tolerance).from_s
+
+
+def steady_window(
+    t: np.ndarray, x: np.ndarray, omega_rad_s: float, tolerance: float = STEADY_TOLERANCE
+) -> SteadyWindow:
+    """`steady_from`'s time, or why there is none: no readings, too few whole periods, a period with
+    too few readings, or no stretch steady within `tolerance`."""
     t, x = _finite(t, x)
+    if t.size == 0:
+        return SteadyWindow(None, NO_READINGS)
     starts = _period_starts(t, omega_rad_s)
     period = 2 * math.pi / omega_rad_s
+    if starts.size < STEADY_PERIODS:
+        return SteadyWindow(None, (
+            f"the record holds {starts.size} whole excitation periods ({period:.4g} s), under {STEADY_PERIODS}"
+        ))  # fmt: skip
     phasors = []
     for start in starts:
         inside = (t >= start) & (t < start + period)
         if inside.sum() < MIN_SAMPLES_PER_PERIOD:
-            return None
+            return SteadyWindow(None, (
+                f"the excitation period from {start:.4g} s holds {inside.sum()} readings, under "
+                f"{MIN_SAMPLES_PER_PERIOD}: sample the probe more often (interval_s)"
+            ))  # fmt: skip
         fit = harmonic_fit(t[inside], x[inside], omega_rad_s)
         phasors.append(fit.amplitude * cmath.exp(1j * fit.phase_rad))
     phasors = np.array(phasors)
@@ -235,8 +270,11 @@ def steady_from(t: np.ndarray, x: np.ndarray, omega_rad_s: float, tolerance: flo
         later = phasors[k:]
         mean = later.mean()
         if abs(mean) > 0 and np.all(np.abs(later - mean) <= tolerance * abs(mean)):
-            return float(starts[k])
-    return None
+            return SteadyWindow(float(starts[k]), None)
+    return SteadyWindow(None, (
+        f"not steady: no {STEADY_PERIODS} or more periods to the end whose one-period first harmonics keep "
+        f"within {tolerance:g} of their mean (a transient still beats, or the probe is noisy: --steady-tolerance)"
+    ))  # fmt: skip
 
 
 def steady_harmonic(t: np.ndarray, x: np.ndarray, omega_rad_s: float, from_s: float) -> Harmonic:

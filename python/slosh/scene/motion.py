@@ -11,12 +11,13 @@ centrifugal and Coriolis forces (`mps_core::motion::frame`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ..case import Case, Heave, Roll, Sway, Table
+from ..case import Case, Heave, Ramp, Roll, Sway, Table
 
 TANK_COLUMNS = {
     "tank_x_m": ("m", "horizontal displacement of the roll centre (of the tank when it does not roll)"),
@@ -100,10 +101,15 @@ def motion_plan(case: Case) -> MotionPlan | None:
 
 
 def ramp_duration(case: Case) -> float:
-    """Length of the ramp, s: `duration_s`, or `periods` of the slowest harmonic component; 0 for none."""
-    if case.ramp is None:
+    """Length of the case's ramp, s (`ramp_length_s`)."""
+    return ramp_length_s(case.ramp, case.motion)
+
+
+def ramp_length_s(ramp: Ramp | None, motion: Sequence[Sway | Heave | Roll | Table]) -> float:
+    """Length of a ramp, s: `duration_s`, or `periods` of the slowest harmonic component of `motion`; 0 for none."""
+    if ramp is None:
         return 0.0
-    if case.ramp.duration_s is not None:
-        return case.ramp.duration_s
-    slowest = min(c.omega for c in case.motion if isinstance(c, (Sway, Heave, Roll)))
-    return case.ramp.periods * 2 * math.pi / slowest
+    if ramp.duration_s is not None:
+        return ramp.duration_s
+    slowest = min(c.omega for c in motion if isinstance(c, (Sway, Heave, Roll)))
+    return ramp.periods * 2 * math.pi / slowest
