@@ -214,3 +214,16 @@ def test_damped_fit_recovers_a_short_heavily_damped_decay(zeta):
     fit, r2 = damped_fit(t, x, omega_guess_rad_s=7.0)
     assert fit.omega_rad_s == pytest.approx(omega_d, rel=2e-3) and fit.damping_ratio == pytest.approx(zeta, rel=0.02)
     assert r2 > 0.999
+
+
+@pytest.mark.parametrize("zeta", [0.015, 0.3, 0.6])
+def test_damped_fit_of_an_exact_decay_is_exact(zeta):
+    # The grid's best point only starts the search: least squares then reaches the minimum, here
+    # the decay itself (the grid alone read omega_d within 2e-4 and zeta within 1%).
+    from slosh.analysis.signals import damped_fit
+
+    omega_d, sigma = 8.8 * math.sqrt(1 - zeta**2), zeta * 8.8
+    t = np.arange(0.0, 2.0, 0.005)
+    fit, r2 = damped_fit(t, 0.002 + 0.01 * np.exp(-sigma * t) * np.sin(omega_d * t + 1.1), omega_guess_rad_s=7.0)
+    assert fit.omega_rad_s == pytest.approx(omega_d, rel=1e-5) and fit.damping_ratio == pytest.approx(zeta, rel=1e-5)
+    assert r2 == pytest.approx(1.0, abs=1e-9)

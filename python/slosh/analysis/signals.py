@@ -46,6 +46,11 @@ DECAY_MIN_DROP = 0.1
 """...and the fitted envelope must fall by at least this fraction over them: a steady or growing
 oscillation is not a decay."""
 
+OMEGA_SEARCH = (0.3, 3.0)
+SIGMA_SEARCH = 3.0
+"""`damped_fit` looks for omega_d between these multiples of the guess and for sigma between 0 and
+this multiple of it: a damping ratio up to 0.95 at the guess."""
+
 STEADY_TOLERANCE = 0.05
 """Steady state by default: every one-period first harmonic from then on, as a complex amplitude
 amplitude e^(i phase), lies within this fraction of their mean's modulus from their mean (so
@@ -99,39 +104,39 @@ def _finite(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def dominant_frequencies(t: np.ndarray, x: np.ndarray, count: int = 3) -> list[Peak]:
     """The `count` strongest tones of the signal, strongest first.
 
-    The signal, less its least-squares line, is resampled onto a uniform grid, multiplied by a
-    Hann window and Fourier transformed (zero-padded by ZERO_PADDING); each local maximum of the
-    magnitude is refined by a parabola through the log magnitudes of its bin and its two
-    neighbours (exact for a Gaussian peak, and the Hann main lobe is close to one). Amplitudes
-    are those of the sinusoid: 2 |X| / sum(window).
+    The signal is resampled onto a uniform grid and its least-squares line removed
+    (`scipy.signal.detrend`); its periodogram (`scipy.signal.periodogram`, Hann window, zero-padded
+    by ZERO_PADDING) gives the amplitude of the sinusoid each bin stands for, sqrt(2 P) =
+    2 |X| / sum(window). Its local maxima (`scipy.signal.find_peaks`, MIN_RESOLVED_BINS from zero
+    frequency and from a stronger one) are refined by a parabola through the log amplitudes of the
+    bin and its two neighbours (exact for a Gaussian peak, and the Hann main lobe is close to one).
     """
+    from scipy import signal  # here, not above: importing scipy would more than double every command's start-up
+
     t, x = _uniform(*_finite(t, x))
     if t.size < 4:
         return []
-    varying = _detrended(t, x)
+    varying = signal.detrend(x)
     if np.ptp(varying) <= ROUND_OFF * np.abs(x).max():
         return []
     n = t.size
     dt = (t[-1] - t[0]) / (n - 1)
-    window = np.hanning(n)
     size = ZERO_PADDING * (1 << (n - 1).bit_length())
-    magnitude = 2 * np.abs(np.fft.rfft(varying * window, size)) / window.sum()
-    d_omega = 2 * math.pi / (size * dt)
-    record_bin = 2 * math.pi / (n * dt)
+    frequency_hz, power = signal.periodogram(varying, 1 / dt, "hann", size, detrend=False, scaling="spectrum")
+    magnitude = np.sqrt(2 * power)
+    d_omega = 2 * math.pi * frequency_hz[1]
+    resolved_bins = MIN_RESOLVED_BINS * size / n  # in bins of the padded transform
+    # The bins nearer zero frequency hold no tone, and must not hide the tones beyond them.
+    lowest = math.ceil(resolved_bins)
+    i = signal.find_peaks(magnitude[lowest - 1 :], distance=resolved_bins)[0] + lowest - 1
     log_m = np.log(np.maximum(magnitude, np.finfo(float).tiny))
-    i = np.flatnonzero((magnitude[1:-1] > magnitude[:-2]) & (magnitude[1:-1] >= magnitude[2:])) + 1
     left, centre, right = log_m[i - 1], log_m[i], log_m[i + 1]
     shift = 0.5 * (left - right) / (left - 2 * centre + right)  # the denominator < 0 at a strict maximum
-    omegas = (i + shift) * d_omega
     amplitudes = np.exp(centre - 0.25 * (left - right) * shift)
-    peaks: list[Peak] = []
-    for k in np.argsort(-amplitudes):
-        if len(peaks) == count or (peaks and amplitudes[k] < SIDE_LOBE_FLOOR * peaks[0].amplitude):
-            break
-        distances = [omegas[k], *(abs(p.omega_rad_s - omegas[k]) for p in peaks)]  # to 0 and to stronger peaks
-        if min(distances) >= MIN_RESOLVED_BINS * record_bin:
-            peaks.append(Peak(float(omegas[k]), float(amplitudes[k])))
-    return peaks
+    omegas = (i + shift) * d_omega
+    lowest_omega = resolved_bins * d_omega
+    peaks = [Peak(float(omegas[k]), float(amplitudes[k])) for k in np.argsort(-amplitudes) if omegas[k] >= lowest_omega]
+    return [p for p in peaks[:count] if p.amplitude >= SIDE_LOBE_FLOOR * peaks[0].amplitude]
 
 
 def free_decay(t: np.ndarray, x: np.ndarray) -> Decay | None:
@@ -172,34 +177,31 @@ def damped_fit(t: np.ndarray, x: np.ndarray, omega_guess_rad_s: float) -> tuple[
     + b sin(omega_d t)), of the signal, and its R^2; None for fewer than 8 samples.
 
     For the decays too short or too damped for `free_decay`'s decrement: the model is linear in
-    (a, b, c, d) at each (omega_d, sigma), so those two are searched on a grid, omega_d from 0.3 to 3
-    times the guess and sigma from 0 to 3 times it, then twice on a grid ten times finer around
-    the best. `half_waves` of the returned Decay is 0 (no decrement was taken).
+    (a, b, c, d) at each (omega_d, sigma), so those are solved for and only (omega_d, sigma) searched,
+    within OMEGA_SEARCH and SIGMA_SEARCH: on a grid, whose best point starts
+    `scipy.optimize.least_squares`. `half_waves` of the returned Decay is 0 (no decrement was taken).
     """
+    from scipy import optimize  # here, not above: see dominant_frequencies
+
     t, x = _finite(t, x)
     if t.size < 8:
         return None
     t = t - t[0]
 
-    def misfit(omega: float, sigma: float) -> float:
+    def residual(omega_sigma: np.ndarray) -> np.ndarray:
+        omega, sigma = omega_sigma
         envelope = np.exp(-sigma * t)
         basis = np.column_stack([envelope * np.cos(omega * t), envelope * np.sin(omega * t), np.ones_like(t), t])
-        residual = x - basis @ np.linalg.lstsq(basis, x, rcond=None)[0]
-        return float(residual @ residual)
+        return x - basis @ np.linalg.lstsq(basis, x, rcond=None)[0]
 
-    omegas = omega_guess_rad_s * np.geomspace(0.3, 3.0, 61)
-    sigma_step = 0.1 * omega_guess_rad_s
-    sigmas = sigma_step * np.arange(31)
-    for _ in range(3):
-        costs = np.array([[misfit(w, s) for s in sigmas] for w in omegas])
-        i, j = np.unravel_index(np.argmin(costs), costs.shape)
-        omega, sigma = omegas[i], sigmas[j]
-        omegas = omega + (omegas[1] - omegas[0] if i == 0 else omegas[i] - omegas[i - 1]) * np.linspace(-1, 1, 21)
-        # The grid's own step, not that of the grid clipped at zero, or sigma near 0 is never refined.
-        sigmas = np.maximum(sigma + sigma_step * np.linspace(-1, 1, 21), 0.0)
-        sigma_step /= 10
+    omegas = omega_guess_rad_s * np.geomspace(OMEGA_SEARCH[0], OMEGA_SEARCH[1], 61)
+    sigmas = omega_guess_rad_s * np.linspace(0.0, SIGMA_SEARCH, 31)
+    start = min(itertools.product(omegas, sigmas), key=lambda point: float(np.sum(residual(np.array(point)) ** 2)))
+    box = ([omegas[0], sigmas[0]], [omegas[-1], sigmas[-1]])
+    fit = optimize.least_squares(residual, start, bounds=box, x_scale="jac")
+    (omega, sigma), misfit = fit.x, float(fit.fun @ fit.fun)
     total = float(np.sum((x - x.mean()) ** 2))
-    r2 = 1 - costs[i, j] / total if total > 0 else 0.0
+    r2 = 1 - misfit / total if total > 0 else 0.0
     return Decay(float(omega), float(sigma / math.hypot(omega, sigma)), 0), r2
 
 
@@ -264,11 +266,6 @@ def _uniform(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return t, x
     grid = np.linspace(t[0], t[-1], t.size)
     return grid, np.interp(grid, t, x)
-
-
-def _detrended(t: np.ndarray, x: np.ndarray) -> np.ndarray:
-    slope, intercept = np.polyfit(t, x, 1)
-    return x - (slope * t + intercept)
 
 
 def _extrema(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
