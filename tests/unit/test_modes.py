@@ -61,6 +61,19 @@ def test_molin_tank_matches_the_tabulated_modes() -> None:
     assert all(max(shape.values(), key=abs) == 1.0 for shape in shapes)
 
 
+@pytest.mark.parametrize("n", [1, 3, 31])
+def test_eigen_solves_the_generalised_problem_with_m_orthonormal_vectors(n: int) -> None:
+    from slosh.theory.modes import eigen, matrices
+
+    s = layers(1.0, [780.0, 1000.0, 1300.0], [0.2, 0.2, 0.2])
+    k = n * math.pi
+    omega2, v = eigen(s, k)
+    mass, stiffness = matrices(s, k)
+    assert np.all(np.diff(omega2) < 0)
+    assert v.T @ mass @ v == pytest.approx(np.eye(3), abs=1e-12)
+    assert stiffness @ v == pytest.approx(mass @ v * omega2, rel=1e-10, abs=1e-9 * np.abs(stiffness).max())
+
+
 @pytest.mark.parametrize("omega", [2.0, 4.3, 9.0])
 def test_one_layer_sway_response_is_the_modal_sum(omega: float) -> None:
     """Undamped; 101 odd terms with the static part in closed form: a few 1e-5 relative (docs/theory.md 2.4)."""

@@ -119,12 +119,11 @@ def matrices(s: Stack, k: float) -> tuple[np.ndarray, np.ndarray]:
 
 def eigen(s: Stack, k: float) -> tuple[np.ndarray, np.ndarray]:
     """omega^2 in decreasing order and M-orthonormal eigenvectors (columns) of K v = omega^2 M v."""
+    from scipy import linalg  # here, not above: importing scipy would more than double every command's start-up
+
     mass, stiffness = matrices(s, k)
-    chol = np.linalg.cholesky(mass)
-    inv = np.linalg.inv(chol)
-    omega2, y = np.linalg.eigh(inv @ stiffness @ inv.T)
-    order = np.argsort(omega2)[::-1]
-    return omega2[order], inv.T @ y[:, order]
+    omega2, v = linalg.eigh(stiffness, mass)  # increasing omega^2, v^T M v = I
+    return omega2[::-1], v[:, ::-1]
 
 
 def wave_modes(s: Stack, n: int) -> list[Mode]:
