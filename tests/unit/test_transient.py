@@ -104,3 +104,37 @@ def test_a_motion_table_of_the_sway_gives_the_sway_s_transient(tmp_path):
     got = transient.transient_elevation(table, 0.004, probe, damping=0.01)
     for name, e in expected.items():
         assert np.max(np.abs(got[name] - e)) < 0.005 * np.max(np.abs(e)), name
+
+
+def test_a_constant_load_on_undamped_oscillators_gives_one_minus_cosine():
+    # q'' + w^2 q = f from rest: q = f / w^2 (1 - cos w t), q' = f / w sin w t, exact however coarse
+    # the samples (here 2.5 to 13 per period).
+    omega = np.array([0.5, 1.3, 2.5])
+    t = np.linspace(0.0, 40.0, 41)
+    f = np.array([1.0, -2.0, 0.3])
+    q, rate = transient.modal_response(omega, 0.0, np.tile(f, (t.size, 1)), t)
+    wt = np.outer(t, omega)
+    assert q == pytest.approx(f / omega**2 * (1 - np.cos(wt)), rel=1e-9, abs=1e-12)
+    assert rate == pytest.approx(f / omega * np.sin(wt), rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("zeta", [0.02, 0.5, 1.0, 2.0])
+def test_a_ramp_load_on_damped_oscillators_is_exact(zeta):
+    # q'' + 2 zeta w q' + w^2 q = r t from rest, a load linear in time and so exact between samples:
+    # q = r / w^2 (t - 2 zeta / w + g), g the free motion from g(0) = 2 zeta / w, g'(0) = -1, and
+    # q' = r / w^2 (1 - h), h the free motion from h(0) = 1, h'(0) = 0. A free motion from (a, b) is
+    # ((b - s2 a) e^(s1 t) - (b - s1 a) e^(s2 t)) / (s1 - s2), s the roots of s^2 + 2 zeta w s + w^2
+    # (at zeta = 1, the double root's (a + (b + w a) t) e^(-w t)).
+    omega, r = np.array([0.8, 3.0]), 0.7
+    t = np.linspace(0.0, 30.0, 301)
+    q, rate = transient.modal_response(omega, zeta, np.outer(r * t, np.ones(2)), t)
+
+    def free(w: float, a: float, b: float) -> np.ndarray:
+        if zeta == 1.0:
+            return (a + (b + w * a) * t) * np.exp(-w * t)
+        s1, s2 = np.roots([1.0, 2 * zeta * w, w**2]).astype(complex)
+        return (((b - s2 * a) * np.exp(s1 * t) - (b - s1 * a) * np.exp(s2 * t)) / (s1 - s2)).real
+
+    for j, w in enumerate(omega):
+        assert q[:, j] == pytest.approx(r / w**2 * (t - 2 * zeta / w + free(w, 2 * zeta / w, -1.0)), abs=1e-10)
+        assert rate[:, j] == pytest.approx(r / w**2 * (1 - free(w, 1.0, 0.0)), abs=1e-10)

@@ -16,8 +16,9 @@ tank by: harmonic sway and roll, a motion table's x_m and theta_rad, the ramp. T
 
     zeta(x, t) = a(t) / g (x - L/2) + sum_n e_n cos(k x) [v q(t) - a(t) / g],
 
-the tilt-like part summed in closed form as in `modes`. The oscillators start at rest and are
-integrated by classical Runge-Kutta with 40 steps per period of the fastest mode kept.
+the tilt-like part summed in closed form as in `modes`. The oscillators start at rest; the drive
+is sampled STEPS_PER_PERIOD times per period of the fastest mode kept and taken as linear between
+samples, and each oscillator's response to that is exact (`modal_response`).
 """
 
 from __future__ import annotations
@@ -36,8 +37,13 @@ TRANSIENT_MODES = 31
 """Highest odd mode integrated: at the walls the series of the dynamic part converges like n^-3, so
 the modes above 31 add well under 0.1% of the response and would only shorten the step."""
 
-STEPS_PER_PERIOD = 40
-"""Runge-Kutta steps per period of the fastest mode: a phase error below 1e-6 per period."""
+STEPS_PER_PERIOD = 80
+"""Samples per period of the fastest mode kept: the drive and the histories are linear between
+samples, within (omega h)^2 / 8 of a sinusoid at omega for a step h, so within 0.08% at the fastest
+mode's frequency (a mode that adds little, see TRANSIENT_MODES) and (omega / omega_max)^2 times
+that at a slower drive's. The elevations and loads of cases/three_layer_sway.yaml and
+two_layer_xue.yaml over 80 s are then within 4e-5 of their maximum from those at 320 samples (at
+40, within 2e-4)."""
 
 
 class Forcing:
@@ -130,14 +136,13 @@ def _modal_history(case: Case, end_s: float, damping: float) -> _History:
     b_accel = np.vstack([v.T * delta_rho for _, v, _ in modal])
     b_roll = np.concatenate([v.T @ p for _, v, p in modal])
     steps = max(1, math.ceil(end_s * omega.max() * STEPS_PER_PERIOD / (2 * math.pi)))
-    half_grid = np.linspace(0.0, end_s, 2 * steps + 1)  # the steps' ends and midpoints
-    at = forcing(half_grid)
+    grid = np.linspace(0.0, end_s, steps + 1)
+    at = forcing(grid)
     accel = _interface_acceleration(s, at, forcing.center_z_m)
     load = accel @ b_accel.T + at["roll_acc"][:, None] * b_roll
-    q, u = _runge_kutta(omega, damping, load, half_grid[2] - half_grid[0])
-    on_grid = {name: values[::2] for name, values in at.items()}
+    q, u = modal_response(omega, damping, load, grid)
     center = forcing.plan.center_m if forcing.plan is not None else (s.length_m / 2, 0.0)
-    return _History(s, wave_numbers, modal, center, half_grid[::2], on_grid, accel[::2], load[::2], q, u)
+    return _History(s, wave_numbers, modal, center, grid, at, accel, load, q, u)
 
 
 def _interface_acceleration(s: Stack, at: dict[str, np.ndarray], center_z_m: float) -> np.ndarray:
@@ -156,25 +161,15 @@ def _modal(s: Stack, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.sqrt(omega2), v, -2 / k * pumping
 
 
-def _runge_kutta(omega: np.ndarray, damping: float, load: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """q and q' on the steps' ends for q'' + 2 zeta omega q' + omega^2 q = load, from rest; `load`
-    is sampled on the steps' ends and midpoints, shape (2 steps + 1, oscillators)."""
-    steps = (load.shape[0] - 1) // 2
-    q = np.zeros((steps + 1, omega.size))
-    rate_q = np.zeros((steps + 1, omega.size))
-    x, u = np.zeros(omega.size), np.zeros(omega.size)
-    c, k = 2 * damping * omega, omega**2
+def modal_response(omega: np.ndarray, damping: float, load: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """q and q' at the times `t` (uniform, from 0) of the oscillators q'' + 2 zeta omega q' + omega^2 q = load
+    from rest, `load` (times, oscillators) linear between its samples: the exact solution for that
+    load (`scipy.signal.lsim`, which steps by the matrix exponential), of the state (q, q')."""
+    from scipy import signal  # here, not above: importing scipy would more than double every command's start-up
 
-    def rate(x: np.ndarray, u: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return u, f - c * u - k * x
-
-    for i in range(steps):
-        f0, fm, f1 = load[2 * i], load[2 * i + 1], load[2 * i + 2]
-        k1 = rate(x, u, f0)
-        k2 = rate(x + 0.5 * dt * k1[0], u + 0.5 * dt * k1[1], fm)
-        k3 = rate(x + 0.5 * dt * k2[0], u + 0.5 * dt * k2[1], fm)
-        k4 = rate(x + dt * k3[0], u + dt * k3[1], f1)
-        x = x + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        u = u + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        q[i + 1], rate_q[i + 1] = x, u
-    return q, rate_q
+    count = omega.size
+    zero, one = np.zeros((count, count)), np.eye(count)
+    a = np.block([[zero, one], [-np.diag(omega**2), -np.diag(2 * damping * omega)]])
+    b = np.vstack([zero, one])
+    _, _, state = signal.lsim((a, b, np.eye(2 * count), np.zeros((2 * count, count))), load, t)
+    return state[:, :count], state[:, count:]
