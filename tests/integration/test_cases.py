@@ -13,6 +13,8 @@ import pyarrow.parquet as pq
 import pytest
 from helpers import CASES, run_slosh
 
+SOLVED_UNITS = {b"Pa", b"N/m", b"N m/m"}
+"""The units of the columns the pressure solve gives: pressures and loads."""
 CASE_FILES = sorted(CASES.glob("*.yaml"))
 SMOKE_END_S = "0.002"  # about ten steps at the finest spacing shipped (0.002 m)
 
@@ -25,12 +27,12 @@ def test_case_takes_its_first_steps(tmp_path, case):
     record = json.loads((tmp_path / "out" / "run.json").read_text())
     assert record["status"] == "completed" and record["steps"] >= 1
     assert all(count == 0 for count in (record["wrong_side"] or {}).values()), record["wrong_side"]
-    table = pq.read_table(tmp_path / "out" / "probes.parquet").to_pydict()
-    last = {name: values[-1] for name, values in table.items()}
-    # A load probe reads NaN before the first pressure solve (docs/loads.md): at t = 0, the only
-    # row of a smoke run shorter than the probe interval.
-    loads = {c for c in last if last["t_s"] == 0.0 and c.startswith("L_")}
-    assert all(np.isfinite(v) for c, v in last.items() if c not in loads), last
+    log = pq.read_table(tmp_path / "out" / "probes.parquet")
+    last = {name: values[-1] for name, values in log.to_pydict().items()}
+    # Pressures and loads read NaN before the first pressure solve (the log's `before_first_solve`):
+    # at t = 0, the only row of a smoke run shorter than the probe interval.
+    solved = {f.name: f.metadata[b"unit"] not in SOLVED_UNITS or last["t_s"] > 0.0 for f in log.schema}
+    assert all(np.isfinite(v) for c, v in last.items() if solved[c]), last
 
 
 PAPER_CASES = [

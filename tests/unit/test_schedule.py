@@ -7,6 +7,7 @@ import pytest
 from helpers import MINIMAL_CASE
 from slosh import load_case
 from slosh.run.diagnostics import accumulate_solves
+from slosh.run.progress import Pace, Progress
 from slosh.run.runner import _advance_all
 
 
@@ -39,7 +40,8 @@ def test_probe_and_snapshot_times_are_independent_grids(write_case):
         stops.append((clock.time_s, due))
         steps.append(info["steps"])
 
-    _advance_all(case.time.end_s, clock, intervals, stop, False)
+    with Progress(Pace(case.time.end_s, 0.0, 0), enabled=False) as bar:
+        _advance_all(case.time.end_s, clock, intervals, stop, bar)
     times = [[t for t, due in stops if due[i]] for i in range(len(intervals))]
     assert times[0] == pytest.approx([0.03, 0.06, 0.09, 0.12, 0.15], abs=1e-12)
     assert times[1] == pytest.approx([0.05, 0.10, 0.15], abs=1e-12)
