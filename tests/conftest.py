@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
-from helpers import SWAYING_CASE, run_slosh, slow_case
+from helpers import SWAYING_CASE, run_case_text, slow_case
 
 
 @pytest.fixture
@@ -52,8 +52,4 @@ def killed_run(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def swaying_run(tmp_path_factory) -> Path:
     """The output directory of SWAYING_CASE, run by `slosh run` (about 10 s)."""
-    tmp_path = tmp_path_factory.mktemp("swaying")
-    (tmp_path / "case.yaml").write_text(SWAYING_CASE)
-    result = run_slosh("run", "case.yaml", "--out", "out", cwd=tmp_path)
-    assert result.returncode == 0, result.stderr
-    return tmp_path / "out"
+    return run_case_text(tmp_path_factory.mktemp("swaying"), SWAYING_CASE)

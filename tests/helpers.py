@@ -18,6 +18,14 @@ def run_slosh(*args: str, cwd: Path, timeout: float = 600) -> subprocess.Complet
     )
 
 
+def run_case_text(folder: Path, text: str) -> Path:
+    """`slosh run` of the case `text`, written as `folder`/case.yaml, into `folder`/out, which it returns."""
+    (folder / "case.yaml").write_text(text)
+    done = run_slosh("run", "case.yaml", "--out", "out", cwd=folder)
+    assert done.returncode == 0, done.stderr
+    return folder / "out"
+
+
 MINIMAL_CASE = """\
 name: small tank
 tank: {length_m: 0.2, height_m: 0.2}

@@ -11,18 +11,14 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
-from helpers import MINIMAL_CASE, run_slosh
+from helpers import MINIMAL_CASE, run_case_text, run_slosh
 
 CASE = MINIMAL_CASE.replace("time: {end_s: 0.05}", "time: {end_s: 0.04, snapshot_interval_s: 0.02}")
 
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory) -> Path:
-    tmp_path = tmp_path_factory.mktemp("export")
-    (tmp_path / "case.yaml").write_text(CASE)
-    result = run_slosh("run", "case.yaml", "--out", "out", cwd=tmp_path)
-    assert result.returncode == 0, result.stderr
-    return tmp_path / "out"
+    return run_case_text(tmp_path_factory.mktemp("export"), CASE)
 
 
 def read_csv(path: Path) -> tuple[list[str], list[str], list[list[str]]]:

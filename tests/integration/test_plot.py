@@ -11,7 +11,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
-from helpers import MINIMAL_CASE, SWAYING_CASE, run_slosh
+from helpers import MINIMAL_CASE, SWAYING_CASE, run_case_text, run_slosh
 from matplotlib import colormaps
 from matplotlib.colors import Normalize, to_rgba
 from PIL import Image
@@ -35,11 +35,7 @@ WATER_BLUE = (0x1F, 0x77, 0xB4)  # the first colour of matplotlib's tab10: phase
 
 @pytest.fixture(scope="module")
 def rolling_run(tmp_path_factory) -> Path:
-    tmp_path = tmp_path_factory.mktemp("rolling")
-    (tmp_path / "case.yaml").write_text(ROLLING_CASE)
-    result = run_slosh("run", "case.yaml", "--out", "out", cwd=tmp_path)
-    assert result.returncode == 0, result.stderr
-    return tmp_path / "out"
+    return run_case_text(tmp_path_factory.mktemp("rolling"), ROLLING_CASE)
 
 
 def pixels(path: Path) -> np.ndarray:

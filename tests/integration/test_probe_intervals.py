@@ -8,7 +8,7 @@ import math
 
 import pyarrow.parquet as pq
 import pytest
-from helpers import MINIMAL_CASE, run_slosh
+from helpers import MINIMAL_CASE, run_case_text, run_slosh
 
 END_S = 0.2
 # FS at the case-wide 0.01 s; the same gauge again at 0.05 s; a pressure probe at 0.025 s.
@@ -26,11 +26,7 @@ def multiples(dt: float) -> set[float]:
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
     """The output directory of a run of CASE."""
-    tmp_path = tmp_path_factory.mktemp("intervals")
-    (tmp_path / "case.yaml").write_text(CASE)
-    done = run_slosh("run", "case.yaml", "--out", "out", cwd=tmp_path)
-    assert done.returncode == 0, done.stderr
-    return tmp_path / "out"
+    return run_case_text(tmp_path_factory.mktemp("intervals"), CASE)
 
 
 @pytest.fixture(scope="module")
