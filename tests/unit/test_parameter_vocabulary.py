@@ -44,8 +44,8 @@ def candidates(prop: dict[str, Any]) -> list[str]:
         elif branch.get("const") is not None:
             values.append(str(branch["const"]))
         elif branch.get("type") in ("number", "integer"):
-            low = branch.get("ge", branch.get("gt", 0.0))
-            high = branch.get("le", branch.get("lt", low + 10.0))
+            low = branch.get("minimum", branch.get("exclusiveMinimum", 0.0))
+            high = branch.get("maximum", branch.get("exclusiveMaximum", low + 10.0))
             inside = [low + share * (high - low) for share in (0.37, 0.81)]
             values += [str(round(v)) if branch["type"] == "integer" else f"{v:.6g}" for v in inside]
     return values

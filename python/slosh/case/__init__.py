@@ -72,18 +72,33 @@ def _seconds_or_auto(value: Any) -> Any:
     return float(value)
 
 
-Real = Annotated[float, BeforeValidator(_reject_bool), Field(allow_inf_nan=False)]
-Positive = Annotated[Real, Field(gt=0)]
-NonNegative = Annotated[Real, Field(ge=0)]
-Fraction = Annotated[Real, Field(gt=0, le=1)]
-Radius = Annotated[Real, Field(gt=1)]  # an interaction radius, ratio of the spacing
-Count = Annotated[int, BeforeValidator(_reject_bool), Field(gt=0)]
+def real(**bounds: float) -> Any:
+    """A finite number, not a yes/no, within `bounds` (pydantic's gt, ge, lt, le).
+
+    The bounds sit on the number itself, inside the yes/no check, so that the JSON Schema gives them
+    as its own keywords (exclusiveMinimum, maximum, ...); put outside it, pydantic writes them under
+    its own names, which no schema reader knows.
+    """
+    return Annotated[float, Field(allow_inf_nan=False, **bounds), BeforeValidator(_reject_bool)]
+
+
+def whole(**bounds: int) -> Any:
+    """A whole number, not a yes/no, within `bounds`, which the JSON Schema gives as for `real`."""
+    return Annotated[int, Field(**bounds), BeforeValidator(_reject_bool)]
+
+
+Real = real()
+Positive = real(gt=0)
+NonNegative = real(ge=0)
+Fraction = real(gt=0, le=1)
+Radius = real(gt=1)  # an interaction radius, ratio of the spacing
+Count = whole(gt=0)
 Point = tuple[Real, Real]
 Switch = Annotated[Literal["auto", "on", "off"], BeforeValidator(_switch)]
 """A model switch: `auto` lets the front-end decide from the scene (recorded in run.json)."""
 OnOff = Annotated[Literal["on", "off"], BeforeValidator(_switch)]
 """A switch without `auto`: the scene cannot tell whether the user wants it."""
-SecondsOrAuto = Annotated[float | Literal["auto"], BeforeValidator(_seconds_or_auto)]
+SecondsOrAuto = Annotated[NonNegative | Literal["auto"], BeforeValidator(_seconds_or_auto)]
 """A time in s, 0 for off, or `auto` for the one the scene gives."""
 
 
@@ -109,17 +124,17 @@ class StrictModel(BaseModel):
 class Baffle(StrictModel):
     """A vertical plate standing on the tank bottom."""
 
-    x_m: Real  # centre line
-    height_m: Positive
-    thickness_m: Positive
+    x_m: Real = Field(description="its centre line, m from the left wall")
+    height_m: Positive = Field(description="height above the bottom, m; below the tank's")
+    thickness_m: Positive = Field(description="thickness, m")
 
 
 class Tank(StrictModel):
     """A closed rectangular tank [0, length_m] x [0, height_m] (inner dimensions)."""
 
-    length_m: Positive
-    height_m: Positive
-    baffles: list[Baffle] = []
+    length_m: Positive = Field(description="inner length, m")
+    height_m: Positive = Field(description="inner height, m")
+    baffles: list[Baffle] = Field([], description="vertical plates standing on the bottom")
 
 
 class Wave(StrictModel):
@@ -129,8 +144,11 @@ class Wave(StrictModel):
     x from the left wall: the n-th standing mode of the tank, which leaves it from rest.
     """
 
-    mode: Annotated[int, BeforeValidator(_reject_bool), Field(ge=1)]
-    amplitude_m: Real
+    mode: whole(ge=1) = Field(description="n, the standing mode: n half wavelengths across the tank")
+    amplitude_m: Real = Field(
+        description="a, m (negative: a trough at the left wall); |a| less than half the depth of this layer and of "
+        "the one above"
+    )
 
     def wavenumber(self, length_m: float) -> float:
         """k = n pi / L, rad/m."""
@@ -144,17 +162,21 @@ class Layer(StrictModel):
     surface) at the start; the rest height stays the flat one.
     """
 
-    fluid: str
-    depth_m: Positive
-    wave: Wave | None = None
+    fluid: str = Field(
+        description="a built-in fluid (water, diesel, cyclohexane, dichloromethane) or one of the case's `fluids`"
+    )
+    depth_m: Positive = Field(description="depth at rest, m")
+    wave: Wave | None = Field(None, description="an initial standing wave on the layer's top")
 
 
 class Block(StrictModel):
     """A fluid rectangle, e.g. a dam-break column; drawn after the layers, so it replaces them."""
 
-    fluid: str
-    x_m: Point
-    y_m: Point
+    fluid: str = Field(
+        description="a built-in fluid (water, diesel, cyclohexane, dichloromethane) or one of the case's `fluids`"
+    )
+    x_m: Point = Field(description="[x0, x1], m, x0 < x1, inside the tank")
+    y_m: Point = Field(description="[y0, y1], m, y0 < y1, inside the tank")
 
     @field_validator("x_m", "y_m")
     @classmethod
@@ -167,9 +189,9 @@ class Block(StrictModel):
 class Fluid(StrictModel):
     """A user fluid (added to, or replacing one of, the built-in library)."""
 
-    density_kg_m3: Positive
-    viscosity_pa_s: NonNegative  # dynamic viscosity
-    surface_tension_n_m: NonNegative  # against air
+    density_kg_m3: Positive = Field(description="density, kg/m^3")
+    viscosity_pa_s: NonNegative = Field(description="dynamic viscosity, Pa s")
+    surface_tension_n_m: NonNegative = Field(description="surface tension against air, N/m")
 
     def properties(self) -> FluidProperties:
         return FluidProperties(self.density_kg_m3, self.viscosity_pa_s, self.surface_tension_n_m)
@@ -178,9 +200,9 @@ class Fluid(StrictModel):
 class _Periodic(StrictModel):
     """A harmonic component A sin(omega t + phase); give omega_rad_s or frequency_hz."""
 
-    omega_rad_s: Positive | None = None
-    frequency_hz: Positive | None = None
-    phase_rad: Real = 0.0
+    omega_rad_s: Positive | None = Field(None, description="angular frequency omega, rad/s (or frequency_hz)")
+    frequency_hz: Positive | None = Field(None, description="frequency f, Hz: omega = 2 pi f (or omega_rad_s)")
+    phase_rad: Real = Field(0.0, description="phase, rad")
 
     @model_validator(mode="after")
     def _one_frequency(self) -> _Periodic:
@@ -198,23 +220,25 @@ class Sway(_Periodic):
     """Horizontal displacement x(t) = amplitude_m sin(omega t + phase_rad)."""
 
     dof: Literal["sway"]
-    amplitude_m: Positive
+    amplitude_m: Positive = Field(description="amplitude of x, m")
 
 
 class Heave(_Periodic):
     """Vertical displacement y(t) = amplitude_m sin(omega t + phase_rad)."""
 
     dof: Literal["heave"]
-    amplitude_m: Positive
+    amplitude_m: Positive = Field(description="amplitude of y, m")
 
 
 class Roll(_Periodic):
     """Rotation theta(t) = amplitude sin(omega t + phase_rad) about `center_m`, counter-clockwise positive."""
 
     dof: Literal["roll"]
-    amplitude_deg: Positive | None = None
-    amplitude_rad: Positive | None = None
-    center_m: Point  # the roll axis, in the tank frame at rest
+    amplitude_deg: Positive | None = Field(None, description="amplitude of theta, deg (or amplitude_rad)")
+    amplitude_rad: Positive | None = Field(None, description="amplitude of theta, rad (or amplitude_deg)")
+    center_m: Point = Field(
+        description="the roll axis [x, y], m, in the tank frame at rest; every rolling component turns about the same"
+    )
 
     @model_validator(mode="after")
     def _one_amplitude(self) -> Roll:
@@ -237,8 +261,8 @@ class Table(StrictModel):
     """Tabulated motion from a CSV file (see `slosh.case.motion_table`), path relative to the case file."""
 
     dof: Literal["table"]
-    file: str
-    center_m: Point | None = None  # roll axis; required when the table has theta_rad
+    file: str = Field(description="CSV of t_s and any of x_m, y_m, theta_rad; its path relative to the case file")
+    center_m: Point | None = Field(None, description="the roll axis [x, y], m; required when the table has theta_rad")
 
     _columns: dict[str, np.ndarray] = PrivateAttr(default_factory=dict)
     _path: Path = PrivateAttr(default=Path())
@@ -274,8 +298,8 @@ Motion = Annotated[Sway | Heave | Roll | Table, Discriminator("dof")]
 class Ramp(StrictModel):
     """Smooth start of the excitation over `periods` of the slowest component or `duration_s`."""
 
-    periods: Positive | None = None
-    duration_s: Positive | None = None
+    periods: Positive | None = Field(None, description="T in periods of the slowest harmonic component")
+    duration_s: Positive | None = Field(None, description="T, s")
 
     @model_validator(mode="after")
     def _one_length(self) -> Ramp:
@@ -285,13 +309,25 @@ class Ramp(StrictModel):
 
 
 class Resolution(StrictModel):
-    spacing_m: Positive  # initial particle spacing l0
+    """The particle lattice."""
+
+    spacing_m: Positive = Field(
+        description="initial particle spacing l0, m; at least 4 particles must fit across every layer and block"
+    )
 
 
 class Time(StrictModel):
-    end_s: Positive
-    probe_interval_s: Positive = 0.01
-    snapshot_interval_s: Positive = 0.1
+    """How long the run goes and how often it writes."""
+
+    end_s: Positive = Field(description="simulated time the run ends at, s")
+    probe_interval_s: Positive = Field(
+        0.01, description="sampling interval of the diagnostics and of every probe without its own interval_s, s"
+    )
+    snapshot_interval_s: Positive = Field(
+        0.1,
+        description="interval of the snapshots, each with a checkpoint (and of the ParaView files of "
+        "slosh run --vtk), s",
+    )
 
 
 GRAVITY_M_S2 = 9.81
@@ -316,62 +352,100 @@ class Physics(StrictModel):
     Radii and the collision distance are ratios of the particle spacing.
     """
 
-    viscosity: Switch = "auto"
-    collision: Switch = "auto"
-    collision_distance: Annotated[Real, Field(gt=0, lt=1)] | None = None  # closest approach before collision
-    collision_epsilon: Annotated[Real, Field(ge=0, le=1)] | None = None  # restitution-like coefficient
-    # per_unit_time (the default): every stabiliser a rate per second, no confining head, the pair
-    # PPE, the step of the flow; per_step: the confining contact head and shares per step (the
-    # earlier defaults, which over-damp internal waves: docs/stabilisation.md)
-    stabilisation: Literal["per_step", "per_unit_time"] = "per_unit_time"
-    # where the projection reads the particles: the predicted x* (section 1.4) or the step's start
-    projection_positions: Literal["predicted", "start"] | None = None
-    gamma: Annotated[Real, Field(ge=0, lt=1)] | None = None  # mixed-source blend, eq. (9)
-    density_relaxation_time_s: NonNegative | None = (
-        None  # number-density error relaxes as exp(-t / tau) at any step; 0 off
+    viscosity: Switch = Field("auto", description="the viscous force, eqs. (15)-(16); auto: on")
+    collision: Switch = Field("auto", description="the collision model, eqs. (23)-(24); auto: on")
+    collision_distance: real(gt=0, lt=1) | None = Field(
+        None, description="closest approach before collision, ratio of the spacing"
     )
-    # the lattice-scale divergence error, which the projection cannot remove, is projected at the
-    # rate 1 / theta instead of every step; auto: theta the lattice's response time; 0 off
-    divergence_relaxation_time_s: SecondsOrAuto | None = None
-    free_surface_depth: Annotated[Real, Field(ge=0, le=1)] | None = (
-        None  # surface particle's depth below the edge, l0; 0: p = 0
+    collision_epsilon: real(ge=0, le=1) | None = Field(None, description="restitution-like coefficient")
+    stabilisation: Literal["per_step", "per_unit_time"] = Field(
+        "per_unit_time",
+        description="per_unit_time: every stabiliser a rate per second, no confining head, the pair PPE, the step "
+        "of the flow; per_step: the confining contact head and shares per step (the earlier defaults, which "
+        "over-damp internal waves: docs/stabilisation.md); each sets its own defaults of the stabilisers' keys",
     )
-    free_surface_head: Literal["pressure_gradient", "body_force", "uniform"] | None = (
-        None  # gradient that depth's head is taken along; uniform: one head added after a p = 0 solve
+    projection_positions: Literal["predicted", "start"] | None = Field(
+        None,
+        description="where the projection reads the particles: the predicted x* (the paper's section 1.4) or the "
+        "step's start",
     )
-    velocity_smoothing_epsilon: Annotated[Real, Field(ge=0, le=0.5)] | None = None  # XSPH stabiliser; 0 turns it off
-    velocity_smoothing_rate_per_s: NonNegative | None = None  # XSPH per second instead: epsilon = rate dt; 0 off
-    velocity_smoothing_scope: Literal["auto", "free_surface", "all"] | None = (
-        None  # XSPH's particles; auto: the gradient's need
+    gamma: real(ge=0, lt=1) | None = Field(
+        None, description="mixed-source blend, eq. (9): the share of the number-density error pushed back per step"
     )
-    particle_shifting: Annotated[Real, Field(ge=0, le=1)] | None = (
-        None  # Lind et al. (2012) shifting, A of D = A l0^2; 0 turns it off
+    density_relaxation_time_s: NonNegative | None = Field(
+        None,
+        description="tau, s: the number-density error relaxes as exp(-t / tau) at any step, in place of gamma's "
+        "share per step when gamma is 0; 0 off",
     )
-    particle_shifting_rate_per_s: NonNegative | None = None  # shifting per second instead: A = rate dt; 0 off
-    pressure_gradient: Literal["corrected", "modified"] | None = (
-        None  # consistent gradient + contact repulsion, or eq. (13)
+    divergence_relaxation_time_s: SecondsOrAuto | None = Field(
+        None,
+        description="theta, s: the lattice-scale divergence error, which the projection cannot remove, is projected "
+        "at the rate 1 / theta instead of every step; auto: theta the lattice's response time; 0 off",
     )
-    ppe_density: Literal["pair", "particle"] | None = (
-        None  # 1/rho_ij per pair in the PPE and gradient, or eq. (9)'s rho_i
+    free_surface_depth: real(ge=0, le=1) | None = Field(
+        None, description="a surface particle's depth below the liquid's edge, ratio of the spacing; 0: p = 0"
     )
-    pressure_repulsion_radius: Positive | None = None  # corrected: pairs closer than this ratio of l0 repel
-    pressure_repulsion_stiffness: Annotated[Real, Field(ge=0)] | None = None  # corrected: kappa of the contact weight
-    pressure_repulsion_head: Annotated[Real, Field(ge=0, le=1)] | None = (
-        None  # corrected: share of the hydrostatic head in the repulsion's pressure
+    free_surface_head: Literal["pressure_gradient", "body_force", "uniform"] | None = Field(
+        None,
+        description="the gradient free_surface_depth's head is taken along; uniform: one head added after a "
+        "p = 0 solve",
     )
-    radius_number_density: Radius | None = None
-    radius_gradient: Radius | None = None
-    radius_laplacian: Radius | None = None
-    surface_alpha: Positive | None = None  # free surface if n < alpha n0
-    surface_beta1: Fraction | None = None  # neighbour-count thresholds of eqs. (11)-(12)
-    surface_beta2: Fraction | None = None
-    gravity_m_s2: Annotated[Real, Field(ge=0)] | None = None  # magnitude, along -y; 0 for a drop in free fall
-    # Multiphase models: eq. (14) smoothing, eqs. (15)-(16) mean, CSF/CCSF eqs. (17)-(22).
-    surface_tension: Switch = "auto"
-    density_smoothing: Switch = "auto"
-    viscosity_mean: Literal["harmonic", "arithmetic"] | None = None
-    surface_tension_radius: Radius | None = None  # Gaussian smoothing radius r_s of eq. (20)
-    free_surface_tension: OnOff = "off"  # also apply each liquid's tension against air at the free surface
+    velocity_smoothing_epsilon: real(ge=0, le=0.5) | None = Field(
+        None, description="XSPH stabiliser, a share per step; 0 turns it off"
+    )
+    velocity_smoothing_rate_per_s: NonNegative | None = Field(
+        None, description="XSPH per second instead, 1/s: epsilon = rate dt; 0 off"
+    )
+    velocity_smoothing_scope: Literal["auto", "free_surface", "all"] | None = Field(
+        None, description="XSPH's particles; auto: the gradient's need (free_surface with corrected, all with modified)"
+    )
+    particle_shifting: real(ge=0, le=1) | None = Field(
+        None, description="Lind et al. (2012) shifting, A of D = A l0^2 per step; 0 turns it off"
+    )
+    particle_shifting_rate_per_s: NonNegative | None = Field(
+        None, description="shifting per second instead, 1/s: A = rate dt; 0 off"
+    )
+    pressure_gradient: Literal["corrected", "modified"] | None = Field(
+        None, description="the consistent gradient with contact repulsion, or eq. (13)"
+    )
+    ppe_density: Literal["pair", "particle"] | None = Field(
+        None, description="1/rho_ij per pair in the PPE and the gradient, or eq. (9)'s rho_i"
+    )
+    pressure_repulsion_radius: Positive | None = Field(
+        None, description="corrected: pairs closer than this ratio of the spacing repel"
+    )
+    pressure_repulsion_stiffness: real(ge=0) | None = Field(None, description="corrected: kappa of the contact weight")
+    pressure_repulsion_head: real(ge=0, le=1) | None = Field(
+        None, description="corrected: the share of the hydrostatic head in the repulsion's pressure"
+    )
+    radius_number_density: Radius | None = Field(None, description="r_e of the number density, ratio of the spacing")
+    radius_gradient: Radius | None = Field(None, description="r_e of the gradient, ratio of the spacing")
+    radius_laplacian: Radius | None = Field(None, description="r_e of the Laplacian, ratio of the spacing")
+    surface_alpha: Positive | None = Field(None, description="a particle is on the free surface if n < alpha n0")
+    surface_beta1: Fraction | None = Field(
+        None, description="neighbour-count threshold of eqs. (11)-(12), at most surface_beta2"
+    )
+    surface_beta2: Fraction | None = Field(None, description="neighbour-count threshold of eqs. (11)-(12)")
+    gravity_m_s2: real(ge=0) | None = Field(None, description="magnitude, m/s^2, along -y; 0 for a drop in free fall")
+    surface_tension: Switch = Field(
+        "auto",
+        description="CSF with CCSF curvature, eqs. (17)-(22); auto: on when an interface's Bond number is below 1000, "
+        "or with free_surface_tension",
+    )
+    density_smoothing: Switch = Field(
+        "auto",
+        description="eq. (14); auto: on when two phases that meet differ in density, off under "
+        "stabilisation per_unit_time",
+    )
+    viscosity_mean: Literal["harmonic", "arithmetic"] | None = Field(
+        None, description="the mean of a pair's viscosities: harmonic, eq. (16), or arithmetic"
+    )
+    surface_tension_radius: Radius | None = Field(
+        None, description="Gaussian smoothing radius r_s of eq. (20), ratio of the spacing"
+    )
+    free_surface_tension: OnOff = Field(
+        "off", description="also apply each liquid's tension against air at the free surface"
+    )
 
     @model_validator(mode="after")
     def _betas_ordered(self) -> Physics:
@@ -401,13 +475,16 @@ class TimeStep(StrictModel):
     """`adaptive`: dt from the Courant and viscous limits, capped at dt_max_s, and with
     acceleration_number the body force's limit in place of the free-fall floor; `fixed`: dt_s."""
 
-    rule: Literal["adaptive", "fixed"] = "adaptive"
-    dt_s: Positive | None = None
-    courant: Fraction | None = None
-    viscous_number: Positive | None = None
-    dt_max_s: Positive | None = None
-    # C_a of dt <= C_a sqrt(l0 / |a|), a the fluid's largest acceleration (or body force); replaces the free-fall floor; 0 off
-    acceleration_number: Annotated[Real, Field(ge=0, le=1)] | None = None
+    rule: Literal["adaptive", "fixed"] = Field("adaptive", description="an adaptive or a fixed step")
+    dt_s: Positive | None = Field(None, description="the fixed step, s (rule fixed only)")
+    courant: Fraction | None = Field(None, description="C of dt <= C l0 / u_max")
+    viscous_number: Positive | None = Field(None, description="K of dt <= K l0^2 / nu")
+    dt_max_s: Positive | None = Field(None, description="the adaptive step's cap, s")
+    acceleration_number: real(ge=0, le=1) | None = Field(
+        None,
+        description="C_a of dt <= C_a sqrt(l0 / |a|), a the fluid's largest acceleration (or body force); replaces "
+        "the free-fall floor; 0 off",
+    )
 
     @model_validator(mode="after")
     def _dt_with_fixed(self) -> TimeStep:
@@ -421,13 +498,16 @@ class TimeStep(StrictModel):
 
 
 class Solver(StrictModel):
-    ppe_tolerance: Annotated[Real, Field(gt=0, lt=1)] | None = None  # relative residual of the pressure solve
-    ppe_max_iterations: Count | None = None
-    # multigrid (smoothed aggregation, iterations nearly independent of size) or jacobi
-    ppe_preconditioner: Literal["multigrid", "jacobi"] | None = None
-    neighbour_skin: NonNegative | None = None  # neighbour-list margin, ratio of spacing
-    time_step: TimeStep = TimeStep()
-    threads: Annotated[int, BeforeValidator(_reject_bool), Field(ge=0)] | None = None  # 0: all cores
+    """The pressure solve, the time step and the threads; a value left out takes the solver's default."""
+
+    ppe_tolerance: real(gt=0, lt=1) | None = Field(None, description="relative residual of the pressure solve")
+    ppe_max_iterations: Count | None = Field(None, description="most iterations of a pressure solve")
+    ppe_preconditioner: Literal["multigrid", "jacobi"] | None = Field(
+        None, description="multigrid (smoothed aggregation, iterations nearly independent of size) or jacobi"
+    )
+    neighbour_skin: NonNegative | None = Field(None, description="neighbour-list margin, ratio of the spacing")
+    time_step: TimeStep = Field(TimeStep(), description="the time-step rule")
+    threads: whole(ge=0) | None = Field(None, description="solver threads; 0: all cores")
 
 
 class _Probe(StrictModel):
@@ -436,16 +516,18 @@ class _Probe(StrictModel):
     `interval_s` left out takes the case's `time.probe_interval_s` (filled in by `Case`).
     """
 
-    name: str
-    interval_s: Positive | None = None
+    name: str = Field(description="its column in probes.parquet")
+    interval_s: Positive | None = Field(None, description="sampling interval, s; left out: time.probe_interval_s")
 
 
 class ElevationProbe(_Probe):
     """Height of an interface on the vertical line x = x_m, minus its rest height, m."""
 
     kind: Literal["elevation"]
-    x_m: Real
-    interface: str = "free_surface"  # or "upper/lower", two fluids meeting in the tank
+    x_m: Real = Field(description="the vertical line it reads on, m")
+    interface: str = Field(
+        "free_surface", description='free_surface, or "upper/lower": two fluids meeting in the tank, upper first'
+    )
 
 
 class PressureProbe(_Probe):
@@ -457,11 +539,16 @@ class PressureProbe(_Probe):
     """
 
     kind: Literal["pressure"]
-    x_m: Real
-    y_m: Real
-    radius_m: Positive | None = None
-    size_m: Positive | None = None
-    statistic: Literal["sample", "max", "mean"] = "sample"
+    x_m: Real = Field(description="the point, m")
+    y_m: Real = Field(description="the point, m")
+    radius_m: Positive | None = Field(None, description="the disc the pressure is fitted over, m; default 2 spacings")
+    size_m: Positive | None = Field(
+        None,
+        description="a sensor's length, m: the mean over the wall particles under it (on a wall; not with radius_m)",
+    )
+    statistic: Literal["sample", "max", "mean"] = Field(
+        "sample", description="the reading at the sample time, or the max or mean over every step since the last"
+    )
 
 
 class FrontProbe(_Probe):
@@ -482,8 +569,13 @@ class LoadProbe(_Probe):
     """
 
     kind: Literal["load"]
-    about_m: Point | None = None
-    parts: list[Literal["left", "right", "bottom", "roof", "baffles"]] = []
+    about_m: Point | None = Field(
+        None,
+        description="the point [x, y] the moment is taken about, m; left out: the roll centre, else the tank's centre",
+    )
+    parts: list[Literal["left", "right", "bottom", "roof", "baffles"]] = Field(
+        [], description="the parts of the tank whose shares are logged too, each once"
+    )
 
 
 Probe = Annotated[ElevationProbe | PressureProbe | FrontProbe | LoadProbe, Discriminator("kind")]
@@ -492,19 +584,23 @@ Probe = Annotated[ElevationProbe | PressureProbe | FrontProbe | LoadProbe, Discr
 class Case(StrictModel):
     """A complete scene: tank, fluids, motion, resolution, time, models, solver and probes."""
 
-    name: str
-    tank: Tank
-    layers: list[Layer] = []
-    blocks: list[Block] = []
-    fluids: dict[str, Fluid] = {}
-    interfacial_tension_n_m: dict[str, Positive] = {}  # per pair "a/b", either order
-    motion: list[Motion] = []  # components applied together
-    ramp: Ramp | None = None
-    resolution: Resolution
-    time: Time
-    physics: Physics = Physics()
-    solver: Solver = Solver()
-    probes: list[Probe] = []
+    name: str = Field(description="the case's name; the default output directory is runs/<name as a slug>")
+    tank: Tank = Field(description="the tank")
+    layers: list[Layer] = Field([], description="fluid layers, bottom to top, each filling the tank's length")
+    blocks: list[Block] = Field([], description="fluid rectangles, drawn after the layers")
+    fluids: dict[str, Fluid] = Field({}, description="fluids by name, added to or replacing the built-in ones")
+    interfacial_tension_n_m: dict[str, Positive] = Field(
+        {},
+        description='tension per fluid pair "a/b", either order, N/m; a pair left out is estimated by Antonov\'s rule '
+        "|sigma_a - sigma_b|",
+    )
+    motion: list[Motion] = Field([], description="components applied together; one table at most")
+    ramp: Ramp | None = Field(None, description="a smooth start of the whole motion")
+    resolution: Resolution = Field(description="the particle spacing")
+    time: Time = Field(description="the run's end and output intervals")
+    physics: Physics = Field(Physics(), description="the models and their parameters")
+    solver: Solver = Field(Solver(), description="the pressure solve, the time step and the threads")
+    probes: list[Probe] = Field([], description="what the probe log records, one or more columns each")
 
     _source: str = PrivateAttr(default="<case>")
 
