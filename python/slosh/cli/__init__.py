@@ -7,6 +7,7 @@ diverged (outputs kept), or a sweep's point diverged or failed; 130 interrupted 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import re
@@ -108,6 +109,12 @@ def _parser() -> argparse.ArgumentParser:
     _output_commands(commands)
     _validate_command(commands)
     _cases_command(commands)
+    help = "print the case file's JSON Schema: every key with its type, default, range and description"
+    schema = commands.add_parser("schema", help=help, description=help)
+    schema.add_argument(
+        "--markdown", action="store_true",
+        help="print it as the Markdown reference instead: a table of the keys per object of the case file",
+    )  # fmt: skip
     return parser
 
 
@@ -499,6 +506,18 @@ def _cases(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _schema(args: argparse.Namespace) -> int:
+    """`slosh schema`: the case file's JSON Schema, or with --markdown its reference, on stdout."""
+    schema = Case.model_json_schema()
+    if args.markdown:
+        from ..case.reference import reference_markdown
+
+        print(reference_markdown(schema), end="")
+    else:
+        print(json.dumps(schema, indent=2))
+    return EXIT_OK
+
+
 def _validate(args: argparse.Namespace) -> int:
     from ..validation.suite import validate
 
@@ -521,6 +540,8 @@ def main(argv: list[str] | None = None) -> int:
             return _validate(args)
         if args.command == "cases":
             return _cases(args)
+        if args.command == "schema":
+            return _schema(args)
         case = _load(args)
         if args.command in ("check", "run", "sweep"):
             issues = size_issues(case, args.max_particles)
