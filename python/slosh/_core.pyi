@@ -108,6 +108,8 @@ class Simulation:
     params : dict of model parameters; every key optional (see `default_params()`)
     domain_m : (x_min, x_max, y_min, y_max); a fluid particle outside it stops the run
 
+    Notes
+    -----
     The array properties (`position`, `velocity`, `pressure`, ...) are live, read-only views of the
     core's memory, without a copy: the next `advance` changes them under the reader. `snapshot()`
     gives copies. Reading them while another thread advances the simulation raises BusyError.
