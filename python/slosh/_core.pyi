@@ -13,6 +13,7 @@ from .errors import SloshError as SloshError
 
 __all__ = [
     "DUMMY_WALL",
+    "ESCAPED",
     "FLUID",
     "WALL",
     "BusyError",
@@ -35,6 +36,10 @@ WALL: int
 """`kind` code of a wall particle of the first type, which joins the PPE (1)."""
 DUMMY_WALL: int
 """`kind` code of a wall particle of the second type, pressure interpolated (2)."""
+ESCAPED: int
+"""`kind` code of a fluid particle that left the tank and was removed from the flow (3): in no
+neighbour list and no phase of a step, at rest where it left, without pressure. Only the core
+marks a particle so (`escaped` "remove"); a scene is never built with it."""
 
 class InputError(SloshError):
     """A parameter or an array handed to the core is invalid; the message names it."""
@@ -50,7 +55,8 @@ class BusyError(SloshError):
 class DivergedError(SloshError):
     """The simulation stopped on a physical failure.
 
-    `reason` is one of "non_finite", "left_domain", "pressure_solve"; `step` is
+    `reason` is one of "non_finite", "left_domain", "escaped" (more particles left
+    the tank than `escaped_limit` allows), "pressure_solve"; `step` is
     the step that failed, `time_s` the simulated time reached before it, and
     `particle_id` the first offending particle (or -1 where none applies).
     The particle arrays still hold the last good state.
@@ -158,10 +164,20 @@ class Simulation:
         pressure: npt.NDArray[np.float64],
         time_s: float,
         steps: int,
+        escaped: npt.NDArray[np.uint64] | None = None,
     ) -> None:
         """Put back a checkpoint of the same scene: (N, 2) positions (m) and velocities (m/s),
-        (N,) pressures (Pa, the warm start of the next solve), the time (s) and step count.
-        The continued run is bitwise identical to an uninterrupted one on the same threads."""
+        (N,) pressures (Pa, the warm start of the next solve), the time (s) and step count, and
+        the store indices of the fluid particles removed from the flow (`escaped`; none if left
+        out). The continued run is bitwise identical to an uninterrupted one on the same threads."""
+    @property
+    def escaped_count(self) -> int:
+        """Fluid particles removed from the flow since the start (kind ESCAPED)."""
+    @property
+    def escape_limit(self) -> int | None:
+        """The most fluid particles the run may lose before a step fails with reason "escaped"
+        (`escaped_limit`, `auto` resolved to 0.1% of the scene's fluid); None where the first
+        one out stops the run (`escaped` "stop")."""
     def stable_time_step(self) -> float:
         """The longest step the present state's flow allows, s: the per-unit-time scheme's adaptive
         rule (Courant 0.15, acceleration number 0.25, viscous number 0.125, the capillary limit)
@@ -205,7 +221,8 @@ class Simulation:
     def number_density(self) -> npt.NDArray[np.float64]:
         """(N,) particle number density eq. (7), dimensionless."""
     @property
-    def kind(self) -> npt.NDArray[np.uint8]: ...
+    def kind(self) -> npt.NDArray[np.uint8]:
+        """(N,) FLUID / WALL / DUMMY_WALL / ESCAPED."""
     @property
     def phase(self) -> npt.NDArray[np.uint32]: ...
     @property

@@ -54,6 +54,7 @@ def test_a_checkpoint_is_never_absent_while_the_next_is_written(tmp_path, monkey
     class State:
         position = velocity = np.zeros((3, 2))
         pressure = np.zeros(3)
+        kind = np.zeros(3, dtype=np.uint8)
         time_s, step_count = 0.1, 7
 
     seen = []
@@ -91,6 +92,9 @@ BAD = [
     ("a missing key", {"velocity": None}, "cannot be read"),
     ("a wrong shape", {"pressure": lambda p: p[:-1]}, "pressure"),
     ("a time that is text", {"time_s": np.array("soon")}, "time_s"),
+    ("an escaped index past the particles", {"escaped": np.array([10**9], dtype=np.uint64)}, "escaped"),
+    ("an escaped index twice", {"escaped": np.array([0, 0], dtype=np.uint64)}, "escaped"),
+    ("escaped not indices", {"escaped": np.array([0.5])}, "escaped"),
 ]
 
 
@@ -105,6 +109,14 @@ def test_a_resume_from_a_bad_checkpoint_exits_2_and_touches_nothing(finished, tm
     assert "checkpoint.npz" in result.stderr and field in result.stderr, result.stderr
     assert files(finished) == before
     assert json.loads((finished / "run.json").read_text())["status"] == "completed"
+
+
+def test_a_checkpoint_of_an_earlier_version_without_escaped_resumes(finished, tmp_path):
+    for name in ("checkpoint.npz", "checkpoint.prev.npz"):
+        rewrite(finished / name, escaped=None)
+    result = run_slosh("run", "--resume", str(finished), "--end-time", "0.06", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert json.loads((finished / "run.json").read_text())["escaped"]["total"] == 0
 
 
 @pytest.mark.parametrize("damage", ["empty", "truncated", "not a zip"])

@@ -19,7 +19,7 @@ RUN_KEYS = {
     "status", "version", "core_version", "case_file", "case", "phases", "particles", "models", "params", "frame",
     "pressure", "diagnostic", "steps", "simulated_s", "wall_s", "cg_iterations_mean", "cg_iterations_max",
     "phase_seconds", "neighbour_rebuilds", "reference", "snapshots", "wrong_side", "motion", "resumed_from_s", "pre_run",
-    "drift", "fixed_step_check", "motion_table", "eta_s",
+    "drift", "fixed_step_check", "motion_table", "eta_s", "escaped",
 }  # fmt: skip
 TANK_UNITS = {"tank_x_m": "m", "tank_y_m": "m", "tank_theta_rad": "rad"}
 SNAPSHOT_COLUMNS = ["t_s", "particle_id", "x_m", "y_m", "u_m_s", "v_m_s", "p_pa", "phase", "kind", "free_surface"]

@@ -10,6 +10,14 @@ pub enum Divergence {
     NonFinite,
     /// A fluid particle left the tank's interior.
     LeftDomain,
+    /// More fluid particles left the tank, and were removed, than the
+    /// [`crate::params::EscapePolicy::Remove`] limit allows.
+    Escaped {
+        /// Particles removed with this step's.
+        count: usize,
+        /// The most the run allows.
+        limit: usize,
+    },
     /// The pressure Poisson equation did not converge.
     PressureSolve {
         /// Iterations taken before giving up.
@@ -45,6 +53,9 @@ impl fmt::Display for MpsError {
                 let what = match reason {
                     Divergence::NonFinite => "a position or velocity became non-finite".to_string(),
                     Divergence::LeftDomain => "a fluid particle left the tank".to_string(),
+                    Divergence::Escaped { count, limit } => {
+                        format!("{count} fluid particles have left the tank, more than escaped_limit {limit}")
+                    }
                     Divergence::PressureSolve { iterations, residual } => {
                         format!("the pressure solve did not converge (relative residual {residual:.3e} after {iterations} iterations)")
                     }

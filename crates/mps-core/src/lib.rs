@@ -31,4 +31,4 @@ pub mod timestep;
 pub use error::{Divergence, MpsError};
 pub use params::SimulationParams;
 pub use particles::{ParticleKind, Particles, Phase};
-pub use simulation::{Advance, AdvanceInfo, Simulation};
+pub use simulation::{Advance, AdvanceInfo, SavedState, Simulation};

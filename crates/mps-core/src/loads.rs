@@ -47,7 +47,7 @@ pub struct WallFace {
 pub fn wall_faces(particles: &Particles, spacing: f64, inside: [f64; 4]) -> Vec<WallFace> {
     let site = |x: [f64; 2]| ((x[0] / spacing).floor() as i64, (x[1] / spacing).floor() as i64);
     let walls: HashSet<(i64, i64)> =
-        (0..particles.len()).filter(|&i| particles.kind[i] != ParticleKind::Fluid).map(|i| site(particles.position[i])).collect();
+        (0..particles.len()).filter(|&i| particles.kind[i].is_wall()).map(|i| site(particles.position[i])).collect();
     let mut faces = Vec::new();
     for i in (0..particles.len()).filter(|&i| particles.kind[i] == ParticleKind::Wall) {
         let x = particles.position[i];

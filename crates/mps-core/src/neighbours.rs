@@ -48,22 +48,29 @@ struct Grid {
 }
 
 impl Grid {
-    fn covering(position: &[[f64; 2]], cell: f64) -> Self {
+    /// The grid over the particles of `position` that are `present`.
+    fn covering(position: &[[f64; 2]], cell: f64, present: &(impl Fn(usize) -> bool + Sync)) -> Self {
         let mut lo = [f64::INFINITY; 2];
         let mut hi = [f64::NEG_INFINITY; 2];
-        for x in position {
+        for (_, x) in position.iter().enumerate().filter(|&(i, _)| present(i)) {
             for d in 0..2 {
                 lo[d] = lo[d].min(x[d]);
                 hi[d] = hi[d].max(x[d]);
             }
         }
-        if position.is_empty() {
+        if lo[0] > hi[0] {
             lo = [0.0; 2];
             hi = [0.0; 2];
         }
         let nx = (((hi[0] - lo[0]) / cell).floor() as usize) + 1;
         let ny = (((hi[1] - lo[1]) / cell).floor() as usize) + 1;
         Self { origin: lo, cell, nx, ny }
+    }
+
+    /// Number of cells; the index one past the last is the bin of the
+    /// particles left out of the list.
+    fn cells(&self) -> usize {
+        self.nx * self.ny
     }
 
     #[inline]
@@ -118,12 +125,25 @@ impl NeighbourList {
         self.count.iter().map(|&c| c as usize).sum()
     }
 
+    /// Makes the list cover nothing, so that the next test of it rebuilds it:
+    /// for a change the positions do not show (a particle left out).
+    pub fn invalidate(&mut self) {
+        self.sorted.clear();
+    }
+
     /// Rebuilds the list for `position` and `radius`. Positions must be finite.
     pub fn build(&mut self, position: &[[f64; 2]], radius: f64) {
+        self.build_for(position, radius, |_| true);
+    }
+
+    /// Rebuilds the list for the particles of `position` that are `present`
+    /// and `radius`: one not present has no neighbours and is no particle's
+    /// neighbour. The positions of those present must be finite.
+    pub fn build_for(&mut self, position: &[[f64; 2]], radius: f64, present: impl Fn(usize) -> bool + Sync) {
         let n = position.len();
         self.radius = radius;
-        let grid = Grid::covering(position, radius / CELLS_PER_RADIUS as f64);
-        self.sort_into_cells(position, &grid);
+        let grid = Grid::covering(position, radius / CELLS_PER_RADIUS as f64, &present);
+        self.sort_into_cells(position, &grid, &present);
         if self.stride == 0 {
             self.stride = 16;
         }
@@ -138,24 +158,30 @@ impl NeighbourList {
         }
     }
 
-    /// Counting sort of particle indices by cell (stable in index order).
-    fn sort_into_cells(&mut self, position: &[[f64; 2]], grid: &Grid) {
-        let ncells = grid.nx * grid.ny;
+    /// Counting sort of particle indices by cell (stable in index order),
+    /// those not `present` into the bin after the last cell, which no cell
+    /// row reaches.
+    fn sort_into_cells(&mut self, position: &[[f64; 2]], grid: &Grid, present: &(impl Fn(usize) -> bool + Sync)) {
+        let ncells = grid.cells();
         self.cell_of.resize(position.len(), 0);
-        self.cell_of.par_iter_mut().zip(position.par_iter()).for_each(|(c, x)| {
-            let (cx, cy) = grid.coords(x);
-            *c = (cy * grid.nx + cx) as u32;
+        self.cell_of.par_iter_mut().zip(position.par_iter()).enumerate().for_each(|(i, (c, x))| {
+            *c = if present(i) {
+                let (cx, cy) = grid.coords(x);
+                (cy * grid.nx + cx) as u32
+            } else {
+                ncells as u32
+            };
         });
         self.cell_start.clear();
-        self.cell_start.resize(ncells + 1, 0);
+        self.cell_start.resize(ncells + 2, 0);
         for &c in &self.cell_of {
             self.cell_start[c as usize + 1] += 1;
         }
-        for c in 0..ncells {
+        for c in 0..=ncells {
             self.cell_start[c + 1] += self.cell_start[c];
         }
         self.sorted.resize(position.len(), 0);
-        let mut fill = self.cell_start[..ncells].to_vec();
+        let mut fill = self.cell_start[..=ncells].to_vec();
         for (i, &c) in self.cell_of.iter().enumerate() {
             self.sorted[fill[c as usize] as usize] = i as u32;
             fill[c as usize] += 1;
@@ -169,7 +195,7 @@ impl NeighbourList {
     fn gather(&mut self, position: &[[f64; 2]], grid: &Grid) -> usize {
         let r2 = self.radius * self.radius;
         let stride = self.stride;
-        let cell_start = &self.cell_start;
+        let (cell_start, cell_of, absent) = (&self.cell_start, &self.cell_of, grid.cells() as u32);
         let sorted = &self.sorted;
         let sorted_position = &self.sorted_position;
         self.index
@@ -177,6 +203,10 @@ impl NeighbourList {
             .zip(self.count.par_iter_mut())
             .enumerate()
             .map(|(i, (slots, count))| {
+                if cell_of[i] == absent {
+                    *count = 0;
+                    return 0;
+                }
                 let xi = position[i];
                 let (cx, cy) = grid.coords(&xi);
                 let mut found = 0usize;
@@ -266,6 +296,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// A particle left out has no neighbours and is no particle's
+        /// neighbour; the others find each other as in a list of them alone.
+        #[test]
+        fn a_particle_left_out_is_in_no_list(
+            points in prop::collection::vec((-1.0f64..1.0, -0.5f64..2.0, prop::bool::weighted(0.2)), 1..300),
+            radius in 0.01f64..0.6,
+        ) {
+            let position: Vec<[f64; 2]> = points.iter().map(|&(x, y, _)| [x, y]).collect();
+            let absent: Vec<bool> = points.iter().map(|&(_, _, out)| out).collect();
+            let mut list = NeighbourList::default();
+            list.build_for(&position, radius, |i| !absent[i]);
+            for i in 0..position.len() {
+                let expected: Vec<u32> = if absent[i] {
+                    vec![]
+                } else {
+                    brute_force(&position, radius, i).into_iter().filter(|&j| !absent[j as usize]).collect()
+                };
+                prop_assert_eq!(list.of(i).to_vec(), expected);
+            }
+        }
+    }
+
+    #[test]
+    fn an_invalidated_list_covers_nothing() {
+        let position = [[0.0, 0.0], [0.5, 0.0]];
+        let mut list = NeighbourList::default();
+        list.build(&position, 1.0);
+        assert!(list.covers(&position, 0.5));
+        list.invalidate();
+        assert!(!list.covers(&position, 0.5));
     }
 
     #[test]

@@ -14,10 +14,16 @@ pub enum ParticleKind {
     /// A wall particle of the second type: it fills the kernel support behind
     /// the wall and its pressure is interpolated from its neighbours.
     DummyWall = 2,
+    /// A fluid particle that left the tank and was removed from the flow
+    /// ([`crate::params::EscapePolicy::Remove`]): it is in no neighbour list
+    /// and takes part in no phase, and keeps the position it left at, with
+    /// zero velocity and pressure. Only the core marks a particle so.
+    Escaped = 3,
 }
 
 impl ParticleKind {
-    /// The kind with the given code (0, 1, 2), or `None`.
+    /// The kind a scene is built with of the given code (0, 1, 2), or `None`
+    /// (an escaped particle is the core's mark, not a kind to build).
     pub fn from_code(code: u8) -> Option<Self> {
         match code {
             0 => Some(Self::Fluid),
@@ -25,6 +31,17 @@ impl ParticleKind {
             2 => Some(Self::DummyWall),
             _ => None,
         }
+    }
+
+    /// Whether the particle is part of the tank: a wall particle of either type.
+    pub fn is_wall(self) -> bool {
+        matches!(self, Self::Wall | Self::DummyWall)
+    }
+
+    /// Whether the particle may have a row in the pressure solve: fluid, or
+    /// a wall particle of the first type.
+    pub fn in_pressure_solve(self) -> bool {
+        matches!(self, Self::Fluid | Self::Wall)
     }
 }
 
@@ -95,7 +112,7 @@ impl Particles {
         }
     }
 
-    /// Indices of the fluid particles.
+    /// Number of fluid particles still in the flow.
     pub fn fluid_count(&self) -> usize {
         self.kind.iter().filter(|&&k| k == ParticleKind::Fluid).count()
     }

@@ -7,7 +7,7 @@
 
 use mps_core::motion::{Dof, Harmonic, TankMotion};
 use mps_core::tank::{FluidRegion, Tank};
-use mps_core::{Advance, Particles, Phase, Simulation, SimulationParams};
+use mps_core::{Advance, Particles, Phase, SavedState, Simulation, SimulationParams};
 
 const STEPS: u64 = 200;
 
@@ -79,7 +79,9 @@ fn a_run_restored_halfway_goes_on_as_the_run_never_stopped() {
     // The restored run's list was built at the start positions, not where
     // the uninterrupted run last built its own.
     let mut restored = swayed_layers(0.2);
-    restored.restore_state(&halfway.position, &halfway.velocity, &halfway.pressure, time, steps).expect("same scene");
+    let state =
+        SavedState { position: &halfway.position, velocity: &halfway.velocity, pressure: &halfway.pressure, escaped: &[], time, steps };
+    restored.restore_state(state).expect("same scene");
     restored.advance(half).expect("stable");
     assert!(state_bits(&restored) == state_bits(&whole), "the restored run differs");
 }

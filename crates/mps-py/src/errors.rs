@@ -53,6 +53,7 @@ impl From<CoreError> for PyErr {
                 let reason = match reason {
                     Divergence::NonFinite => "non_finite",
                     Divergence::LeftDomain => "left_domain",
+                    Divergence::Escaped { .. } => "escaped",
                     Divergence::PressureSolve { .. } => "pressure_solve",
                 };
                 let set = || -> PyResult<()> {

@@ -19,6 +19,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FLUID", ParticleKind::Fluid as u8)?;
     m.add("WALL", ParticleKind::Wall as u8)?;
     m.add("DUMMY_WALL", ParticleKind::DummyWall as u8)?;
+    m.add("ESCAPED", ParticleKind::Escaped as u8)?;
     m.add("SloshError", py.get_type::<SloshError>())?;
     m.add("InputError", py.get_type::<InputError>())?;
     m.add("DivergedError", py.get_type::<DivergedError>())?;

@@ -2,7 +2,7 @@
 //! of its particle arrays.
 
 use mps_core::simulation::StepPhase;
-use mps_core::{Advance, ParticleKind, Particles, Phase};
+use mps_core::{Advance, ParticleKind, Particles, Phase, SavedState};
 use numpy::ndarray::{ArrayView1, ArrayView2};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -182,14 +182,15 @@ impl Simulation {
     }
 
     /// Put back a checkpointed state of the same scene (see `_core.pyi`).
+    #[pyo3(signature = (position, velocity, pressure, time_s, steps, escaped=None))]
     fn restore_state(
-        &mut self,
-        py: Python<'_>,
+        slf: &Bound<'_, Self>,
         position: PyReadonlyArray2<'_, f64>,
         velocity: PyReadonlyArray2<'_, f64>,
         pressure: PyReadonlyArray1<'_, f64>,
         time_s: f64,
         steps: u64,
+        escaped: Option<PyReadonlyArray1<'_, u64>>,
     ) -> PyResult<()> {
         let pairs = |a: &PyReadonlyArray2<'_, f64>| -> PyResult<Vec<[f64; 2]>> {
             if a.shape()[1] != 2 {
@@ -199,7 +200,23 @@ impl Simulation {
         };
         let (x, u) = (pairs(&position)?, pairs(&velocity)?);
         let pressure = pressure.as_array().to_vec();
-        self.call(py, |sim| sim.restore_state(&x, &u, &pressure, time_s, steps))
+        let escaped: Vec<usize> = escaped.map_or_else(Vec::new, |e| e.as_array().iter().map(|&i| i as usize).collect());
+        let mut this = slf.try_borrow_mut().map_err(|_| BusyError::new_err("the simulation is advancing in another thread"))?;
+        this.call(slf.py(), |sim| {
+            sim.restore_state(SavedState { position: &x, velocity: &u, pressure: &pressure, escaped: &escaped, time: time_s, steps })
+        })
+    }
+
+    /// Fluid particles removed from the flow since the start (see `_core.pyi`).
+    #[getter]
+    fn escaped_count(&self) -> usize {
+        self.inner.escaped_count()
+    }
+
+    /// The most fluid particles the run may lose, or None (see `_core.pyi`).
+    #[getter]
+    fn escape_limit(&self) -> Option<usize> {
+        self.inner.escape_limit()
     }
 
     /// The longest step the present flow allows, s (see `_core.pyi`).
@@ -315,7 +332,7 @@ impl Simulation {
         column_view(&slf, |particles| &particles.density)
     }
 
-    /// (N,) kind codes FLUID / WALL / DUMMY_WALL (live read-only view).
+    /// (N,) kind codes FLUID / WALL / DUMMY_WALL / ESCAPED (live read-only view).
     #[getter]
     fn kind<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray1<u8>>> {
         // SAFETY: ParticleKind is repr(u8), so the column reads as a valid [u8].

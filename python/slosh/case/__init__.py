@@ -72,6 +72,17 @@ def _seconds_or_auto(value: Any) -> Any:
     return float(value)
 
 
+def _count_or_auto(value: Any) -> Any:
+    # As _seconds_or_auto, for a count of particles.
+    if value == "auto":
+        return value
+    if not (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
+        raise PydanticCustomError(
+            "count_or_auto", "expected a count of particles (>= 0) or auto, got {value}", {"value": repr(value)}
+        )
+    return value
+
+
 def real(**bounds: float) -> Any:
     """A finite number, not a yes/no, within `bounds` (pydantic's gt, ge, lt, le).
 
@@ -99,6 +110,7 @@ Switch = Annotated[Literal["auto", "on", "off"], BeforeValidator(_switch)]
 OnOff = Annotated[Literal["on", "off"], BeforeValidator(_switch)]
 """A switch without `auto`: the scene cannot tell whether the user wants it."""
 SecondsOrAuto = Annotated[NonNegative | Literal["auto"], BeforeValidator(_seconds_or_auto)]
+CountOrAuto = Annotated[whole(ge=0) | Literal["auto"], BeforeValidator(_count_or_auto)]
 """A time in s, 0 for off, or `auto` for the one the scene gives."""
 
 
@@ -507,6 +519,16 @@ class Solver(StrictModel):
     )
     neighbour_skin: NonNegative | None = Field(None, description="neighbour-list margin, ratio of the spacing")
     time_step: TimeStep = Field(TimeStep(), description="the time-step rule")
+    escaped: Literal["stop", "remove"] | None = Field(
+        None,
+        description="a fluid particle leaving the tank: stop the run (the default), or remove it from the flow "
+        "and go on, counting it per phase in run.json and the diagnostics",
+    )
+    escaped_limit: CountOrAuto | None = Field(
+        None,
+        description="with escaped: remove, the most particles removed before the run stops; default auto, "
+        "0.1% of the fluid particles",
+    )
     threads: whole(ge=0) | None = Field(None, description="solver threads; 0: all cores")
 
 

@@ -3,7 +3,8 @@
 Written at every snapshot, atomically (a reader sees the old checkpoint or the new one,
 never half of one) and durably (the file and its folder are synced to disk before the rename
 counts), as `checkpoint.npz`: the particle positions, velocities and pressures in store order,
-the time, the step count, the number of frames written and the wall seconds spent so far. The
+the store indices of the fluid particles removed from the flow (`escaped`, solver.escaped:
+remove; a checkpoint without it has none), the time, the step count, the number of frames written and the wall seconds spent so far. The
 one before is kept as `checkpoint.prev.npz`: a resume whose last checkpoint cannot be read falls
 back to it. The core recomputes everything else a step needs from these, so the continued run is
 bitwise identical to an uninterrupted one on the same threads.
@@ -24,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import OutputError
+from ..kinds import ESCAPED, FLUID
 from .output import SNAPSHOTS_DIR, read_parquet, sync_replace
 
 CHECKPOINT_FILE = "checkpoint.npz"
@@ -38,6 +40,7 @@ class Checkpoint:
     position: np.ndarray
     velocity: np.ndarray
     pressure: np.ndarray
+    escaped: np.ndarray
     time_s: float
     steps: int
     frames: int
@@ -46,7 +49,7 @@ class Checkpoint:
 
     def apply(self, sim: Any) -> None:
         """Put this state into a core simulation of the same scene."""
-        sim.restore_state(self.position, self.velocity, self.pressure, self.time_s, self.steps)
+        sim.restore_state(self.position, self.velocity, self.pressure, self.time_s, self.steps, self.escaped)
 
 
 def write_checkpoint(out_dir: Path, sim: Any, frames: int, wall_s: float) -> None:
@@ -57,7 +60,7 @@ def write_checkpoint(out_dir: Path, sim: Any, frames: int, wall_s: float) -> Non
         np.savez(
             f,
             position=np.array(sim.position), velocity=np.array(sim.velocity), pressure=np.array(sim.pressure),
-            time_s=sim.time_s, steps=sim.step_count, frames=frames, wall_s=wall_s,
+            escaped=np.flatnonzero(np.asarray(sim.kind) == ESCAPED).astype(np.uint64), time_s=sim.time_s, steps=sim.step_count, frames=frames, wall_s=wall_s,
         )  # fmt: skip
     if path.exists():
         _keep_previous(path, out_dir / PREVIOUS_FILE)
@@ -99,6 +102,7 @@ def _load(path: Path) -> Checkpoint:
     try:
         with np.load(path, allow_pickle=False) as data:
             fields = {name: data[name] for name in ("position", "velocity", "pressure")}
+            escaped = data["escaped"] if "escaped" in data.files else np.zeros(0, dtype=np.uint64)
             scalars = {name: data[name] for name in ("time_s", "steps", "frames", "wall_s")}
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as e:
         raise OutputError(f"{path}: cannot be read ({type(e).__name__}: {e})") from None
@@ -108,8 +112,13 @@ def _load(path: Path) -> Checkpoint:
     for name, value in fields.items():
         if value.dtype.kind != "f":
             raise OutputError(f"{path}: {name}: must be floating point, got {value.dtype}")
+    if escaped.ndim != 1 or escaped.dtype.kind not in "iu":
+        raise OutputError(
+            f"{path}: escaped: must be a list of particle indices, got shape {escaped.shape} of {escaped.dtype}"
+        )
     return Checkpoint(
         position=fields["position"], velocity=fields["velocity"], pressure=fields["pressure"],
+        escaped=escaped.astype(np.uint64),
         time_s=float(scalars["time_s"]), steps=int(scalars["steps"]), frames=int(scalars["frames"]),
         wall_s=float(scalars["wall_s"]), path=path,
     )  # fmt: skip
@@ -139,9 +148,15 @@ def _checked(c: Checkpoint, out_dir: Path, position: np.ndarray, kind: np.ndarra
     ):
         if not (np.isfinite(value) and value >= low):
             raise bad(name, f"{value} is not a count or time >= {low}")
-    walls = kind != 0
+    walls = kind != FLUID
     if not np.array_equal(c.position[walls], position[walls]):
         raise bad("position", "the walls are not where the scene builds them: a checkpoint of another scene")
+    if (
+        np.any(c.escaped >= n)
+        or np.any(walls[np.minimum(c.escaped, n - 1)])
+        or len(np.unique(c.escaped)) != len(c.escaped)
+    ):
+        raise bad("escaped", "holds an index that is not one of the scene's fluid particles, or one twice")
     low, high = position.min(axis=0) - MARGIN_SPACINGS * spacing_m, position.max(axis=0) + MARGIN_SPACINGS * spacing_m
     if np.any(c.position < low) or np.any(c.position > high):
         raise bad("position", f"a particle lies more than {MARGIN_SPACINGS} spacings outside the tank")

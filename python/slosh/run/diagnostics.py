@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from ..case import Case
-from ..kinds import FLUID
+from ..kinds import ESCAPED, FLUID
 
 WRONG_SIDE_SPACINGS = 2.0
 """How far past its interface (in spacings) a particle must be to count as on the wrong side."""
@@ -80,6 +80,8 @@ HEALTH_MEANING = {
     "outside_tank": "fluid particles past the tank's inner walls (tank frame)",
     "number_density_drift": "mean number density of the fluid over its mean at rest, minus 1: the volume error",
     "wrong_side": WRONG_SIDE_METHOD,
+    "escaped": "fluid particles of the phase that left the tank and were removed from the flow since the start "
+    "(solver.escaped: remove)",
 }
 
 
@@ -95,9 +97,11 @@ def accumulate_solves(since: dict[str, float], info: dict[str, float]) -> None:
     since["cg_iterations_max"] = max(since.get("cg_iterations_max", 0), info["cg_iterations_max"])
 
 
-def health_names(phases: list[str], layered: bool) -> list[str]:
-    """Column names of the diagnostics log: the solver figures, then `wrong_side_<phase>` if layered."""
-    return [*HEALTH_UNITS, *([f"wrong_side_{p}" for p in phases] if layered else [])]
+def health_names(phases: list[str], layered: bool, removes_escaped: bool = False) -> list[str]:
+    """Column names of the diagnostics log: the solver figures, then `wrong_side_<phase>` if layered,
+    then `escaped_<phase>` where escaping particles are removed (solver.escaped: remove)."""
+    wrong = [f"wrong_side_{p}" for p in phases] if layered else []
+    return [*HEALTH_UNITS, *wrong, *([f"escaped_{p}" for p in phases] if removes_escaped else [])]
 
 
 def health(
@@ -109,9 +113,11 @@ def health(
     tank_m: tuple[float, float],
     bands: list[list[tuple[float, float]]] | None,
     solves: dict[str, float],
+    escaped_phases: int = 0,
 ) -> list[float]:
     """One diagnostics sample in the order of `health_names`; `solves` holds the CG figures since the last
-    sample (see `accumulate_solves`)."""
+    sample (see `accumulate_solves`); `escaped_phases`, where escaping particles are removed, the
+    number of phases to count them for (0 otherwise)."""
     fluid = kind == FLUID
     x, y = position[fluid, 0], position[fluid, 1]
     outside = np.sum((x < 0) | (x > tank_m[0]) | (y < 0) | (y > tank_m[1]))
@@ -124,6 +130,8 @@ def health(
     ]
     if bands is not None:
         values += [float(c) for c in wrong_side(position, kind, phase, bands)]
+    removed = kind == ESCAPED
+    values += [float(np.sum(removed & (phase == p))) for p in range(escaped_phases)]
     return values
 
 
@@ -146,10 +154,14 @@ class PhaseDrift:
         self._last = [0.0] * len(phases)
         self._largest = [0.0] * len(phases)
 
-    def update(self, number_density: np.ndarray) -> None:
+    def update(self, number_density: np.ndarray, kind: np.ndarray) -> None:
+        """Takes the drift of the present `number_density`, over the particles still in the flow
+        (those removed, of `kind` ESCAPED, left out)."""
+        in_flow = kind != ESCAPED
         for k, (members, rest) in enumerate(zip(self._members, self._rest, strict=True)):
-            if np.any(members):
-                self._last[k] = float(np.median(number_density[members]) / rest - 1.0)
+            present = members & in_flow
+            if np.any(present):
+                self._last[k] = float(np.median(number_density[present]) / rest - 1.0)
                 self._largest[k] = max(self._largest[k], self._last[k], key=abs)
 
     def summary(self) -> dict[str, dict[str, float]]:

@@ -24,13 +24,13 @@ import pyarrow.compute as pc
 import pyarrow.parquet as pq
 from pyevtk.vtk import VtkFile, VtkGroup, VtkUnstructuredGrid, VtkVertex
 
-from ..kinds import FLUID
+from ..kinds import DUMMY_WALL, FLUID, WALL
 from .output import VTK_DIR
 from .owned import VTK_FILES, fresh_folder
 from .rundir import RunDir
 
 SERIES_FILE = "particles.pvd"
-PARTS = {"fluid": True, "walls": False}
+PARTS = {"fluid": (FLUID,), "walls": (WALL, DUMMY_WALL)}
 """The series of a part of the particles, in its own folder and `<name>.pvd`: name -> whether it
 holds the fluid (else the wall and dummy-wall particles)."""
 PHASE_NAME_PREFIX = "phase:"
@@ -95,9 +95,8 @@ class ParticleSeries:
         table = pq.read_table(snapshot)
         t_s = float(table.column("t_s")[0].as_py())
         vtu = self._write_vtu(self._dir / snapshot.stem, table)
-        fluid = pc.equal(table.column("kind"), FLUID)
-        for name, holds_fluid in PARTS.items():
-            part = table.filter(fluid if holds_fluid else pc.invert(fluid))
+        for name, kinds in PARTS.items():
+            part = table.filter(pc.is_in(table.column("kind"), pa.array(kinds, type=table.schema.field("kind").type)))
             self._parts[name].add(self._write_vtu(self._dir / name / snapshot.stem, part), t_s)
         self._particles.add(vtu, t_s)
         return vtu

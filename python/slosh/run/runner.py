@@ -20,7 +20,7 @@ from .._version import __version__
 from ..case import Case
 from ..case.size import MAX_PARTICLES, size_issues
 from ..errors import CaseError, OutputError
-from ..kinds import FLUID, KIND_NAMES
+from ..kinds import ESCAPED, FLUID, KIND_NAMES
 from ..scene import Scene, build_scene, threads_warning
 from ..scene.motion import TANK_COLUMNS, TankPose, motion_plan
 from ..theory.pre_run import pre_run_report, pre_run_text
@@ -188,7 +188,7 @@ def run(
     record["motion"] = None if motion is None else motion.formula
     record["resumed_from_s"] = None if checkpoint is None else checkpoint.time_s
     # How far the run has got, updated at every snapshot (a resumed run starts from its checkpoint's).
-    record.update(_totals(sim, earlier_wall_s, frames), eta_s=None)
+    record.update(_totals(sim, scene, earlier_wall_s, frames), eta_s=None)
     write_run_json(out_dir, record)
     if echo:
         echo(_header(case, record, out_dir))
@@ -205,7 +205,9 @@ def run(
         before_first_solve=BEFORE_FIRST_SOLVE,
     )  # fmt: skip
     bands = layer_bands(case, scene.phases)
-    health_log = ProbeLog(out_dir, _health_columns(scene.phases, bands is not None), case_text, stem=DIAGNOSTICS_STEM)
+    removes_escaped = scene.params["escaped"] == "remove"
+    health_columns = _health_columns(scene.phases, bands is not None, removes_escaped)
+    health_log = ProbeLog(out_dir, health_columns, case_text, stem=DIAGNOSTICS_STEM)
     if checkpoint is not None:
         log.keep_until(checkpoint.time_s)
         health_log.keep_until(checkpoint.time_s)
@@ -234,7 +236,7 @@ def run(
         wall_s = earlier_wall_s + pace.elapsed_s()
         write_checkpoint(out_dir, sim, frames, wall_s)
         # run.json says how far the run has got, as of its last checkpoint.
-        record.update(_totals(sim, wall_s, frames), eta_s=pace.eta_s(sim.time_s))
+        record.update(_totals(sim, scene, wall_s, frames), eta_s=pace.eta_s(sim.time_s))
         write_run_json(out_dir, record)
 
     def wall_forces() -> np.ndarray | None:
@@ -251,8 +253,9 @@ def run(
         log.add(sim.time_s, [*readings, tank["x_m"], tank["y_m"], tank["theta_rad"]])
         if diagnostics_due:
             state = (sim.position, sim.kind, sim.phase, sim.number_density)
-            health_log.add(sim.time_s, health(*state, n_rest, tank_m, bands, solves))
-            drift.update(np.asarray(sim.number_density))
+            escaped_phases = len(scene.phases) if removes_escaped else 0
+            health_log.add(sim.time_s, health(*state, n_rest, tank_m, bands, solves, escaped_phases))
+            drift.update(np.asarray(sim.number_density), np.asarray(sim.kind))
             solves.clear()
 
     def stop(due: list[bool], info: dict[str, float]) -> None:
@@ -293,12 +296,12 @@ def run(
             record["status"] = "failed"
         log.merge()
         health_log.merge()
-        record.update(_totals(sim, earlier_wall_s + pace.elapsed_s(), frames), eta_s=None)
+        record.update(_totals(sim, scene, earlier_wall_s + pace.elapsed_s(), frames), eta_s=None)
         record["wrong_side"] = _wrong_side(case, scene, sim)
         record["drift"] = drift.summary()
         record["fixed_step_check"] = step_check
         write_run_json(out_dir, record)
-        for line in drift.warnings():
+        for line in [*drift.warnings(), *_escaped_warning(record["escaped"])]:
             if echo:
                 echo(line)
     return RunResult(record["status"], out_dir, record)
@@ -358,13 +361,14 @@ def _build_tank(core: Any, case: Case, scene: Scene, regions: list[Any]) -> dict
     )
 
 
-def _health_columns(phases: list[str], layered: bool) -> list[ProbeColumn]:
+def _health_columns(phases: list[str], layered: bool, removes_escaped: bool) -> list[ProbeColumn]:
     def column(name: str) -> ProbeColumn:
-        if name.startswith("wrong_side_"):
-            return ProbeColumn(name, "particles", {"meaning": HEALTH_MEANING["wrong_side"]})
+        for per_phase in ("wrong_side", "escaped"):
+            if name.startswith(f"{per_phase}_"):
+                return ProbeColumn(name, "particles", {"meaning": HEALTH_MEANING[per_phase]})
         return ProbeColumn(name, HEALTH_UNITS[name], {"meaning": HEALTH_MEANING[name]})
 
-    return [column(name) for name in health_names(phases, layered)]
+    return [column(name) for name in health_names(phases, layered, removes_escaped)]
 
 
 def _advance_all(
@@ -424,7 +428,7 @@ def _initial_record(case: Case, scene: Scene, tank: dict[str, np.ndarray]) -> di
         "phases": scene.phases,
         "particles": {
             "total": int(kind.size),
-            "by_kind": {name: int(np.sum(kind == code)) for code, name in enumerate(KIND_NAMES)},
+            "by_kind": {name: int(np.sum(kind == code)) for code, name in enumerate(KIND_NAMES) if code != ESCAPED},
             "by_phase": {name: int(np.sum((kind == FLUID) & (phase == i))) for i, name in enumerate(scene.phases)},
         },
         "models": scene.models,
@@ -446,7 +450,7 @@ def _wrong_side(case: Case, scene: Scene, sim: Any) -> dict[str, int] | None:
     return dict(zip(scene.phases, counts, strict=True))
 
 
-def _totals(sim: Any, wall_s: float, frames: int) -> dict[str, Any]:
+def _totals(sim: Any, scene: Scene, wall_s: float, frames: int) -> dict[str, Any]:
     stats = sim.stats()
     return {
         "steps": int(stats["steps"]),
@@ -458,6 +462,31 @@ def _totals(sim: Any, wall_s: float, frames: int) -> dict[str, Any]:
         "neighbour_rebuilds": int(stats["neighbour_rebuilds"]),
         "reference": {"n0": stats["n0"], "lambda": stats["lambda"]},
         "snapshots": frames,
+        "escaped": _escaped(sim, scene),
+    }
+
+
+def _escaped_warning(escaped: dict[str, Any]) -> list[str]:
+    """The end-of-run line on the particles removed, if any (run.json's `escaped`)."""
+    if not escaped["total"]:
+        return []
+    phases = ", ".join(f"{n} {phase}" for phase, n in escaped["by_phase"].items() if n)
+    return [
+        f"warning: {escaped['total']} fluid particles left the tank and were removed from the flow ({phases}; "
+        f"solver.escaped_limit {escaped['limit']}): their volume is lost to the run"
+    ]
+
+
+def _escaped(sim: Any, scene: Scene) -> dict[str, Any]:
+    """run.json's `escaped`: the case's policy (`solver.escaped`), the most particles it lets the
+    run lose (None under stop), and the fluid particles removed so far, in all and per phase."""
+    removed = np.asarray(sim.kind) == ESCAPED
+    phase = np.asarray(sim.phase)
+    return {
+        "policy": scene.params["escaped"],
+        "limit": sim.escape_limit,
+        "total": int(np.sum(removed)),
+        "by_phase": {name: int(np.sum(removed & (phase == i))) for i, name in enumerate(scene.phases)},
     }
 
 

@@ -324,7 +324,7 @@ def resolved_case(case: Case, scene: Scene) -> dict[str, Any]:
     stabilisation scheme's), each `auto` switch as its decision, on or off (`scene.models`), and
     gravity as its magnitude, all under the case's own keys, so that the result read as a case runs
     with the same settings. An `auto` the core decides as it runs (`divergence_relaxation_time_s`,
-    `velocity_smoothing_scope`) stays `auto`, and an adaptive step's `dt_s` null."""
+    `velocity_smoothing_scope`, `escaped_limit`) stays `auto`, and an adaptive step's `dt_s` null."""
     resolved = case.resolved()
     params = scene.params
     physics = resolved["physics"]

@@ -66,6 +66,8 @@ pub struct SimulationParams {
     pub projection_positions: ProjectionPositions,
     /// Time-step rule.
     pub time_step: TimeStepRule,
+    /// What a fluid particle leaving the tank does to the run.
+    pub escaped: EscapePolicy,
     /// Worker threads; 0 takes one per core.
     pub threads: usize,
 }
@@ -87,6 +89,7 @@ impl Default for SimulationParams {
             pressure_gradient: PressureGradientModel::Corrected(ContactRepulsion::default()),
             projection_positions: ProjectionPositions::Predicted,
             time_step: TimeStepRule::default(),
+            escaped: EscapePolicy::Stop,
             threads: 0,
         }
     }
@@ -107,6 +110,44 @@ pub enum ProjectionPositions {
     /// symplectic Euler step of the wave, which keeps its energy at any
     /// stable dt.
     Start,
+}
+
+/// What a fluid particle that leaves the tank's interior (a step takes it
+/// past a wall, or through one) does to the run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EscapePolicy {
+    /// The step fails: the run stops on the first particle out.
+    Stop,
+    /// The particle is removed from the flow at the end of the step
+    /// ([`crate::particles::ParticleKind::Escaped`]); the step fails only
+    /// once more than `limit` particles have been removed.
+    Remove {
+        /// The most particles removed before a step fails.
+        limit: EscapeLimit,
+    },
+}
+
+/// The most fluid particles [`EscapePolicy::Remove`] takes out of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EscapeLimit {
+    /// [`EscapeLimit::DEFAULT_SHARE`] of the scene's fluid particles.
+    Share,
+    /// A count of particles.
+    Count(usize),
+}
+
+impl EscapeLimit {
+    /// The default limit's share of the fluid particles: 0.1%, a loss of
+    /// volume well inside the drift a run warns of (1%).
+    pub const DEFAULT_SHARE: f64 = 1e-3;
+
+    /// The limit for a scene of `fluid` fluid particles.
+    pub fn count(self, fluid: usize) -> usize {
+        match self {
+            Self::Share => (Self::DEFAULT_SHARE * fluid as f64).floor() as usize,
+            Self::Count(n) => n,
+        }
+    }
 }
 
 impl SimulationParams {

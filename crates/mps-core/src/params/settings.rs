@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{ProjectionPositions, SimulationParams};
+use super::{EscapeLimit, EscapePolicy, ProjectionPositions, SimulationParams};
 use crate::error::MpsError;
 use crate::models::collision::CollisionParams;
 use crate::models::free_surface::FreeSurfaceParams;
@@ -81,6 +81,9 @@ pub struct Settings {
     pub dt_max_s: f64,
     /// C_a; 0 floors the speed by the column's free fall instead.
     pub acceleration_number: f64,
+    pub escaped: Escaped,
+    /// The most particles `remove` takes out, or `auto`: 0.1% of the fluid.
+    pub escaped_limit: CountOrAuto,
     /// 0 takes one per core.
     pub threads: usize,
 }
@@ -98,6 +101,22 @@ pub enum Auto {
 pub enum TimeOrAuto {
     Auto(Auto),
     Seconds(f64),
+}
+
+/// A count, or `auto`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum CountOrAuto {
+    Auto(Auto),
+    Count(usize),
+}
+
+/// The [`EscapePolicy`]'s name; its limit is a setting of its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Escaped {
+    Stop,
+    Remove,
 }
 
 /// A smoothing scope, or `auto`: the one the gradient model needs
@@ -197,6 +216,14 @@ impl From<&SimulationParams> for Settings {
             viscous_number,
             dt_max_s,
             acceleration_number: acceleration_number.unwrap_or(0.0),
+            escaped: match params.escaped {
+                EscapePolicy::Stop => Escaped::Stop,
+                EscapePolicy::Remove { .. } => Escaped::Remove,
+            },
+            escaped_limit: match params.escaped {
+                EscapePolicy::Remove { limit: EscapeLimit::Count(n) } => CountOrAuto::Count(n),
+                EscapePolicy::Stop | EscapePolicy::Remove { limit: EscapeLimit::Share } => CountOrAuto::Auto(Auto::Auto),
+            },
             threads: params.threads,
         }
     }
@@ -310,6 +337,15 @@ impl Settings {
                     dt_max: s.dt_max_s,
                     acceleration_number: (s.acceleration_number != 0.0).then_some(s.acceleration_number),
                 }
+            },
+            escaped: match s.escaped {
+                Escaped::Stop => EscapePolicy::Stop,
+                Escaped::Remove => EscapePolicy::Remove {
+                    limit: match s.escaped_limit {
+                        CountOrAuto::Auto(_) => EscapeLimit::Share,
+                        CountOrAuto::Count(n) => EscapeLimit::Count(n),
+                    },
+                },
             },
             threads: s.threads,
         })

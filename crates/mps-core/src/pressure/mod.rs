@@ -360,12 +360,6 @@ pub fn uniform_surface_head(
     surface_pressure(rho / n, [f / n, 0.0], depth)
 }
 
-/// Whether a particle takes part in the PPE sum of eq. (6).
-#[inline]
-fn in_laplacian(kind: ParticleKind) -> bool {
-    kind != ParticleKind::DummyWall
-}
-
 /// Splits `buf` into the consecutive segments given by the offsets `row_ptr`.
 fn split_rows<'a, T>(mut buf: &'a mut [T], row_ptr: &[u32]) -> Vec<&'a mut [T]> {
     let mut rows = Vec::with_capacity(row_ptr.len().saturating_sub(1));
@@ -457,7 +451,7 @@ impl PressureSystem {
         self.row_of.resize(n, NOT_A_ROW);
         self.particle_of_row.clear();
         for i in 0..n {
-            if in_laplacian(kind[i]) && !free_surface[i] {
+            if kind[i].in_pressure_solve() && !free_surface[i] {
                 self.row_of[i] = self.particle_of_row.len() as u32;
                 self.particle_of_row.push(i as u32);
             }
@@ -510,7 +504,7 @@ impl PressureSystem {
                 let j = j as usize;
                 let Some(r2) = within(i, j) else { continue };
                 let w = weighting.coefficient(rho_i, density[j]) * weight(r2.sqrt(), re);
-                if !in_laplacian(kind[j]) {
+                if !kind[j].in_pressure_solve() {
                     let (dx, dy) = (position[j][0] - position[i][0], position[j][1] - position[i][1]);
                     wall_closure += w * rho_i * (f[0] * dx + f[1] * dy);
                     continue;
@@ -604,7 +598,7 @@ impl PressureSystem {
             }
         }
         for i in 0..pressure.len() {
-            if kind[i] != ParticleKind::DummyWall {
+            if kind[i].in_pressure_solve() {
                 let row = self.row_of[i];
                 let solved = if row == NOT_A_ROW { self.dirichlet[i] } else { self.solution[row as usize].max(0.0) };
                 pressure[i] = solved + self.uniform_head;

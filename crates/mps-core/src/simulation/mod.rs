@@ -13,7 +13,7 @@ use crate::motion::frame::BodyForce;
 use crate::motion::{Kinematics, TankMotion};
 use crate::neighbours::NeighbourList;
 use crate::operators::ReferenceValues;
-use crate::params::SimulationParams;
+use crate::params::{EscapePolicy, SimulationParams};
 use crate::particles::{ParticleKind, Particles, Phase};
 use crate::pressure::{DivergenceRelaxation, PressureSystem, SurfaceHead};
 
@@ -37,6 +37,24 @@ pub enum Advance {
     /// first solve of an `Until` advance does; the later steps towards the
     /// same time keep it, as within one `Until` advance.
     StepToward { until: f64, fresh: bool },
+}
+
+/// A state saved from a simulation, to be put back into one of the same
+/// scene ([`Simulation::restore_state`]).
+#[derive(Clone, Copy, Debug)]
+pub struct SavedState<'a> {
+    /// Positions of every particle in store order, m.
+    pub position: &'a [[f64; 2]],
+    /// Velocities, m/s.
+    pub velocity: &'a [[f64; 2]],
+    /// Pressures, Pa.
+    pub pressure: &'a [f64],
+    /// Indices of the fluid particles removed from the flow.
+    pub escaped: &'a [usize],
+    /// Simulated time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
 }
 
 /// A 2-D multiphase MPS simulation.
@@ -74,6 +92,11 @@ pub struct Simulation {
     pub(crate) solve_stats: SolveStats,
     /// Rebuilds of the neighbour list by steps, since construction.
     pub(crate) neighbour_rebuilds: u64,
+    /// Fluid particles removed from the flow ([`ParticleKind::Escaped`]).
+    pub(crate) escaped: usize,
+    /// The most particles [`crate::params::EscapePolicy::Remove`] takes out
+    /// of this scene; `None` where a particle out stops the run.
+    pub(crate) escape_limit: Option<usize>,
     /// Velocity scale below which the adaptive step without an acceleration
     /// limit does not grow: the free-fall speed sqrt(2 |g| h) over the
     /// initial fluid height h, m/s.
@@ -146,6 +169,10 @@ impl Simulation {
             ThreadPoolBuilder::new().num_threads(params.threads).build().map_err(|e| MpsError::InvalidInput(format!("threads: {e}")))?,
         );
         let refv = ReferenceValues::from_lattice(spacing, &params.radii);
+        let escape_limit = match params.escaped {
+            EscapePolicy::Stop => None,
+            EscapePolicy::Remove { limit } => Some(limit.count(particles.fluid_count())),
+        };
         let phase_density = phases.iter().map(|phase| phase.density).collect();
         let mut sim = Self {
             particles,
@@ -166,6 +193,8 @@ impl Simulation {
             steps: 0,
             solve_stats: SolveStats::default(),
             neighbour_rebuilds: 0,
+            escaped: 0,
+            escape_limit,
             velocity_floor,
             kinematic_viscosity_max,
             tension_per_density_max,
@@ -359,7 +388,8 @@ impl Simulation {
 
     /// Puts back a state saved from a simulation of the same scene: the
     /// positions, velocities and pressures (the warm start of the next solve)
-    /// of every particle in store order, the time and the step count. The
+    /// of every particle in store order, the fluid particles `escaped` had
+    /// removed (their indices), the time and the step count. The
     /// wall particles must be where they are: the tank frame keeps them fixed.
     /// Everything else a step needs is recomputed from these, so the
     /// continued run is bitwise identical to one never stopped (same thread
@@ -367,14 +397,8 @@ impl Simulation {
     /// pair within its radius, whenever the list was built (see
     /// [`crate::simulation`]), so a list built at other positions than the
     /// uninterrupted run's gives the same sums, only its rebuild count differs.
-    pub fn restore_state(
-        &mut self,
-        position: &[[f64; 2]],
-        velocity: &[[f64; 2]],
-        pressure: &[f64],
-        time: f64,
-        steps: u64,
-    ) -> Result<(), MpsError> {
+    pub fn restore_state(&mut self, state: SavedState<'_>) -> Result<(), MpsError> {
+        let SavedState { position, velocity, pressure, escaped, time, steps } = state;
         let n = self.particles.len();
         if position.len() != n || velocity.len() != n || pressure.len() != n {
             return Err(MpsError::InvalidInput(format!("checkpoint: holds {} particles, the scene {n}", position.len())));
@@ -383,19 +407,39 @@ impl Simulation {
         if !(finite && time.is_finite() && time >= 0.0) {
             return Err(MpsError::InvalidInput("checkpoint: non-finite state or negative time".into()));
         }
-        // The walls are fixed in the tank frame: a state that moves one is another scene's.
         let kind = &self.particles.kind;
-        if let Some(i) = (0..n).find(|&i| kind[i] != ParticleKind::Fluid && position[i] != self.particles.position[i]) {
+        // The walls are fixed in the tank frame: a state that moves one is another scene's.
+        if let Some(i) = (0..n).find(|&i| kind[i].is_wall() && position[i] != self.particles.position[i]) {
             return Err(MpsError::InvalidInput(format!(
                 "checkpoint: position[{i}] moves a wall particle, which the tank frame keeps fixed"
             )));
         }
+        if let Some(&i) = escaped.iter().find(|&&i| i >= n || kind[i].is_wall()) {
+            return Err(MpsError::InvalidInput(format!("checkpoint: escaped particle {i} is not a fluid particle of the scene")));
+        }
         self.particles.position.copy_from_slice(position);
         self.particles.velocity.copy_from_slice(velocity);
         self.particles.pressure.copy_from_slice(pressure);
+        let kind = &mut self.particles.kind;
+        kind.iter_mut().filter(|k| **k == ParticleKind::Escaped).for_each(|k| *k = ParticleKind::Fluid);
+        escaped.iter().for_each(|&i| kind[i] = ParticleKind::Escaped);
+        self.escaped = kind.iter().filter(|&&k| k == ParticleKind::Escaped).count();
+        self.neighbours.invalidate();
         self.time = time;
         self.steps = steps;
         Ok(())
+    }
+
+    /// Fluid particles removed from the flow since the start
+    /// ([`crate::params::EscapePolicy::Remove`]).
+    pub fn escaped_count(&self) -> usize {
+        self.escaped
+    }
+
+    /// The most fluid particles the run may lose before a step fails; `None`
+    /// where the first one out stops it ([`crate::params::EscapePolicy::Stop`]).
+    pub fn escape_limit(&self) -> Option<usize> {
+        self.escape_limit
     }
 
     /// The tank's displacement and angle at time `t`, s (zero at rest).

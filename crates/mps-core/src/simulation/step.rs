@@ -136,6 +136,8 @@ impl Simulation {
             domain,
             steps,
             solve_stats,
+            escaped,
+            escape_limit,
             ..
         } = self;
         let scene = Scene { params, refv, phase_density, domain: *domain };
@@ -179,7 +181,7 @@ impl Simulation {
                 .map_err(|f| Divergence::PressureSolve { iterations: f.iterations, residual: f.residual })?;
             interpolate_wall_pressure(particles, neighbours, &scene, scratch, &body);
             solve_stats.record(info.iterations, info.residual);
-            Ok(info)
+            Ok::<_, Divergence>(info)
         })?;
         timers.time(StepPhase::Correction, || correct(particles, neighbours, &scene, scratch, dt, &body));
         // Smoothing moves no particle, so one refresh serves it and the shift.
@@ -196,7 +198,10 @@ impl Simulation {
                 shifting.shift_particles(particles, neighbours, refv, coefficient, &mut scratch.delta);
             });
         }
-        check_state(particles, &scene, scratch, 0.0)?;
+        match (state_fault(particles, &scene, scratch, 0.0), *escape_limit) {
+            (Err(StateFault::Outside { first }), Some(limit)) => remove_escaped(particles, neighbours, &scene, first, escaped, limit)?,
+            (fault, _) => fault?,
+        }
         Ok(StepInfo { dt, cg_iterations: info.iterations, cg_residual: info.residual })
     }
 
@@ -253,7 +258,8 @@ fn refresh_neighbours(
     let (params, l0) = (scene.params, scene.refv.spacing);
     if !neighbours.covers(&particles.position, params.interaction_radius() * l0) {
         check_state(particles, scene, scratch, params.neighbour_radius() * l0)?;
-        neighbours.build(&particles.position, params.neighbour_radius() * l0);
+        let kind = &particles.kind;
+        neighbours.build_for(&particles.position, params.neighbour_radius() * l0, |i| kind[i] != ParticleKind::Escaped);
         *rebuilds += 1;
     }
     Ok(())
@@ -271,8 +277,8 @@ fn update_density(particles: &mut Particles, neighbours: &NeighbourList, scene: 
         let own = phase_density[store.phase[i] as usize];
         *rho = match store.kind[i] {
             ParticleKind::Fluid if smoothing => density_smoothing::smoothed_density(i, nbr, store, phase_density, re),
-            ParticleKind::Fluid => own,
-            _ => density_smoothing::wall_density(i, nbr, store, phase_density, re, own),
+            ParticleKind::Fluid | ParticleKind::Escaped => own,
+            ParticleKind::Wall | ParticleKind::DummyWall => density_smoothing::wall_density(i, nbr, store, phase_density, re, own),
         };
     });
     std::mem::swap(&mut particles.density, scratch);
@@ -351,7 +357,7 @@ fn detect_free_surface(particles: &mut Particles, neighbours: &NeighbourList, sc
             // surface row keeps a positive pressure and pushes the
             // surface particles off the wall.
             ParticleKind::Wall => *n < fs_params.beta2 * refv.n0_number_density,
-            ParticleKind::DummyWall => false,
+            ParticleKind::DummyWall | ParticleKind::Escaped => false,
         };
     });
 }
@@ -410,7 +416,7 @@ fn fill_source(
         };
     });
     let projected = &scratch.delta;
-    let in_ppe = |i: usize| particles.kind[i] != ParticleKind::DummyWall && !particles.free_surface[i];
+    let in_ppe = |i: usize| particles.kind[i].in_pressure_solve() && !particles.free_surface[i];
     // The source of eq. (9) (with the density relaxation, where on) and the divergence error.
     let source_and_error = |i: usize| {
         if !in_ppe(i) {
@@ -509,9 +515,31 @@ fn smooth_velocity(
     });
 }
 
+/// Why a state failed its check.
+enum StateFault {
+    /// A value that is not finite.
+    NonFinite,
+    /// Fluid particles outside the domain, the first of them `first`.
+    Outside { first: usize },
+}
+
+impl From<StateFault> for Divergence {
+    fn from(fault: StateFault) -> Self {
+        match fault {
+            StateFault::NonFinite => Divergence::NonFinite,
+            StateFault::Outside { .. } => Divergence::LeftDomain,
+        }
+    }
+}
+
 /// Fails on a non-finite state or a fluid particle outside the domain
 /// widened by `margin`, m, naming the offending particle in `scratch`.
 fn check_state(particles: &Particles, scene: &Scene, scratch: &mut Scratch, margin: f64) -> Result<(), Divergence> {
+    Ok(state_fault(particles, scene, scratch, margin)?)
+}
+
+/// What [`check_state`] fails on, with the first particle out.
+fn state_fault(particles: &Particles, scene: &Scene, scratch: &mut Scratch, margin: f64) -> Result<(), StateFault> {
     let domain = scene.domain;
     let d = [domain[0] - margin, domain[1] + margin, domain[2] - margin, domain[3] + margin];
     let bad_value = (0..particles.len()).find(|&i| {
@@ -519,16 +547,49 @@ fn check_state(particles: &Particles, scene: &Scene, scratch: &mut Scratch, marg
     });
     if let Some(i) = bad_value {
         scratch.offender = Some(i);
-        return Err(Divergence::NonFinite);
+        return Err(StateFault::NonFinite);
     }
-    let outside = (0..particles.len()).find(|&i| {
-        let x = particles.position[i];
-        particles.kind[i] == ParticleKind::Fluid && !(x[0] >= d[0] && x[0] <= d[1] && x[1] >= d[2] && x[1] <= d[3])
-    });
-    if let Some(i) = outside {
+    if let Some(i) = (0..particles.len()).find(|&i| outside(particles, i, d)) {
         scratch.offender = Some(i);
-        return Err(Divergence::LeftDomain);
+        return Err(StateFault::Outside { first: i });
     }
+    Ok(())
+}
+
+/// Whether particle `i` is fluid in the flow outside `domain` = [x0, x1, y0, y1], m.
+fn outside(particles: &Particles, i: usize, domain: [f64; 4]) -> bool {
+    let x = particles.position[i];
+    particles.kind[i] == ParticleKind::Fluid && !(x[0] >= domain[0] && x[0] <= domain[1] && x[1] >= domain[2] && x[1] <= domain[3])
+}
+
+/// At the end of a step, under [`crate::params::EscapePolicy::Remove`]:
+/// takes the fluid particles outside the domain, the first of them `first`,
+/// out of the flow ([`ParticleKind::Escaped`]: at rest, without pressure, and
+/// in no neighbour list from the next step on), adding them to the
+/// `escaped` count; fails instead, leaving the state to be put back, where
+/// that count would pass `limit`.
+fn remove_escaped(
+    particles: &mut Particles,
+    neighbours: &mut NeighbourList,
+    scene: &Scene,
+    first: usize,
+    escaped: &mut usize,
+    limit: usize,
+) -> Result<(), Divergence> {
+    let out: Vec<usize> = (first..particles.len()).filter(|&i| outside(particles, i, scene.domain)).collect();
+    let count = *escaped + out.len();
+    if count > limit {
+        return Err(Divergence::Escaped { count, limit });
+    }
+    for i in out {
+        particles.kind[i] = ParticleKind::Escaped;
+        particles.velocity[i] = [0.0; 2];
+        particles.pressure[i] = 0.0;
+        particles.number_density[i] = 0.0;
+        particles.free_surface[i] = false;
+    }
+    *escaped = count;
+    neighbours.invalidate();
     Ok(())
 }
 
