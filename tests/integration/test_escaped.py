@@ -1,10 +1,12 @@
 """`solver.escaped` on the seed's violent case (three layers, bichromatic sway and roll), driven
-harder than the paper: sway 0.25 m under a roof 5 cm above the liquid, on a fixed 2.5 ms step,
-longer than the adaptive rule would take in the impacts, at 0.02 m and on one thread (so that what
-happens is the same on every machine). A cyclohexane particle is driven through the wall near
-t = 3.5 s (measured): `stop`, the default, ends the run there; `remove` takes it out of the flow
-and the run goes on to the end, counting it, and a run resumed after the removal goes on bitwise
-as the one never stopped."""
+past stability: sway 0.25 m under a roof 5 cm above the liquid, on a fixed 4 ms step (the adaptive
+rule takes about a third of that in the impacts, and `slosh run` warns), at 0.02 m and on one
+thread, so that what happens is the same on every machine. Near t = 0.8 s (measured) the flow
+blows up and throws cyclohexane particles through the wall: `stop`, the default, ends the run at
+the first; `remove` takes them out of the flow and goes on, and ends the run with reason
+`escaped` once more have left than `solver.escaped_limit` allows (a blow-up is not hidden). The
+figures of a removal agree wherever the run writes them, and a state saved after one resumes
+bitwise."""
 
 from __future__ import annotations
 
@@ -12,67 +14,77 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 from helpers import run_slosh
+from slosh import _core
+from slosh.case import load_case
+from slosh.case.builtin import builtin_path
 from slosh.kinds import ESCAPED, FLUID
+from slosh.run.checkpoint import read_checkpoint, write_checkpoint
+from slosh.run.runner import simulation_of
+from slosh.scene.motion import motion_plan
 
-VIOLENT = (
-    "three_layer_violent", "--spacing", "0.02", "--threads", "1",
-    "--set", "motion.0.amplitude_m=0.25", "--set", "tank.height_m=0.65", "--set", "ramp.periods=0.5",
-    "--set", "solver.time_step.rule=fixed", "--set", "solver.time_step.dt_s=0.0025",
-    "--set", "time.snapshot_interval_s=0.25",
+OVERRIDES = (
+    "resolution.spacing_m=0.02", "solver.threads=1", "motion.0.amplitude_m=0.25", "tank.height_m=0.65",
+    "ramp.periods=0.5", "solver.time_step.rule=fixed", "solver.time_step.dt_s=0.004", "time.end_s=2.0",
 )  # fmt: skip
-END_S = 4.0
 PHASES = ["dichloromethane", "water", "cyclohexane"]
 
 
 def violent_run(tmp_path: Path, name: str, *extra: str) -> tuple[int, str, dict]:
     out = tmp_path / name
-    result = run_slosh("run", *VIOLENT, "--out", str(out), *extra, cwd=tmp_path)
+    sets = [arg for o in OVERRIDES for arg in ("--set", o)]
+    result = run_slosh("run", "three_layer_violent", *sets, "--out", str(out), *extra, cwd=tmp_path)
     return result.returncode, result.stderr, json.loads((out / "run.json").read_text())
 
 
 @pytest.fixture(scope="module")
 def removed(tmp_path_factory) -> tuple[Path, str, dict]:
-    """The violent run under `remove`, to END_S."""
+    """The violent run under `remove`, with the default limit."""
     tmp_path = tmp_path_factory.mktemp("escaped")
-    rc, stderr, record = violent_run(tmp_path, "removed", "--end-time", str(END_S), "--set", "solver.escaped=remove")
-    assert rc == 0, stderr
+    rc, stderr, record = violent_run(
+        tmp_path, "removed", "--set", "solver.escaped=remove", "--set", "time.snapshot_interval_s=0.01"
+    )
+    assert rc == 3, stderr
     return tmp_path / "removed", stderr, record
 
 
 @pytest.mark.slow
-def test_stop_ends_the_run_on_the_first_particle_out(tmp_path, removed):
-    rc, stderr, record = violent_run(tmp_path, "stopped", "--end-time", str(END_S))
+def test_stop_ends_the_run_at_the_step_remove_takes_the_first_particle_out(tmp_path, removed):
+    rc, stderr, record = violent_run(tmp_path, "stopped")
     assert rc == 3 and "[reason: left_domain]" in stderr, stderr
     assert record["status"] == "diverged" and record["diagnostic"]["reason"] == "left_domain"
     assert record["escaped"] == {"policy": "stop", "limit": None, "total": 0, "by_phase": dict.fromkeys(PHASES, 0)}
-    # The step that stops this run is the one that removes the particle in the other.
-    health = pq.read_table(removed[0] / "diagnostics.parquet").to_pydict()
-    counts = np.sum([health[f"escaped_{p}"] for p in PHASES], axis=0)
-    first = np.asarray(health["t_s"])[counts > 0][0]
+    # Both runs take the same steps up to there: the first snapshot holding a removed particle (one
+    # each 0.01 s, and the last good state) follows the state this run stopped in.
+    snapshots = [pq.read_table(p, columns=["t_s", "kind"]).to_pydict() for p in sorted(removed[0].glob("snapshots/*"))]
+    first = next(s["t_s"][0] for s in snapshots if ESCAPED in s["kind"])
     assert record["diagnostic"]["time_s"] < first <= record["diagnostic"]["time_s"] + 0.01 + 1e-9
+    assert removed[2]["simulated_s"] > record["diagnostic"]["time_s"]
 
 
 @pytest.mark.slow
-def test_remove_goes_on_to_the_end_and_counts_what_left(removed):
+def test_remove_goes_on_until_more_have_left_than_the_limit_and_counts_them(removed):
     out, stderr, record = removed
-    assert record["status"] == "completed" and record["simulated_s"] == pytest.approx(END_S)
-    escaped = record["escaped"]
     fluid = record["particles"]["by_kind"]["fluid"]
-    # The default limit, 0.1% of the fluid particles.
-    assert escaped["policy"] == "remove" and escaped["limit"] == fluid // 1000
+    escaped = record["escaped"]
+    # The default limit, 0.1% of the 1,500 fluid particles, rounded up; the step that would pass
+    # it fails and is not taken, so the last good state holds at most that many removed.
+    assert escaped["policy"] == "remove" and escaped["limit"] == -(-fluid // 1000) == 2
+    assert record["status"] == "diverged" and record["diagnostic"]["reason"] == "escaped"
+    assert "more than escaped_limit 2" in stderr and "[reason: escaped]" in stderr
     assert 1 <= escaped["total"] <= escaped["limit"] and escaped["total"] == sum(escaped["by_phase"].values())
     assert f"warning: {escaped['total']} fluid particles left the tank" in stderr
-    # The last snapshot, the diagnostics' last row and run.json tell the same count, phase by phase;
-    # every particle is accounted for, in the flow or removed.
+    # The last snapshot (the last good state) and run.json tell the same count, phase by phase, and
+    # every particle is accounted for, in the flow or removed; the diagnostics never count more.
     last = pq.read_table(sorted((out / "snapshots").glob("*.parquet"))[-1]).to_pydict()
     kind, phase = np.asarray(last["kind"]), np.asarray(last["phase"])
     health = pq.read_table(out / "diagnostics.parquet").to_pydict()
     for i, name in enumerate(PHASES):
         gone = int(np.sum((kind == ESCAPED) & (phase == i)))
-        assert gone == escaped["by_phase"][name] == health[f"escaped_{name}"][-1], name
+        assert gone == escaped["by_phase"][name] >= max(health[f"escaped_{name}"]), name
         assert gone + int(np.sum((kind == FLUID) & (phase == i))) == record["particles"]["by_phase"][name], name
     # A removed particle is at rest, without pressure, outside the tank's interior (1.0 x 0.65 m,
     # widened by half a spacing), where it left.
@@ -82,23 +94,39 @@ def test_remove_goes_on_to_the_end_and_counts_what_left(removed):
     assert np.all(np.asarray(last["u_m_s"])[gone] == 0) and np.all(np.asarray(last["p_pa"])[gone] == 0)
 
 
+def state(sim) -> tuple[bytes, ...]:
+    return tuple(np.asarray(getattr(sim, name)).tobytes() for name in ("position", "velocity", "pressure", "kind"))
+
+
 @pytest.mark.slow
-def test_a_run_resumed_after_a_removal_goes_on_bitwise(tmp_path, removed):
-    rc, stderr, _ = violent_run(tmp_path, "resumed", "--end-time", "3.75", "--set", "solver.escaped=remove")
-    assert rc == 0, stderr
-    with np.load(tmp_path / "resumed" / "checkpoint.npz") as checkpoint:
-        assert checkpoint["escaped"].size >= 1, "the checkpoint is taken after the removal"
-    result = run_slosh("run", "--resume", str(tmp_path / "resumed"), "--end-time", str(END_S), cwd=tmp_path)
-    assert result.returncode == 0, result.stderr
-    reference = removed[0]
-    names = [
-        "probes.parquet",
-        "diagnostics.parquet",
-        *(f"snapshots/{p.name}" for p in (reference / "snapshots").glob("*")),
-    ]
-    for name in names:
-        expected, got = pq.read_table(reference / name), pq.read_table(tmp_path / "resumed" / name)
-        assert got.column_names == expected.column_names, name
-        for column in expected.column_names:
-            want, have = expected.column(column).to_numpy(), got.column(column).to_numpy()
-            assert np.array_equal(have, want, equal_nan=True), (name, column)
+def test_a_checkpoint_after_a_removal_resumes_bitwise(tmp_path):
+    """A checkpoint written after the first removal, read back into a fresh simulation, goes on
+    as the simulation it was taken from, step for step, through the next removals (limit 20)."""
+    with builtin_path("three_layer_violent") as path:
+        case = load_case(path, [*OVERRIDES, "solver.escaped=remove", "solver.escaped_limit=20"])
+
+    def built():
+        sim, tank = simulation_of(case)
+        motion_plan(case).apply(sim)
+        return sim, tank
+
+    sim, tank = built()
+    while sim.escaped_count == 0 and sim.time_s < 1.5:
+        sim.advance(steps=1)
+    assert sim.escaped_count >= 1, "the flow blew up later than measured: nothing to resume from"
+    # The snapshot a checkpoint is checked against: here only its time.
+    (tmp_path / "snapshots").mkdir()
+    pq.write_table(pa.table({"t_s": [sim.time_s]}), tmp_path / "snapshots" / "000000.parquet")
+    write_checkpoint(tmp_path, sim, frames=1, wall_s=0.0)
+    resumed, _ = built()
+    read_checkpoint(tmp_path, tank["position"], tank["kind"], case.resolution.spacing_m).apply(resumed)
+    assert resumed.escaped_count == sim.escaped_count and state(resumed) == state(sim)
+    for _ in range(4):
+        outcomes = []
+        for s in (sim, resumed):
+            try:
+                s.advance(steps=1)
+                outcomes.append(("ok", s.escaped_count))
+            except _core.DivergedError as e:
+                outcomes.append((e.reason, e.step))
+        assert outcomes[0] == outcomes[1] and state(sim) == state(resumed)

@@ -15,20 +15,25 @@ const SPACING: f64 = 0.02;
 const DEPTH: f64 = 0.2;
 const LENGTH: f64 = 0.4;
 
-/// Still water in a closed tank, and one more fluid particle two spacings
-/// beyond the right wall's centre line, the last particle of the store.
-fn tank_with_a_stray(escaped: EscapePolicy) -> Simulation {
+/// Still water in a closed tank, and one more fluid particle `beyond`
+/// spacings beyond the right wall's centre line, the last particle of the store.
+fn tank_with_a_stray_at(escaped: EscapePolicy, beyond: f64) -> Simulation {
     let tank = Tank { length: LENGTH, height: 0.4, baffles: vec![] };
     let params = SimulationParams { escaped, ..SimulationParams::default() };
     let built = tank.particles(SPACING, params.radii.max().ceil() as usize, &[FluidRegion::rectangle([0.0, LENGTH], [0.0, DEPTH], 0)]);
     let (mut position, mut kind, mut phase) = (built.position, built.kind, built.phase);
-    position.push([LENGTH + 2.0 * SPACING, 0.5 * DEPTH]);
+    position.push([LENGTH + beyond * SPACING, 0.5 * DEPTH]);
     kind.push(ParticleKind::Fluid);
     phase.push(0);
     let n = position.len();
     let phases = vec![Phase { density: RHO, viscosity: 1.0e-3 }];
     let particles = Particles::new(position, vec![[0.0; 2]; n], kind, phase, &phases);
     Simulation::new(particles, phases, SPACING, params, [0.0, LENGTH, 0.0, 0.4]).expect("valid scene")
+}
+
+/// The stray two spacings out: among the dummy walls, found at the end of the first step.
+fn tank_with_a_stray(escaped: EscapePolicy) -> Simulation {
+    tank_with_a_stray_at(escaped, 2.0)
 }
 
 fn stray(sim: &Simulation) -> usize {
@@ -67,10 +72,25 @@ fn past_the_limit_the_step_fails_and_removes_nothing() {
 }
 
 #[test]
-fn the_default_limit_is_a_thousandth_of_the_fluid() {
+fn the_default_limit_is_a_thousandth_of_the_fluid_rounded_up() {
     let sim = tank_with_a_stray(EscapePolicy::Remove { limit: EscapeLimit::Share });
     let fluid = sim.particles().kind.iter().filter(|&&k| k == ParticleKind::Fluid).count();
-    assert_eq!(sim.escape_limit(), Some(fluid / 1000));
+    assert_eq!(sim.escape_limit(), Some(fluid.div_ceil(1000)));
+}
+
+/// Ten spacings out, farther than the neighbour list reaches (3.3 spacings
+/// beyond the domain): the step's first phase finds it, before it can
+/// stretch the grid.
+#[test]
+fn a_particle_beyond_the_lists_reach_is_removed_before_the_grid_is_built() {
+    let mut stopped = tank_with_a_stray_at(EscapePolicy::Stop, 10.0);
+    match stopped.advance(Advance::Steps(1)) {
+        Err(MpsError::Diverged { reason: Divergence::LeftDomain, .. }) => {}
+        other => panic!("expected left_domain, got {other:?}"),
+    }
+    let mut removed = tank_with_a_stray_at(EscapePolicy::Remove { limit: EscapeLimit::Count(1) }, 10.0);
+    removed.advance(Advance::Steps(2)).expect("one particle out is within the limit");
+    assert_eq!((removed.particles().kind[stray(&removed)], removed.escaped_count()), (ParticleKind::Escaped, 1));
 }
 
 #[test]
@@ -84,7 +104,7 @@ fn a_removed_particle_leaves_the_flow_and_the_tank_stays_hydrostatic() {
     assert_eq!((p.velocity[i], p.pressure[i], p.number_density[i]), ([0.0; 2], 0.0, 0.0));
     let left_at = p.position[i];
     // By 1 s the start's transient (+4% at 0.5 s, with or without the stray) has settled.
-    sim.advance(Advance::Until(1.0)).expect("stable");
+    sim.advance(Advance::until(1.0)).expect("stable");
     let p = sim.particles();
     assert_eq!(p.position[i], left_at, "a removed particle stays where it left");
     assert_eq!(sim.escaped_count(), 1, "no other particle left the tank");

@@ -527,7 +527,7 @@ class Solver(StrictModel):
     escaped_limit: CountOrAuto | None = Field(
         None,
         description="with escaped: remove, the most particles removed before the run stops; default auto, "
-        "0.1% of the fluid particles",
+        "0.1% of the fluid particles, rounded up",
     )
     threads: whole(ge=0) | None = Field(None, description="solver threads; 0: all cores")
 

@@ -130,7 +130,8 @@ pub enum EscapePolicy {
 /// The most fluid particles [`EscapePolicy::Remove`] takes out of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EscapeLimit {
-    /// [`EscapeLimit::DEFAULT_SHARE`] of the scene's fluid particles.
+    /// [`EscapeLimit::DEFAULT_SHARE`] of the scene's fluid particles,
+    /// rounded up: at least one in any scene with fluid.
     Share,
     /// A count of particles.
     Count(usize),
@@ -144,7 +145,7 @@ impl EscapeLimit {
     /// The limit for a scene of `fluid` fluid particles.
     pub fn count(self, fluid: usize) -> usize {
         match self {
-            Self::Share => (Self::DEFAULT_SHARE * fluid as f64).floor() as usize,
+            Self::Share => (Self::DEFAULT_SHARE * fluid as f64).ceil() as usize,
             Self::Count(n) => n,
         }
     }

@@ -13,15 +13,17 @@ use crate::motion::frame::BodyForce;
 use crate::motion::{Kinematics, TankMotion};
 use crate::neighbours::NeighbourList;
 use crate::operators::ReferenceValues;
-use crate::params::{EscapePolicy, SimulationParams};
+use crate::params::SimulationParams;
 use crate::particles::{ParticleKind, Particles, Phase};
 use crate::pressure::{DivergenceRelaxation, PressureSystem, SurfaceHead};
 
 mod counters;
+mod escapes;
 mod scratch;
 mod step;
 
 pub use counters::{AdvanceInfo, PhaseTimes, SolveStats, StepInfo, StepPhase};
+use escapes::Escapes;
 use scratch::Scratch;
 
 /// How far to advance.
@@ -29,14 +31,24 @@ use scratch::Scratch;
 pub enum Advance {
     /// A number of steps.
     Steps(u64),
-    /// Until the given simulated time, s; the steps are evened out to land on it.
-    Until(f64),
+    /// Until the given simulated time, s; the steps are evened out to land on
+    /// it. `fresh` builds the first solve's preconditioner afresh; without
+    /// it the advance goes on with the hierarchy the last one left, by the
+    /// reuse rule (see [`Simulation::advance`]).
+    Until { until: f64, fresh: bool },
     /// One step of the sequence [`Advance::Until`] takes towards the given time,
     /// s: a run that observes every step (a per-step statistic) takes the same
-    /// steps as one that does not. `fresh` rebuilds the preconditioner as the
-    /// first solve of an `Until` advance does; the later steps towards the
-    /// same time keep it, as within one `Until` advance.
+    /// steps as one that does not. `fresh` as for `Until`; the later steps
+    /// towards the same time keep the preconditioner, as within one `Until`
+    /// advance.
     StepToward { until: f64, fresh: bool },
+}
+
+impl Advance {
+    /// Until `t`, s, its first solve's preconditioner built afresh.
+    pub fn until(t: f64) -> Self {
+        Self::Until { until: t, fresh: true }
+    }
 }
 
 /// A state saved from a simulation, to be put back into one of the same
@@ -92,11 +104,8 @@ pub struct Simulation {
     pub(crate) solve_stats: SolveStats,
     /// Rebuilds of the neighbour list by steps, since construction.
     pub(crate) neighbour_rebuilds: u64,
-    /// Fluid particles removed from the flow ([`ParticleKind::Escaped`]).
-    pub(crate) escaped: usize,
-    /// The most particles [`crate::params::EscapePolicy::Remove`] takes out
-    /// of this scene; `None` where a particle out stops the run.
-    pub(crate) escape_limit: Option<usize>,
+    /// The fluid particles removed from the flow, and the most the run may lose.
+    pub(crate) escapes: Escapes,
     /// Velocity scale below which the adaptive step without an acceleration
     /// limit does not grow: the free-fall speed sqrt(2 |g| h) over the
     /// initial fluid height h, m/s.
@@ -169,10 +178,7 @@ impl Simulation {
             ThreadPoolBuilder::new().num_threads(params.threads).build().map_err(|e| MpsError::InvalidInput(format!("threads: {e}")))?,
         );
         let refv = ReferenceValues::from_lattice(spacing, &params.radii);
-        let escape_limit = match params.escaped {
-            EscapePolicy::Stop => None,
-            EscapePolicy::Remove { limit } => Some(limit.count(particles.fluid_count())),
-        };
+        let escapes = Escapes::new(params.escaped, particles.fluid_count());
         let phase_density = phases.iter().map(|phase| phase.density).collect();
         let mut sim = Self {
             particles,
@@ -193,8 +199,7 @@ impl Simulation {
             steps: 0,
             solve_stats: SolveStats::default(),
             neighbour_rebuilds: 0,
-            escaped: 0,
-            escape_limit,
+            escapes,
             velocity_floor,
             kinematic_viscosity_max,
             tension_per_density_max,
@@ -291,13 +296,15 @@ impl Simulation {
     /// Advances the simulation. On a divergence the store holds the last good
     /// state and the error says where and why.
     ///
-    /// The first pressure solve of every advance builds its multigrid
-    /// hierarchy afresh (see [`crate::pressure::linalg::reuse`]), so that what a run
-    /// computes never depends on state older than the last advance: a run
-    /// restored from a checkpoint taken between advances goes on exactly as
-    /// the run that was never stopped.
+    /// The first pressure solve of an advance by steps, or of one that is
+    /// `fresh`, builds its multigrid hierarchy afresh (see
+    /// [`crate::pressure::linalg::reuse`]), so that what a run computes never
+    /// depends on state older than that advance: a run restored from a
+    /// checkpoint taken before a fresh advance goes on exactly as the run
+    /// that was never stopped. Between checkpoints a run need not be fresh,
+    /// and the hierarchy then serves on across advances as within one.
     pub fn advance(&mut self, how: Advance) -> Result<AdvanceInfo, MpsError> {
-        if !matches!(how, Advance::StepToward { fresh: false, .. }) {
+        if !matches!(how, Advance::StepToward { fresh: false, .. } | Advance::Until { fresh: false, .. }) {
             self.ppe.invalidate_preconditioner();
         }
         let pool = Arc::clone(&self.pool);
@@ -321,7 +328,7 @@ impl Simulation {
                     take(self, dt)?;
                 }
             }
-            Advance::Until(t_end) => {
+            Advance::Until { until: t_end, .. } => {
                 while let Some(dt) = self.step_toward(t_end)? {
                     take(self, dt)?;
                 }
@@ -423,7 +430,7 @@ impl Simulation {
         let kind = &mut self.particles.kind;
         kind.iter_mut().filter(|k| **k == ParticleKind::Escaped).for_each(|k| *k = ParticleKind::Fluid);
         escaped.iter().for_each(|&i| kind[i] = ParticleKind::Escaped);
-        self.escaped = kind.iter().filter(|&&k| k == ParticleKind::Escaped).count();
+        self.escapes.count = kind.iter().filter(|&&k| k == ParticleKind::Escaped).count();
         self.neighbours.invalidate();
         self.time = time;
         self.steps = steps;
@@ -433,13 +440,13 @@ impl Simulation {
     /// Fluid particles removed from the flow since the start
     /// ([`crate::params::EscapePolicy::Remove`]).
     pub fn escaped_count(&self) -> usize {
-        self.escaped
+        self.escapes.count
     }
 
     /// The most fluid particles the run may lose before a step fails; `None`
     /// where the first one out stops it ([`crate::params::EscapePolicy::Stop`]).
     pub fn escape_limit(&self) -> Option<usize> {
-        self.escape_limit
+        self.escapes.limit
     }
 
     /// The tank's displacement and angle at time `t`, s (zero at rest).

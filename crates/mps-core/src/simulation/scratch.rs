@@ -2,7 +2,7 @@
 //! failed step is put back to. The optional models keep their own state
 //! (see [`super::Simulation`]).
 
-use crate::particles::Particles;
+use crate::particles::{ParticleKind, Particles};
 
 /// Per-step work buffers, sized once.
 #[derive(Debug, Default)]
@@ -16,6 +16,8 @@ pub(crate) struct Scratch {
     saved_position: Vec<[f64; 2]>,
     saved_velocity: Vec<[f64; 2]>,
     saved_pressure: Vec<f64>,
+    /// The kinds: a particle removed from the flow within a failed step is put back in it.
+    saved_kind: Vec<ParticleKind>,
     /// Index of the particle that failed the last state check.
     pub offender: Option<usize>,
 }
@@ -28,6 +30,7 @@ impl Scratch {
             saved_position: vec![[0.0; 2]; n],
             saved_velocity: vec![[0.0; 2]; n],
             saved_pressure: vec![0.0; n],
+            saved_kind: vec![ParticleKind::Fluid; n],
             offender: None,
         }
     }
@@ -36,6 +39,7 @@ impl Scratch {
         self.saved_position.copy_from_slice(&particles.position);
         self.saved_velocity.copy_from_slice(&particles.velocity);
         self.saved_pressure.copy_from_slice(&particles.pressure);
+        self.saved_kind.copy_from_slice(&particles.kind);
         self.offender = None;
     }
 
@@ -43,5 +47,6 @@ impl Scratch {
         particles.position.copy_from_slice(&self.saved_position);
         particles.velocity.copy_from_slice(&self.saved_velocity);
         particles.pressure.copy_from_slice(&self.saved_pressure);
+        particles.kind.copy_from_slice(&self.saved_kind);
     }
 }

@@ -36,6 +36,7 @@
 use rayon::prelude::*;
 
 use super::counters::{PhaseTimes, StepInfo, StepPhase};
+use super::escapes::{outside, Escapes};
 use super::scratch::Scratch;
 use super::Simulation;
 use crate::error::{Divergence, MpsError};
@@ -78,10 +79,11 @@ struct LatticeCarry<'a> {
 }
 
 impl Simulation {
-    /// Takes one step of length `dt`. On failure the particle store is put back
-    /// to its state before the step.
+    /// Takes one step of length `dt`. On failure the particle store, and the
+    /// particles removed from the flow, are put back to their state before the step.
     pub(crate) fn step(&mut self, dt: f64) -> Result<StepInfo, MpsError> {
         self.scratch.save(&self.particles);
+        let escapes = self.escapes;
         match self.try_step(dt) {
             Ok(info) => {
                 self.time += dt;
@@ -90,6 +92,11 @@ impl Simulation {
             }
             Err(reason) => {
                 self.scratch.restore(&mut self.particles);
+                // A particle removed within the step is back in the flow, and in no list built since.
+                if self.escapes != escapes {
+                    self.escapes = escapes;
+                    self.neighbours.invalidate();
+                }
                 Err(self.diverged(reason))
             }
         }
@@ -136,14 +143,13 @@ impl Simulation {
             domain,
             steps,
             solve_stats,
-            escaped,
-            escape_limit,
+            escapes,
             ..
         } = self;
         let scene = Scene { params, refv, phase_density, domain: *domain };
         // The list may predate the positions: a failed step or a restored
         // state put back positions it was not checked against.
-        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
+        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch, escapes))?;
         if multiphase {
             timers.time(StepPhase::Density, || update_density(particles, neighbours, &scene, &mut scratch.source));
         }
@@ -152,10 +158,10 @@ impl Simulation {
         }
         let surface = tension.as_ref().map(|t| &t.acceleration[..]);
         timers.time(StepPhase::ExplicitForces, || predict(particles, neighbours, &scene, scratch, surface, dt, &body));
-        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
+        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch, escapes))?;
         if params.collision.is_some() {
             timers.time(StepPhase::Collision, || collide(particles, neighbours, &scene, scratch, dt));
-            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
+            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch, escapes))?;
         }
         timers.time(StepPhase::NumberDensity, || detect_free_surface(particles, neighbours, &scene));
         if let Some(tension) = tension.as_mut().filter(|t| t.capillary.is_some()) {
@@ -186,7 +192,7 @@ impl Simulation {
         timers.time(StepPhase::Correction, || correct(particles, neighbours, &scene, scratch, dt, &body));
         // Smoothing moves no particle, so one refresh serves it and the shift.
         if params.velocity_smoothing.is_some() || shifting.is_some() {
-            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
+            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch, escapes))?;
         }
         if let Some(smoothing) = params.velocity_smoothing {
             let epsilon = smoothing.epsilon(dt);
@@ -198,19 +204,16 @@ impl Simulation {
                 shifting.shift_particles(particles, neighbours, refv, coefficient, &mut scratch.delta);
             });
         }
-        match (state_fault(particles, &scene, scratch, 0.0), *escape_limit) {
-            (Err(StateFault::Outside { first }), Some(limit)) => remove_escaped(particles, neighbours, &scene, first, escaped, limit)?,
-            (fault, _) => fault?,
-        }
+        check_state(particles, neighbours, &scene, scratch, escapes, 0.0)?;
         Ok(StepInfo { dt, cg_iterations: info.iterations, cg_residual: info.residual })
     }
 
     /// Brings the neighbour list to the present positions, as the step's phase
     /// 1 does.
     pub(crate) fn refresh_neighbour_list(&mut self) -> Result<(), Divergence> {
-        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, .. } = self;
+        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, escapes, .. } = self;
         let scene = Scene { params, refv, phase_density, domain: *domain };
-        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch)
+        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch, escapes)
     }
 
     /// The largest acceleration of a fluid particle in the present state, m/s^2:
@@ -221,9 +224,9 @@ impl Simulation {
     /// the present positions, as the step's first phases do.
     pub(crate) fn acceleration_for_step(&mut self) -> Result<f64, Divergence> {
         let (body, multiphase) = (self.body_force(self.time), self.phases.len() > 1);
-        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, .. } = self;
+        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, escapes, .. } = self;
         let scene = Scene { params, refv, phase_density, domain: *domain };
-        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch)?;
+        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch, escapes)?;
         if multiphase {
             update_density(particles, neighbours, &scene, &mut scratch.source);
         }
@@ -245,19 +248,21 @@ impl Simulation {
 /// Phase 1: rebuilds the neighbour list unless it still holds every pair
 /// within the interaction radius at the present positions, counting the
 /// rebuild. A state to be gridded must be finite with its fluid no farther
-/// outside the domain than the list reaches: a particle beyond that has
-/// diverged within the step, and a grid stretched out to it could outgrow
-/// memory.
+/// outside the domain than the list reaches: a grid stretched out to a
+/// particle beyond that could outgrow memory, so such a particle fails the
+/// step, or is removed where the escape policy allows
+/// ([`check_state`]).
 fn refresh_neighbours(
     neighbours: &mut NeighbourList,
     rebuilds: &mut u64,
-    particles: &Particles,
+    particles: &mut Particles,
     scene: &Scene,
     scratch: &mut Scratch,
+    escapes: &mut Escapes,
 ) -> Result<(), Divergence> {
     let (params, l0) = (scene.params, scene.refv.spacing);
     if !neighbours.covers(&particles.position, params.interaction_radius() * l0) {
-        check_state(particles, scene, scratch, params.neighbour_radius() * l0)?;
+        check_state(particles, neighbours, scene, scratch, escapes, params.neighbour_radius() * l0)?;
         let kind = &particles.kind;
         neighbours.build_for(&particles.position, params.neighbour_radius() * l0, |i| kind[i] != ParticleKind::Escaped);
         *rebuilds += 1;
@@ -515,31 +520,17 @@ fn smooth_velocity(
     });
 }
 
-/// Why a state failed its check.
-enum StateFault {
-    /// A value that is not finite.
-    NonFinite,
-    /// Fluid particles outside the domain, the first of them `first`.
-    Outside { first: usize },
-}
-
-impl From<StateFault> for Divergence {
-    fn from(fault: StateFault) -> Self {
-        match fault {
-            StateFault::NonFinite => Divergence::NonFinite,
-            StateFault::Outside { .. } => Divergence::LeftDomain,
-        }
-    }
-}
-
-/// Fails on a non-finite state or a fluid particle outside the domain
-/// widened by `margin`, m, naming the offending particle in `scratch`.
-fn check_state(particles: &Particles, scene: &Scene, scratch: &mut Scratch, margin: f64) -> Result<(), Divergence> {
-    Ok(state_fault(particles, scene, scratch, margin)?)
-}
-
-/// What [`check_state`] fails on, with the first particle out.
-fn state_fault(particles: &Particles, scene: &Scene, scratch: &mut Scratch, margin: f64) -> Result<(), StateFault> {
+/// Fails on a non-finite state, naming the offending particle in `scratch`,
+/// and answers the fluid particles outside the domain widened by `margin`,
+/// m, by the escape policy ([`Escapes::remove_outside`]), naming the first.
+fn check_state(
+    particles: &mut Particles,
+    neighbours: &mut NeighbourList,
+    scene: &Scene,
+    scratch: &mut Scratch,
+    escapes: &mut Escapes,
+    margin: f64,
+) -> Result<(), Divergence> {
     let domain = scene.domain;
     let d = [domain[0] - margin, domain[1] + margin, domain[2] - margin, domain[3] + margin];
     let bad_value = (0..particles.len()).find(|&i| {
@@ -547,49 +538,12 @@ fn state_fault(particles: &Particles, scene: &Scene, scratch: &mut Scratch, marg
     });
     if let Some(i) = bad_value {
         scratch.offender = Some(i);
-        return Err(StateFault::NonFinite);
+        return Err(Divergence::NonFinite);
     }
     if let Some(i) = (0..particles.len()).find(|&i| outside(particles, i, d)) {
         scratch.offender = Some(i);
-        return Err(StateFault::Outside { first: i });
+        escapes.remove_outside(particles, neighbours, d, i)?;
     }
-    Ok(())
-}
-
-/// Whether particle `i` is fluid in the flow outside `domain` = [x0, x1, y0, y1], m.
-fn outside(particles: &Particles, i: usize, domain: [f64; 4]) -> bool {
-    let x = particles.position[i];
-    particles.kind[i] == ParticleKind::Fluid && !(x[0] >= domain[0] && x[0] <= domain[1] && x[1] >= domain[2] && x[1] <= domain[3])
-}
-
-/// At the end of a step, under [`crate::params::EscapePolicy::Remove`]:
-/// takes the fluid particles outside the domain, the first of them `first`,
-/// out of the flow ([`ParticleKind::Escaped`]: at rest, without pressure, and
-/// in no neighbour list from the next step on), adding them to the
-/// `escaped` count; fails instead, leaving the state to be put back, where
-/// that count would pass `limit`.
-fn remove_escaped(
-    particles: &mut Particles,
-    neighbours: &mut NeighbourList,
-    scene: &Scene,
-    first: usize,
-    escaped: &mut usize,
-    limit: usize,
-) -> Result<(), Divergence> {
-    let out: Vec<usize> = (first..particles.len()).filter(|&i| outside(particles, i, scene.domain)).collect();
-    let count = *escaped + out.len();
-    if count > limit {
-        return Err(Divergence::Escaped { count, limit });
-    }
-    for i in out {
-        particles.kind[i] = ParticleKind::Escaped;
-        particles.velocity[i] = [0.0; 2];
-        particles.pressure[i] = 0.0;
-        particles.number_density[i] = 0.0;
-        particles.free_surface[i] = false;
-    }
-    *escaped = count;
-    neighbours.invalidate();
     Ok(())
 }
 
