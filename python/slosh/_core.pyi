@@ -137,12 +137,9 @@ class Simulation:
     ) -> AdvanceInfo:
         """Advance by `steps` steps, or until simulated time `until_s` (the steps are evened out to
         land on it). With `one_step`, only the next step of that sequence towards `until_s`, so that
-        a caller observing every step takes the same steps. `fresh` builds the first solve's
-        multigrid hierarchy afresh; False goes on with the one the last advance left, by the core's
-        reuse rule: a run passes True where it takes a checkpoint, so that a resume from there
-        computes as the run never stopped, and False between (and the later steps towards the same
-        time keep it, as within one advance). An advance by `steps` is always fresh. Releases the
-        GIL. Raises DivergedError."""
+        a caller observing every step takes the same steps; `fresh` rebuilds the preconditioner as
+        the first solve of every advance does, and the later steps towards the same time pass
+        False to keep it, as within one advance. Releases the GIL. Raises DivergedError."""
     def set_motion(
         self,
         harmonics: list[tuple[str, float, float, float]],

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -48,6 +49,9 @@ def test_each_run_has_a_finite_error_and_a_wall_time(quick):
         assert r["status"] in STATUSES
         assert r["status"] == "ok", f"{r['check']} {r['resolution']} {r['overrides']}: {r['diagnostic']}"
         assert math.isfinite(r["error"]) and r["abs_error"] == abs(r["error"]) and r["wall_s"] > 0
+        # The cost in core-seconds per simulated second: every core the solver ran on, over the run.
+        assert r["threads"] == (os.cpu_count() or 1)
+        assert r["core_s_per_simulated_s"] == pytest.approx(r["wall_s"] * r["threads"] / r["end_s"])
 
 
 def test_hydrostatic_error_within_its_tolerance(quick):

@@ -16,11 +16,8 @@ class SteppingClock:
 
     def __init__(self, dt: float):
         self.dt, self.time_s, self.step_count = dt, 0.0, 0
-        self.fresh_from: list[float] = []  # the start of each advance that builds its preconditioner afresh
 
-    def advance(self, until_s: float, fresh: bool = True) -> dict[str, float]:
-        if fresh:
-            self.fresh_from.append(self.time_s)
+    def advance(self, until_s: float) -> dict[str, float]:
         steps = 0
         while self.time_s < until_s - 1e-12:
             self.time_s = min(self.time_s + self.dt, until_s)
@@ -55,9 +52,6 @@ def test_probe_and_snapshot_times_are_independent_grids(write_case):
     )
     assert clock.time_s == pytest.approx(0.16, abs=1e-12)
     assert sum(steps) == clock.step_count  # every advance's figures reach the caller
-    # Fresh only from the start and from each time of the first interval (the runner's snapshots,
-    # where it takes its checkpoints): a resume starts there as fresh as the run never stopped.
-    assert clock.fresh_from == pytest.approx([0.0, 0.03, 0.06, 0.09, 0.12, 0.15], abs=1e-12)
 
 
 def test_solve_figures_accumulate_over_the_advances_between_samples():

@@ -46,7 +46,7 @@ fn fronts() -> Vec<(f64, f64, f64)> {
     MARTIN_MOYCE
         .iter()
         .map(|&(t_star, expected)| {
-            sim.advance(Advance::until(time_of(t_star))).expect("stable");
+            sim.advance(Advance::Until(time_of(t_star))).expect("stable");
             let z = front(&sim, spacing) / A;
             eprintln!("T {t_star:.2}: x/a {z:.3}, Martin & Moyce {expected:.2}, error {:+.1} %", 100.0 * (z / expected - 1.0));
             (t_star, z, expected)

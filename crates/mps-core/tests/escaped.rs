@@ -104,7 +104,7 @@ fn a_removed_particle_leaves_the_flow_and_the_tank_stays_hydrostatic() {
     assert_eq!((p.velocity[i], p.pressure[i], p.number_density[i]), ([0.0; 2], 0.0, 0.0));
     let left_at = p.position[i];
     // By 1 s the start's transient (+4% at 0.5 s, with or without the stray) has settled.
-    sim.advance(Advance::until(1.0)).expect("stable");
+    sim.advance(Advance::Until(1.0)).expect("stable");
     let p = sim.particles();
     assert_eq!(p.position[i], left_at, "a removed particle stays where it left");
     assert_eq!(sim.escaped_count(), 1, "no other particle left the tank");

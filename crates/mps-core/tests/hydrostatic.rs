@@ -35,10 +35,10 @@ fn bottom_pressure_is_hydrostatic_and_water_stays_still() {
     let mut sim = still_tank(spacing, depth, SimulationParams::default());
     let probe_at = [0.2, 0.02];
     let expected = RHO * G * (depth - probe_at[1]);
-    sim.advance(Advance::until(1.0)).expect("stable");
+    sim.advance(Advance::Until(1.0)).expect("stable");
     let mut samples = Vec::new();
     for k in 1..=100 {
-        sim.advance(Advance::until(1.0 + 0.01 * k as f64)).expect("stable");
+        sim.advance(Advance::Until(1.0 + 0.01 * k as f64)).expect("stable");
         samples.push(probe(&sim, probe_at, 2.0 * spacing));
     }
     let mean = samples.iter().sum::<f64>() / samples.len() as f64;

@@ -136,8 +136,7 @@ impl Simulation {
         Ok(Self { inner, broken: false })
     }
 
-    /// Advance by `steps` steps or until `until_s` (one step towards it with `one_step`), the first
-    /// solve's preconditioner built afresh unless not `fresh`; releases the GIL.
+    /// Advance by `steps` steps or until `until_s` (one step towards it with `one_step`); releases the GIL.
     #[pyo3(signature = (steps=None, until_s=None, one_step=false, fresh=true))]
     fn advance<'py>(
         &mut self,
@@ -149,7 +148,7 @@ impl Simulation {
     ) -> PyResult<Bound<'py, PyDict>> {
         let how = match (steps, until_s, one_step) {
             (Some(n), None, false) => Advance::Steps(n),
-            (None, Some(t), false) if t.is_finite() => Advance::Until { until: t, fresh },
+            (None, Some(t), false) if t.is_finite() => Advance::Until(t),
             (None, Some(t), true) if t.is_finite() => Advance::StepToward { until: t, fresh },
             _ => return Err(input_error("advance: give exactly one of steps or until_s (finite); one_step goes with until_s")),
         };

@@ -380,25 +380,17 @@ def _advance_all(
     observe: Callable[[], None] | None = None,
 ) -> None:
     """Advance to `end_s`, stopping on every multiple of each of `intervals` (counted from 0, not
-    accumulated; the first is the snapshot interval, at which a checkpoint is taken); after each advance `stop(due, info)` gets, per interval, whether one of its
+    accumulated); after each advance `stop(due, info)` gets, per interval, whether one of its
     times is reached, and the advance's figures (steps, CG iterations). With `observe`, the advance
     goes step by step through the same steps, and `observe()` is called after each; `bar` shows
     the time reached after each advance."""
     tolerance = 1e-9 * min(intervals)
     # The next multiple of each interval after the current time (1 from rest; later on a resume).
     count = [math.floor((sim.time_s + tolerance) / dt) + 1 for dt in intervals]
-    # The pressure solve's multigrid hierarchy is built afresh only where a checkpoint was taken (the
-    # start, a resume, each snapshot: intervals[0]), so that a resume computes as the run never
-    # stopped; between, it serves on by the core's reuse rule.
-    fresh = True
     while sim.time_s < end_s - tolerance:
         target = min(end_s, *(k * dt for k, dt in zip(count, intervals, strict=True)))
-        if observe is None:
-            info = sim.advance(until_s=target, fresh=fresh)
-        else:
-            info = _observed_advance(sim, target, observe, fresh)
+        info = sim.advance(until_s=target) if observe is None else _observed_advance(sim, target, observe)
         due = [sim.time_s >= k * dt - tolerance for k, dt in zip(count, intervals, strict=True)]
-        fresh = due[0]
         count = [
             math.floor((sim.time_s + tolerance) / dt) + 1 if now else k
             for k, dt, now in zip(count, intervals, due, strict=True)
@@ -407,10 +399,10 @@ def _advance_all(
         bar.update(sim.time_s, sim.step_count)
 
 
-def _observed_advance(sim: Any, until_s: float, observe: Callable[[], None], fresh: bool) -> dict[str, float]:
-    """`sim.advance(until_s=until_s, fresh=fresh)` one step at a time, `observe()` after each; the
-    figures of all."""
+def _observed_advance(sim: Any, until_s: float, observe: Callable[[], None]) -> dict[str, float]:
+    """`sim.advance(until_s=until_s)` one step at a time, `observe()` after each; the figures of all."""
     total: dict[str, float] = {"steps": 0}
+    fresh = True
     while (info := sim.advance(until_s=until_s, one_step=True, fresh=fresh))["steps"]:
         fresh = False
         observe()

@@ -1,9 +1,10 @@
-"""The chart the user asked for: error (log) against wall seconds (log).
+"""The chart the user asked for: error (log) against cost (log), in wall seconds (top row) and in
+core-seconds per simulated second (bottom row), the cost a user reads against their own hardware.
 
 Left, the spacing series: one curve per check, each point labelled by its resolution and the
 pressure solve's tolerance. Right, the knob sweeps: one curve per check and knob, through the
 sweep's reference run at the defaults, each point labelled by the knob's value. A run with no
-error (diverged, unmeasured) is drawn as a cross on the top edge at its wall time.
+error (diverged, unmeasured) is drawn as a cross on the top edge at its cost.
 """
 
 from __future__ import annotations
@@ -23,29 +24,35 @@ ERROR_FLOOR = 1e-4
 """Errors below this are drawn at it: an exact result has no place on a log axis."""
 
 
+COSTS = {"wall_s": "wall time, s", "core_s_per_simulated_s": "core-seconds per simulated second"}
+"""The cost axes, one row of the chart each: the results column and its label."""
+
+
 def draw_chart(rows: list[dict[str, Any]], checks: dict[str, Check], path: Path) -> Path:
-    figure = new_figure(15, 6.5)
-    spacing, knobs = figure.subplots(1, 2)
+    figure = new_figure(15, 13)
     colours = {name: f"C{k % 10}" for k, name in enumerate(checks)}
-    for name, check in checks.items():
-        spacing_runs = series(rows, name, "spacing")
-        if not spacing_runs:
-            continue  # a limit sweep (density ratio) has no spacing series; the report tabulates it
-        _curve(spacing, spacing_runs, colours[name], check.title, lambda r: f"{r['resolution']}, tol {_tolerance(r)}")
-    for (name, curve), points in _sweeps(rows).items():
-        knob = next(r["sweep"] for r in points if r["sweep"] != "spacing")
-        label = f"{checks[name].title}: {curve}"
-        marker, line = _STYLES[curve]
-        _curve(knobs, points, colours[name], label, lambda r, knob=knob: knob_value(r, knob), marker, line)
-    for axes, title in ((spacing, "spacing series, defaults"), (knobs, "solver settings swept on one spacing")):
-        axes.set_xscale("log")
-        axes.set_yscale("log")
-        axes.set_xlabel("wall time, s")
-        axes.set_ylabel("|relative error|")
-        axes.set_title(title)
-        axes.grid(True, which="both", alpha=0.3)
-        if axes.get_legend_handles_labels()[0]:
-            axes.legend(fontsize=7, loc="best")
+    for (cost, cost_label), (spacing, knobs) in zip(COSTS.items(), figure.subplots(2, 2), strict=True):
+        for name, check in checks.items():
+            spacing_runs = series(rows, name, "spacing")
+            if not spacing_runs:
+                continue  # a limit sweep (density ratio) has no spacing series; the report tabulates it
+            text = lambda r: f"{r['resolution']}, tol {_tolerance(r)}"  # noqa: E731
+            _curve(spacing, spacing_runs, cost, colours[name], check.title, text)
+        for (name, curve), points in _sweeps(rows).items():
+            knob = next(r["sweep"] for r in points if r["sweep"] != "spacing")
+            label = f"{checks[name].title}: {curve}"
+            marker, line = _STYLES[curve]
+            _curve(knobs, points, cost, colours[name], label, lambda r, knob=knob: knob_value(r, knob), marker, line)
+        for axes, title in ((spacing, "spacing series, defaults"), (knobs, "solver settings swept on one spacing")):
+            if axes.has_data():  # a panel whose runs lack this cost (results of an earlier version) stays empty
+                axes.set_xscale("log")
+                axes.set_yscale("log")
+            axes.set_xlabel(cost_label)
+            axes.set_ylabel("|relative error|")
+            axes.set_title(title)
+            axes.grid(True, which="both", alpha=0.3)
+            if axes.get_legend_handles_labels()[0]:
+                axes.legend(fontsize=7, loc="best")
     return save(figure, path)
 
 
@@ -115,19 +122,28 @@ def _tolerance(row: dict[str, Any]) -> str:
 
 
 def _curve(
-    axes: Axes, points: list[dict[str, Any]], colour: str, label: str, text, marker: str = "o", line: str = "-"
+    axes: Axes,
+    points: list[dict[str, Any]],
+    cost: str,
+    colour: str,
+    label: str,
+    text,
+    marker: str = "o",
+    line: str = "-",
 ) -> None:
-    measured = [r for r in points if r.get("wall_s") is not None and _finite(r.get("abs_error"))]
-    x = [r["wall_s"] for r in measured]
+    """The points' errors against their `cost` (a results column)."""
+    measured = [r for r in points if r.get(cost) is not None and _finite(r.get("abs_error"))]
+    x = [r[cost] for r in measured]
     y = [max(r["abs_error"], ERROR_FLOOR) for r in measured]
-    axes.plot(x, y, marker=marker, linestyle=line, color=colour, label=label, linewidth=1, markersize=4)
+    if measured:
+        axes.plot(x, y, marker=marker, linestyle=line, color=colour, label=label, linewidth=1, markersize=4)
     for r, xi, yi in zip(measured, x, y, strict=True):
         axes.annotate(text(r), (xi, yi), fontsize=6, xytext=(3, 3), textcoords="offset points", color=colour)
-    failed = [r for r in points if r.get("wall_s") is not None and not _finite(r.get("abs_error"))]
+    failed = [r for r in points if r.get(cost) is not None and not _finite(r.get("abs_error"))]
     for k, r in enumerate(failed):
-        axes.plot([r["wall_s"]], [1.0], marker="x", color=colour, markersize=7, transform=axes.get_xaxis_transform())
-        # Staggered downwards: failed runs of one curve often share a wall time.
-        axes.annotate(f"{text(r)}: {r['status']}", (r["wall_s"], 1.0), xycoords=("data", "axes fraction"),
+        axes.plot([r[cost]], [1.0], marker="x", color=colour, markersize=7, transform=axes.get_xaxis_transform())
+        # Staggered downwards: failed runs of one curve often share a cost.
+        axes.annotate(f"{text(r)}: {r['status']}", (r[cost], 1.0), xycoords=("data", "axes fraction"),
                       fontsize=6, xytext=(3, -10 - 8 * (k % 4)), textcoords="offset points", color=colour)  # fmt: skip
 
 

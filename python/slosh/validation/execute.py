@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 import shutil
 from pathlib import Path
@@ -36,10 +37,14 @@ def execute(check: Check, run: Run, work_dir: Path) -> dict[str, Any]:
     except (CaseError, _core.InputError) as e:
         return row | {"status": "failed", "diagnostic": str(e)}
     record = result.record
+    threads = record["params"]["threads"] or os.cpu_count() or 1  # 0: one per core
+    simulated = record["simulated_s"]
     row |= _settings(record["params"]) | {
         "wall_s": record["wall_s"],
         "steps": record["steps"],
         "particles": record["particles"]["total"],
+        "threads": threads,
+        "core_s_per_simulated_s": record["wall_s"] * threads / simulated if simulated > 0 else None,
     }
     try:
         if result.status == "diverged":

@@ -33,7 +33,11 @@ def write_report(rows: list[Row], about: dict[str, Any], checks: dict[str, Check
         "one row per run, columns in `slosh/validation/results.py`); do not edit it by hand.",
         "",
         "Each error is relative and signed, measured / theory - 1; where a check reads several probes "
-        "or times it is the one of largest magnitude. Wall times are the solver's, on a shared machine.",
+        "or times it is the one of largest magnitude. Wall times are the solver's, on a shared machine. The "
+        "chart's top row puts each error against the run's wall time, its bottom row against its cost in "
+        "core-seconds per simulated second (wall seconds times the solver's threads, over the simulated "
+        "time: `core_s_per_simulated_s` in the results), which reads across runs of different lengths and "
+        "against other hardware.",
         "",
         "The core's defaults: " + _defaults(about["core_defaults"]) + "." + _scheme(about.get("scheme")),
         "",

@@ -17,6 +17,7 @@ Columns (SI units; null where a column does not apply or the run did not get tha
 | error, abs_error | measured / theory - 1, and its magnitude |
 | damping_ratio | a free decay's measured modal damping |
 | wall_s, steps, particles | the run's wall seconds, steps and particles (fluid and wall) |
+| threads, core_s_per_simulated_s | the solver threads the run used, and its cost: wall seconds times threads per simulated second |
 | status, diagnostic | ok, broken, diverged, unmeasured or failed (`execute.STATUSES`), and why |
 | detail | JSON: every probe or time the error was taken over |
 """
@@ -42,7 +43,7 @@ COLUMNS = pa.schema([
     ("density_smoothing", pa.bool_()), ("velocity_smoothing_epsilon", pa.float64()),
     ("measured", pa.float64()), ("theory", pa.float64()), ("error", pa.float64()), ("abs_error", pa.float64()),
     ("damping_ratio", pa.float64()), ("wall_s", pa.float64()), ("steps", pa.int64()), ("particles", pa.int64()),
-    ("status", pa.string()), ("diagnostic", pa.string()), ("detail", pa.string()),
+    ("threads", pa.int64()), ("core_s_per_simulated_s", pa.float64()), ("status", pa.string()), ("diagnostic", pa.string()), ("detail", pa.string()),
 ])  # fmt: skip
 
 

@@ -31,24 +31,14 @@ use scratch::Scratch;
 pub enum Advance {
     /// A number of steps.
     Steps(u64),
-    /// Until the given simulated time, s; the steps are evened out to land on
-    /// it. `fresh` builds the first solve's preconditioner afresh; without
-    /// it the advance goes on with the hierarchy the last one left, by the
-    /// reuse rule (see [`Simulation::advance`]).
-    Until { until: f64, fresh: bool },
+    /// Until the given simulated time, s; the steps are evened out to land on it.
+    Until(f64),
     /// One step of the sequence [`Advance::Until`] takes towards the given time,
     /// s: a run that observes every step (a per-step statistic) takes the same
-    /// steps as one that does not. `fresh` as for `Until`; the later steps
-    /// towards the same time keep the preconditioner, as within one `Until`
-    /// advance.
+    /// steps as one that does not. `fresh` rebuilds the preconditioner as the
+    /// first solve of an `Until` advance does; the later steps towards the
+    /// same time keep it, as within one `Until` advance.
     StepToward { until: f64, fresh: bool },
-}
-
-impl Advance {
-    /// Until `t`, s, its first solve's preconditioner built afresh.
-    pub fn until(t: f64) -> Self {
-        Self::Until { until: t, fresh: true }
-    }
 }
 
 /// A state saved from a simulation, to be put back into one of the same
@@ -296,15 +286,13 @@ impl Simulation {
     /// Advances the simulation. On a divergence the store holds the last good
     /// state and the error says where and why.
     ///
-    /// The first pressure solve of an advance by steps, or of one that is
-    /// `fresh`, builds its multigrid hierarchy afresh (see
-    /// [`crate::pressure::linalg::reuse`]), so that what a run computes never
-    /// depends on state older than that advance: a run restored from a
-    /// checkpoint taken before a fresh advance goes on exactly as the run
-    /// that was never stopped. Between checkpoints a run need not be fresh,
-    /// and the hierarchy then serves on across advances as within one.
+    /// The first pressure solve of every advance builds its multigrid
+    /// hierarchy afresh (see [`crate::pressure::linalg::reuse`]), so that what a run
+    /// computes never depends on state older than the last advance: a run
+    /// restored from a checkpoint taken between advances goes on exactly as
+    /// the run that was never stopped.
     pub fn advance(&mut self, how: Advance) -> Result<AdvanceInfo, MpsError> {
-        if !matches!(how, Advance::StepToward { fresh: false, .. } | Advance::Until { fresh: false, .. }) {
+        if !matches!(how, Advance::StepToward { fresh: false, .. }) {
             self.ppe.invalidate_preconditioner();
         }
         let pool = Arc::clone(&self.pool);
@@ -328,7 +316,7 @@ impl Simulation {
                     take(self, dt)?;
                 }
             }
-            Advance::Until { until: t_end, .. } => {
+            Advance::Until(t_end) => {
                 while let Some(dt) = self.step_toward(t_end)? {
                     take(self, dt)?;
                 }

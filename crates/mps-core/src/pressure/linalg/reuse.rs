@@ -7,9 +7,9 @@
 //! recent step still describe the current Laplacian well. So the hierarchy
 //! is rebuilt only when
 //! - none has been built since [`HierarchyReuse::invalidate`] (called at the
-//!   start of every fresh advance, which a run makes where it takes a
-//!   checkpoint, so that a run resumed from the checkpoint rebuilds where the
-//!   run never stopped rebuilt too, and stays bitwise identical to it);
+//!   start of every advance, so that a run resumed from a checkpoint taken
+//!   between advances rebuilds where the run never stopped rebuilt too, and
+//!   stays bitwise identical to it);
 //! - it has served [`MAX_SOLVES`] solves;
 //! - the last solve took more than [`ITERATION_MARGIN`] iterations beyond the
 //!   first solve on it, the sign that it has gone stale;
