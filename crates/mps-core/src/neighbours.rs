@@ -52,7 +52,7 @@ impl Grid {
     fn covering(position: &[[f64; 2]], cell: f64, present: &(impl Fn(usize) -> bool + Sync)) -> Self {
         let mut lo = [f64::INFINITY; 2];
         let mut hi = [f64::NEG_INFINITY; 2];
-        for (_, x) in position.iter().enumerate().filter(|&(i, _)| present(i)) {
+        for x in (0..position.len()).filter(|&i| present(i)).map(|i| position[i]) {
             for d in 0..2 {
                 lo[d] = lo[d].min(x[d]);
                 hi[d] = hi[d].max(x[d]);

@@ -97,6 +97,12 @@ def accumulate_solves(since: dict[str, float], info: dict[str, float]) -> None:
     since["cg_iterations_max"] = max(since.get("cg_iterations_max", 0), info["cg_iterations_max"])
 
 
+def escaped_by_phase(kind: np.ndarray, phase: np.ndarray, phases: int) -> list[int]:
+    """Per phase of `phases`, the fluid particles removed from the flow (kind ESCAPED)."""
+    removed = kind == ESCAPED
+    return [int(np.sum(removed & (phase == p))) for p in range(phases)]
+
+
 def health_names(phases: list[str], layered: bool, removes_escaped: bool = False) -> list[str]:
     """Column names of the diagnostics log: the solver figures, then `wrong_side_<phase>` if layered,
     then `escaped_<phase>` where escaping particles are removed (solver.escaped: remove)."""
@@ -130,8 +136,7 @@ def health(
     ]
     if bands is not None:
         values += [float(c) for c in wrong_side(position, kind, phase, bands)]
-    removed = kind == ESCAPED
-    values += [float(np.sum(removed & (phase == p))) for p in range(escaped_phases)]
+    values += [float(n) for n in escaped_by_phase(kind, phase, escaped_phases)]
     return values
 
 

@@ -30,6 +30,7 @@ from .diagnostics import (
     HEALTH_UNITS,
     PhaseDrift,
     accumulate_solves,
+    escaped_by_phase,
     health,
     health_names,
     layer_bands,
@@ -480,13 +481,12 @@ def _escaped_warning(escaped: dict[str, Any]) -> list[str]:
 def _escaped(sim: Any, scene: Scene) -> dict[str, Any]:
     """run.json's `escaped`: the case's policy (`solver.escaped`), the most particles it lets the
     run lose (None under stop), and the fluid particles removed so far, in all and per phase."""
-    removed = np.asarray(sim.kind) == ESCAPED
-    phase = np.asarray(sim.phase)
+    counts = escaped_by_phase(np.asarray(sim.kind), np.asarray(sim.phase), len(scene.phases))
     return {
         "policy": scene.params["escaped"],
         "limit": sim.escape_limit,
-        "total": int(np.sum(removed)),
-        "by_phase": {name: int(np.sum(removed & (phase == i))) for i, name in enumerate(scene.phases)},
+        "total": sum(counts),
+        "by_phase": dict(zip(scene.phases, counts, strict=True)),
     }
 
 

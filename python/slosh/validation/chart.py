@@ -36,8 +36,7 @@ def draw_chart(rows: list[dict[str, Any]], checks: dict[str, Check], path: Path)
             spacing_runs = series(rows, name, "spacing")
             if not spacing_runs:
                 continue  # a limit sweep (density ratio) has no spacing series; the report tabulates it
-            text = lambda r: f"{r['resolution']}, tol {_tolerance(r)}"  # noqa: E731
-            _curve(spacing, spacing_runs, cost, colours[name], check.title, text)
+            _curve(spacing, spacing_runs, cost, colours[name], check.title, _spacing_label)
         for (name, curve), points in _sweeps(rows).items():
             knob = next(r["sweep"] for r in points if r["sweep"] != "spacing")
             label = f"{checks[name].title}: {curve}"
@@ -115,6 +114,10 @@ def knob_order(row: dict[str, Any], knob: str) -> tuple[float, float]:
     if knob == "gamma":
         return (0.0, row["gamma"])
     return (1.0, row["dt_s"]) if row["time_step"] == "fixed" else (0.0, row["courant"])
+
+
+def _spacing_label(row: dict[str, Any]) -> str:
+    return f"{row['resolution']}, tol {_tolerance(row)}"
 
 
 def _tolerance(row: dict[str, Any]) -> str:

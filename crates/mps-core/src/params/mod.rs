@@ -127,6 +127,17 @@ pub enum EscapePolicy {
     },
 }
 
+impl EscapePolicy {
+    /// The most fluid particles a run of a scene of `fluid` fluid particles
+    /// may lose; `None` where the first one out fails its step.
+    pub fn limit(self, fluid: usize) -> Option<usize> {
+        match self {
+            Self::Stop => None,
+            Self::Remove { limit } => Some(limit.count(fluid)),
+        }
+    }
+}
+
 /// The most fluid particles [`EscapePolicy::Remove`] takes out of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EscapeLimit {

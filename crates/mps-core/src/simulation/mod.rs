@@ -23,7 +23,6 @@ mod scratch;
 mod step;
 
 pub use counters::{AdvanceInfo, PhaseTimes, SolveStats, StepInfo, StepPhase};
-use escapes::Escapes;
 use scratch::Scratch;
 
 /// How far to advance.
@@ -94,8 +93,9 @@ pub struct Simulation {
     pub(crate) solve_stats: SolveStats,
     /// Rebuilds of the neighbour list by steps, since construction.
     pub(crate) neighbour_rebuilds: u64,
-    /// The fluid particles removed from the flow, and the most the run may lose.
-    pub(crate) escapes: Escapes,
+    /// The most fluid particles the run may lose; `None` where the first one
+    /// out fails its step ([`crate::params::EscapePolicy`]).
+    pub(crate) escape_limit: Option<usize>,
     /// Velocity scale below which the adaptive step without an acceleration
     /// limit does not grow: the free-fall speed sqrt(2 |g| h) over the
     /// initial fluid height h, m/s.
@@ -168,7 +168,7 @@ impl Simulation {
             ThreadPoolBuilder::new().num_threads(params.threads).build().map_err(|e| MpsError::InvalidInput(format!("threads: {e}")))?,
         );
         let refv = ReferenceValues::from_lattice(spacing, &params.radii);
-        let escapes = Escapes::new(params.escaped, particles.fluid_count());
+        let escape_limit = params.escaped.limit(particles.fluid_count());
         let phase_density = phases.iter().map(|phase| phase.density).collect();
         let mut sim = Self {
             particles,
@@ -189,7 +189,7 @@ impl Simulation {
             steps: 0,
             solve_stats: SolveStats::default(),
             neighbour_rebuilds: 0,
-            escapes,
+            escape_limit,
             velocity_floor,
             kinematic_viscosity_max,
             tension_per_density_max,
@@ -418,7 +418,6 @@ impl Simulation {
         let kind = &mut self.particles.kind;
         kind.iter_mut().filter(|k| **k == ParticleKind::Escaped).for_each(|k| *k = ParticleKind::Fluid);
         escaped.iter().for_each(|&i| kind[i] = ParticleKind::Escaped);
-        self.escapes.count = kind.iter().filter(|&&k| k == ParticleKind::Escaped).count();
         self.neighbours.invalidate();
         self.time = time;
         self.steps = steps;
@@ -428,13 +427,13 @@ impl Simulation {
     /// Fluid particles removed from the flow since the start
     /// ([`crate::params::EscapePolicy::Remove`]).
     pub fn escaped_count(&self) -> usize {
-        self.escapes.count
+        escapes::escaped_count(&self.particles.kind)
     }
 
     /// The most fluid particles the run may lose before a step fails; `None`
     /// where the first one out stops it ([`crate::params::EscapePolicy::Stop`]).
     pub fn escape_limit(&self) -> Option<usize> {
-        self.escapes.limit
+        self.escape_limit
     }
 
     /// The tank's displacement and angle at time `t`, s (zero at rest).

@@ -43,10 +43,14 @@ impl Scratch {
         self.offender = None;
     }
 
-    pub fn restore(&self, particles: &mut Particles) {
+    /// Puts the saved state back; true where that changed a kind (a particle
+    /// removed from the flow since the save is back in it).
+    pub fn restore(&self, particles: &mut Particles) -> bool {
         particles.position.copy_from_slice(&self.saved_position);
         particles.velocity.copy_from_slice(&self.saved_velocity);
         particles.pressure.copy_from_slice(&self.saved_pressure);
+        let changed = particles.kind != self.saved_kind;
         particles.kind.copy_from_slice(&self.saved_kind);
+        changed
     }
 }

@@ -36,7 +36,7 @@
 use rayon::prelude::*;
 
 use super::counters::{PhaseTimes, StepInfo, StepPhase};
-use super::escapes::{outside, Escapes};
+use super::escapes::{outside, remove_outside};
 use super::scratch::Scratch;
 use super::Simulation;
 use crate::error::{Divergence, MpsError};
@@ -67,6 +67,9 @@ struct Scene<'a> {
     phase_density: &'a [f64],
     /// Fluid must stay inside [x0, x1] x [y0, y1], m.
     domain: [f64; 4],
+    /// The most fluid particles the run may lose; `None` where the first one
+    /// out fails its step.
+    escape_limit: Option<usize>,
 }
 
 /// The lattice-scale part of the divergence error that a step leaves to the
@@ -83,7 +86,6 @@ impl Simulation {
     /// particles removed from the flow, are put back to their state before the step.
     pub(crate) fn step(&mut self, dt: f64) -> Result<StepInfo, MpsError> {
         self.scratch.save(&self.particles);
-        let escapes = self.escapes;
         match self.try_step(dt) {
             Ok(info) => {
                 self.time += dt;
@@ -91,10 +93,8 @@ impl Simulation {
                 Ok(info)
             }
             Err(reason) => {
-                self.scratch.restore(&mut self.particles);
                 // A particle removed within the step is back in the flow, and in no list built since.
-                if self.escapes != escapes {
-                    self.escapes = escapes;
+                if self.scratch.restore(&mut self.particles) {
                     self.neighbours.invalidate();
                 }
                 Err(self.diverged(reason))
@@ -143,13 +143,13 @@ impl Simulation {
             domain,
             steps,
             solve_stats,
-            escapes,
+            escape_limit,
             ..
         } = self;
-        let scene = Scene { params, refv, phase_density, domain: *domain };
+        let scene = Scene { params, refv, phase_density, domain: *domain, escape_limit: *escape_limit };
         // The list may predate the positions: a failed step or a restored
         // state put back positions it was not checked against.
-        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch, escapes))?;
+        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
         if multiphase {
             timers.time(StepPhase::Density, || update_density(particles, neighbours, &scene, &mut scratch.source));
         }
@@ -158,10 +158,10 @@ impl Simulation {
         }
         let surface = tension.as_ref().map(|t| &t.acceleration[..]);
         timers.time(StepPhase::ExplicitForces, || predict(particles, neighbours, &scene, scratch, surface, dt, &body));
-        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch, escapes))?;
+        timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
         if params.collision.is_some() {
             timers.time(StepPhase::Collision, || collide(particles, neighbours, &scene, scratch, dt));
-            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch, escapes))?;
+            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
         }
         timers.time(StepPhase::NumberDensity, || detect_free_surface(particles, neighbours, &scene));
         if let Some(tension) = tension.as_mut().filter(|t| t.capillary.is_some()) {
@@ -187,12 +187,12 @@ impl Simulation {
                 .map_err(|f| Divergence::PressureSolve { iterations: f.iterations, residual: f.residual })?;
             interpolate_wall_pressure(particles, neighbours, &scene, scratch, &body);
             solve_stats.record(info.iterations, info.residual);
-            Ok::<_, Divergence>(info)
+            Ok(info)
         })?;
         timers.time(StepPhase::Correction, || correct(particles, neighbours, &scene, scratch, dt, &body));
         // Smoothing moves no particle, so one refresh serves it and the shift.
         if params.velocity_smoothing.is_some() || shifting.is_some() {
-            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch, escapes))?;
+            timers.time(StepPhase::Neighbours, || refresh_neighbours(neighbours, rebuilds, particles, &scene, scratch))?;
         }
         if let Some(smoothing) = params.velocity_smoothing {
             let epsilon = smoothing.epsilon(dt);
@@ -204,16 +204,16 @@ impl Simulation {
                 shifting.shift_particles(particles, neighbours, refv, coefficient, &mut scratch.delta);
             });
         }
-        check_state(particles, neighbours, &scene, scratch, escapes, 0.0)?;
+        check_state(particles, neighbours, &scene, scratch, 0.0)?;
         Ok(StepInfo { dt, cg_iterations: info.iterations, cg_residual: info.residual })
     }
 
     /// Brings the neighbour list to the present positions, as the step's phase
     /// 1 does.
     pub(crate) fn refresh_neighbour_list(&mut self) -> Result<(), Divergence> {
-        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, escapes, .. } = self;
-        let scene = Scene { params, refv, phase_density, domain: *domain };
-        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch, escapes)
+        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, escape_limit, .. } = self;
+        let scene = Scene { params, refv, phase_density, domain: *domain, escape_limit: *escape_limit };
+        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch)
     }
 
     /// The largest acceleration of a fluid particle in the present state, m/s^2:
@@ -224,9 +224,9 @@ impl Simulation {
     /// the present positions, as the step's first phases do.
     pub(crate) fn acceleration_for_step(&mut self) -> Result<f64, Divergence> {
         let (body, multiphase) = (self.body_force(self.time), self.phases.len() > 1);
-        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, escapes, .. } = self;
-        let scene = Scene { params, refv, phase_density, domain: *domain };
-        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch, escapes)?;
+        let Simulation { particles, neighbours, neighbour_rebuilds, scratch, params, refv, phase_density, domain, escape_limit, .. } = self;
+        let scene = Scene { params, refv, phase_density, domain: *domain, escape_limit: *escape_limit };
+        refresh_neighbours(neighbours, neighbour_rebuilds, particles, &scene, scratch)?;
         if multiphase {
             update_density(particles, neighbours, &scene, &mut scratch.source);
         }
@@ -258,11 +258,10 @@ fn refresh_neighbours(
     particles: &mut Particles,
     scene: &Scene,
     scratch: &mut Scratch,
-    escapes: &mut Escapes,
 ) -> Result<(), Divergence> {
     let (params, l0) = (scene.params, scene.refv.spacing);
     if !neighbours.covers(&particles.position, params.interaction_radius() * l0) {
-        check_state(particles, neighbours, scene, scratch, escapes, params.neighbour_radius() * l0)?;
+        check_state(particles, neighbours, scene, scratch, params.neighbour_radius() * l0)?;
         let kind = &particles.kind;
         neighbours.build_for(&particles.position, params.neighbour_radius() * l0, |i| kind[i] != ParticleKind::Escaped);
         *rebuilds += 1;
@@ -522,13 +521,12 @@ fn smooth_velocity(
 
 /// Fails on a non-finite state, naming the offending particle in `scratch`,
 /// and answers the fluid particles outside the domain widened by `margin`,
-/// m, by the escape policy ([`Escapes::remove_outside`]), naming the first.
+/// m, by the escape policy ([`remove_outside`]), naming the first.
 fn check_state(
     particles: &mut Particles,
     neighbours: &mut NeighbourList,
     scene: &Scene,
     scratch: &mut Scratch,
-    escapes: &mut Escapes,
     margin: f64,
 ) -> Result<(), Divergence> {
     let domain = scene.domain;
@@ -542,7 +540,7 @@ fn check_state(
     }
     if let Some(i) = (0..particles.len()).find(|&i| outside(particles, i, d)) {
         scratch.offender = Some(i);
-        escapes.remove_outside(particles, neighbours, d, i)?;
+        remove_outside(particles, neighbours, d, i, scene.escape_limit)?;
     }
     Ok(())
 }
